@@ -8,7 +8,14 @@
   evaluation episodes.
 """
 
-from ride_env.envs.core import EVAL_SEED_BASE, RideBatch, evaluation_scenarios, observation_table
+from ride_env.envs.core import (
+    EVAL_SEED_BASE,
+    VALIDATION_SEED_BASE,
+    RideBatch,
+    evaluation_scenarios,
+    observation_table,
+    validation_scenarios,
+)
 from ride_env.envs.gym_env import RideEnv, RideVectorEnv
 from ride_env.envs.tasks import DEFAULT_DAMPERS, TASKS, DamperSpec, RideTask, make_task
 
@@ -16,6 +23,7 @@ __all__ = [
     "DEFAULT_DAMPERS",
     "EVAL_SEED_BASE",
     "TASKS",
+    "VALIDATION_SEED_BASE",
     "DamperSpec",
     "RideBatch",
     "RideEnv",
@@ -25,6 +33,7 @@ __all__ = [
     "make_task",
     "observation_table",
     "register_envs",
+    "validation_scenarios",
 ]
 
 #: Registered ids, one per task: ``ride_env/<task>-v0``.

@@ -19,6 +19,7 @@ Reset of a member (its episode start):
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -35,16 +36,22 @@ from ride_env.sim import RoadInput, SemiActiveDamper, Simulator, random_road
 __all__ = [
     "EVAL_SEED_BASE",
     "RESET_OPTIONS",
+    "VALIDATION_SEED_BASE",
     "ObservationSpec",
     "RideBatch",
     "evaluation_scenarios",
     "observation_table",
+    "validation_scenarios",
 ]
 
 FloatArray = NDArray[np.float64]
 
-#: Seeds at and above this value are reserved for evaluation roads (never train on them).
+#: Seeds at and above this value are reserved for the held-out evaluation roads of the
+#: benchmark (never train, tune or select models on them).
 EVAL_SEED_BASE = 1_000_000
+#: Seeds in [VALIDATION_SEED_BASE, EVAL_SEED_BASE) are validation roads (evaluation during
+#: training, model selection, tuning); training seeds lie below it.
+VALIDATION_SEED_BASE = 500_000
 
 #: Reset options a user may fix.
 RESET_OPTIONS = ("road", "speed_m_s", "trailer_load")
@@ -103,12 +110,8 @@ def observation_table(task: RideTask) -> tuple[ObservationSpec, ...]:
     return tuple(rows)
 
 
-def evaluation_scenarios(n: int, task: RideTask | None = None) -> list[tuple[int, dict[str, Any]]]:
-    """A fixed, held-out set of ``n`` evaluation episodes: ``(seed, options)`` pairs.
-
-    Seeds are ``EVAL_SEED_BASE + i`` (never used in training); the options cycle through
-    the task's roads × loads and through five speeds spread over its speed range.
-    """
+def _scenarios(n: int, task: RideTask | None, seed_base: int
+               ) -> list[tuple[int, dict[str, Any]]]:
     from ride_env.envs.tasks import TASKS
 
     task = task or TASKS["SeatDamper"]
@@ -119,8 +122,26 @@ def evaluation_scenarios(n: int, task: RideTask | None = None) -> list[tuple[int
         road = task.roads[i % len(task.roads)]
         load = task.loads[(i // len(task.roads)) % len(task.loads)]
         speed = float(speeds[(i // (len(task.roads) * len(task.loads))) % len(speeds)])
-        out.append((EVAL_SEED_BASE + i, {"road": road, "trailer_load": load, "speed_m_s": speed}))
+        out.append((seed_base + i, {"road": road, "trailer_load": load, "speed_m_s": speed}))
     return out
+
+
+def evaluation_scenarios(n: int, task: RideTask | None = None) -> list[tuple[int, dict[str, Any]]]:
+    """A fixed, held-out set of ``n`` evaluation episodes: ``(seed, options)`` pairs.
+
+    Seeds are ``EVAL_SEED_BASE + i`` (never used in training, tuning or model selection);
+    the options cycle through the task's roads × loads and through five speeds spread
+    over its speed range (30 episodes cover every combination once).
+    """
+    return _scenarios(n, task, EVAL_SEED_BASE)
+
+
+def validation_scenarios(n: int, task: RideTask | None = None
+                         ) -> list[tuple[int, dict[str, Any]]]:
+    """Validation episodes for evaluation during training, model selection and the tuning
+    of the classical controllers: as :func:`evaluation_scenarios` with seeds
+    ``VALIDATION_SEED_BASE + i``, disjoint from the training and the held-out seeds."""
+    return _scenarios(n, task, VALIDATION_SEED_BASE)
 
 
 class RideBatch:
@@ -153,11 +174,13 @@ class RideBatch:
         strokes = [f"{d.element}_stroke" for d in task.dampers]
         rates = [f"{d.element}_stroke_rate" for d in task.dampers]
         self._sensor_names = [s[0] for s in _SENSORS]
+        forces = [f"{d.element}_damper_force" for d in task.dampers]
         outputs = ["driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
-                   *self._sensor_names, *strokes, *rates]
+                   *self._sensor_names, *strokes, *rates, *forces]
         self._out = {name: i for i, name in enumerate(outputs)}
         self._i_stroke = np.array([self._out[s] for s in strokes])
         self._i_rate = np.array([self._out[s] for s in rates])
+        self._i_force = np.array([self._out[s] for s in forces])
         self._i_sensor = np.array([self._out[s] for s in self._sensor_names])
         self.sim = Simulator(self.model, self.dt_s, dampers=dampers, outputs=outputs)
         self._warm_outputs = [*self._sensor_names, *strokes, *rates]
@@ -167,6 +190,9 @@ class RideBatch:
                                              for d in task.dampers]) for i in range(2)])
         self.exact_road = (self.n <= 64) if task.exact_road is None else bool(task.exact_road)
         self._bound = False
+        #: the physics samples of the latest step, (n, n_outputs, steps_per_action), for
+        #: evaluation (see :attr:`sample_index`); overwritten by every step, never copied
+        self.last_samples: FloatArray | None = None
         self.prev_action = np.zeros((self.n, self.n_act))
         self.step_count = np.zeros(self.n, dtype=np.int64)
         self.scenario: list[dict[str, Any]] = [{} for _ in range(self.n)]
@@ -193,6 +219,14 @@ class RideBatch:
             except ImportError:  # pragma: no cover - numba is a dependency
                 post_step = None
             self._fast = post_step
+
+    @property
+    def sample_index(self) -> dict[str, int]:
+        """Row of each output in :attr:`last_samples`: ``driver_vertical_acc_wk``,
+        ``driver_longitudinal_acc_wd`` (ISO-weighted, m/s²), the sensors (m/s²) and per
+        damper ``<element>_stroke`` (m), ``_stroke_rate`` (m/s), ``_damper_force`` (N,
+        c·Δ̇, positive resisting compression; force × stroke rate is the dissipated power)."""
+        return dict(self._out)
 
     # ------------------------------------------------------------------ actions
     def passive_action(self, load: str = "loaded") -> NDArray[np.float32]:
@@ -265,9 +299,11 @@ class RideBatch:
         for m, rng, opt in zip(idx, rngs, options, strict=True):
             s = self._draw(rng, opt)
             ci = 0 if s["trailer_load"] == "loaded" else 1
+            events = [dataclasses.replace(ev, x0_m=ev.x0_m + s["speed_m_s"] * t.warmup_s)
+                      for ev in t.events]
             road = random_road(self.model.select([ci]), s["road"], t.warmup_s + t.episode_s,
                                self.dt_s, rng, speed_m_s=s["speed_m_s"], n_batch=1,
-                               exact_delays=self.exact_road)
+                               exact_delays=self.exact_road, events=events)
             roads.append(road)
             cidx.append(ci)
             scen.append(s)
@@ -357,6 +393,7 @@ class RideBatch:
         c = self.c_min + (a + 1.0) * self._half_span
         np.clip(c, self.c_min, self.c_max, out=c)  # exactly inside despite rounding
         y = self.sim.step_samples(c, self.n_sub, validated=True)
+        self.last_samples = y
         self.prev_action = a
         self.step_count += 1
         if self._fast is not None:

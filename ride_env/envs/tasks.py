@@ -27,6 +27,8 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
+from ride_env.road import RoadEvent
+
 __all__ = ["DEFAULT_DAMPERS", "TASKS", "DamperSpec", "RideTask", "make_task"]
 
 
@@ -80,6 +82,12 @@ class RideTask:
         full_state: observe the full model state instead of the sensors.
         exact_road: exact per-axle road series (fast; memory 5 floats per physics step
             per env); None: only for batches of at most 64 envs.
+        events: bumps, potholes, steps (:class:`ride_env.road.RoadEvent`) added to every
+            road, their ``x0_m`` measured from axle 1's position at the episode start (the
+            end of the warm-up), so ``bump(20.0, ...)`` at 20 m/s arrives after 1 s.
+        target_metric: the benchmark metric the task's dampers are meant to reduce
+            (``a_wz_m_s2`` driver vertical, ``a_v_m_s2`` driver total; see
+            :data:`ride_env.envs.core.METRIC_KEYS`).
     """
 
     name: str
@@ -98,6 +106,8 @@ class RideTask:
     sensor_noise: float = 0.0
     full_state: bool = False
     exact_road: bool | None = None
+    events: tuple[RoadEvent, ...] = ()
+    target_metric: str = "a_v_m_s2"
     description: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
@@ -124,6 +134,14 @@ class RideTask:
             raise ValueError("reward_reference_m_s2 must be > 0 and stroke_penalty_weight >= 0")
         if self.sensor_noise < 0:
             raise ValueError(f"sensor_noise must be >= 0, got {self.sensor_noise!r}")
+        for ev in self.events:
+            if not isinstance(ev, RoadEvent):
+                raise ValueError(f"events must be ride_env.road.RoadEvent objects (bump, "
+                                 f"pothole, step), got {ev!r}")
+        allowed = ("a_wz_m_s2", "a_wx_m_s2", "a_v_m_s2", "trailer_a_wz_m_s2")
+        if self.target_metric not in allowed:
+            raise ValueError(f"target_metric {self.target_metric!r} is not allowed; allowed: "
+                             f"{', '.join(allowed)}")
 
     @property
     def steps_per_action(self) -> int:
@@ -141,7 +159,7 @@ _FW = (("options.fifth_wheel", "suspension"), ("options.cab_suspension", "full")
 #: The registered tasks.
 TASKS: dict[str, RideTask] = {
     "SeatDamper": RideTask(
-        "SeatDamper", "nominal", (DEFAULT_DAMPERS["seat"],),
+        "SeatDamper", "nominal", (DEFAULT_DAMPERS["seat"],), target_metric="a_wz_m_s2",
         description="semi-active seat damper of the nominal vehicle"),
     "CabDampers": RideTask(
         "CabDampers", "nominal", (DEFAULT_DAMPERS["cab_front"], DEFAULT_DAMPERS["cab_rear"]),
@@ -179,7 +197,7 @@ def make_task(task: str | RideTask, **changes: Any) -> RideTask:
             raise ValueError(f"unknown environment argument {bad[0]!r}; allowed: "
                              f"{', '.join(sorted(names))}"
                              + (f". Did you mean {hint[0]!r}?" if hint else ""))
-        for key in ("roads", "loads", "dampers", "speed_range_m_s", "overrides"):
+        for key in ("roads", "loads", "dampers", "speed_range_m_s", "overrides", "events"):
             if key in changes and not isinstance(changes[key], tuple):
                 changes[key] = tuple(changes[key])
         task = dataclasses.replace(task, **changes)
