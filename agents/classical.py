@@ -40,7 +40,7 @@ Laws (c in N s/m, clipped to the damper's [c_min, c_max]; the action is the inve
 the env's linear map, a = 2(c − c_min)/(c_max − c_min) − 1):
 
 * :class:`Passive`: c constant.
-* :class:`SkyhookOnOff`: c = c_max if v_body·v_rel > 0 else c_min.
+* :class:`SkyhookOnOff`: c = c_max if v_body·v_rel > 0 else c_off.
 * :class:`SkyhookContinuous` (force tracking of a sky-hook damper c_sky): c =
   c_sky·v_body/v_rel if v_body·v_rel > 0 else c_min.
 * :class:`Groundhook` (a damper c_ground from the base to the ground; the desired force
@@ -48,9 +48,12 @@ the env's linear map, a = 2(c − c_min)/(c_max − c_min) − 1):
   −v_base·v_rel > 0 else c_min.
 * :class:`Hybrid` (Ahmadian): σ_sh = v_body if v_body·v_rel > 0 else 0, σ_gh = −v_base if
   −v_base·v_rel > 0 else 0, c = c_h·(α σ_sh + (1 − α) σ_gh)/v_rel (c_min when zero).
-* :class:`ADD` (Savaresi et al. 2005): c = c_max if a_body·v_rel > 0 else c_min.
+* :class:`ADD` (Savaresi et al. 2005): c = c_max if a_body·v_rel > 0 else c_off.
 * :class:`MixedSHADD` (Savaresi & Spelta 2007): c = c_max if (a_b² − α² v_b² ≤ 0 and
-  v_b·v_rel > 0) or (a_b² − α² v_b² > 0 and a_b·v_rel > 0), else c_min.
+  v_b·v_rel > 0) or (a_b² − α² v_b² > 0 and a_b·v_rel > 0), else c_off.
+
+The on-off laws take ``c_off_N_s_per_m`` (default c_min): the "off" coefficient, tuned per
+task to trade comfort against stroke.
 
 Ratios c_x·v/v_rel are computed as c_x·v·v_rel / max(v_rel², ε²) with ε = 1e-6 m/s: as
 v_rel → 0 with the "on" condition met they saturate at c_max; v_rel = 0 exactly gives
@@ -247,7 +250,18 @@ class ClassicalController:
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
     def _on_off(self, on: NDArray[np.bool_]) -> FloatArray:
-        return np.where(on, self.c_max, self.c_min)
+        return np.where(on, self.c_max, getattr(self, "c_off", self.c_min))
+
+    def _set_c_off(self, c_off_N_s_per_m: ArrayLike | None) -> None:
+        """The "off" coefficient of an on-off law (default c_min), inside [c_min, c_max]."""
+        if c_off_N_s_per_m is None:
+            self.c_off = self.c_min.copy()
+            return
+        c = _per_damper("c_off_N_s_per_m", c_off_N_s_per_m, self.n_act)
+        if np.any(c < self.c_min) or np.any(c > self.c_max):
+            raise ValueError(f"c_off_N_s_per_m {c.tolist()!r} must lie in each damper's range "
+                             f"[{self.c_min.tolist()!r}, {self.c_max.tolist()!r}] N s/m")
+        self.c_off = c
 
     # ------------------------------------------------------------------ API
     def coefficients(self, obs: ArrayLike, config_index: ArrayLike | None = None) -> FloatArray:
@@ -303,9 +317,20 @@ class Passive(ClassicalController):
 
 
 class SkyhookOnOff(ClassicalController):
-    """On-off skyhook: c = c_max if v_body·v_rel > 0 else c_min."""
+    """On-off skyhook: c = c_max if v_body·v_rel > 0 else c_off.
+
+    Args:
+        c_off_N_s_per_m: the "off" coefficient (default c_min), scalar or one per damper.
+    """
 
     name = "skyhook_on_off"
+
+    def __init__(self, core: RideBatch, c_off_N_s_per_m: ArrayLike | None = None) -> None:
+        super().__init__(core)
+        self._set_c_off(c_off_N_s_per_m)
+
+    def params(self) -> dict[str, Any]:
+        return {"c_off_N_s_per_m": self.c_off.tolist()}
 
     def coefficients(self, obs: ArrayLike, config_index: ArrayLike | None = None) -> FloatArray:
         vb, _, vr = self.velocities(obs, config_index)
@@ -399,8 +424,9 @@ class Hybrid(ClassicalController):
 class _AccelerationController(ClassicalController):
     """Body acceleration by backward difference of v_body over the control step."""
 
-    def __init__(self, core: RideBatch) -> None:
+    def __init__(self, core: RideBatch, c_off_N_s_per_m: ArrayLike | None = None) -> None:
         super().__init__(core)
+        self._set_c_off(c_off_N_s_per_m)
         self._prev_vb: FloatArray | None = None
         self._valid: NDArray[np.bool_] | None = None
         #: the latest estimate of a_body (n, n_act), m/s²
@@ -432,9 +458,13 @@ class _AccelerationController(ClassicalController):
 
 
 class ADD(_AccelerationController):
-    """Acceleration-driven damper (Savaresi et al. 2005): c_max if a_body·v_rel > 0."""
+    """Acceleration-driven damper (Savaresi et al. 2005): c_max if a_body·v_rel > 0, else
+    c_off (``c_off_N_s_per_m``, default c_min)."""
 
     name = "add"
+
+    def params(self) -> dict[str, Any]:
+        return {"c_off_N_s_per_m": self.c_off.tolist()}
 
     def coefficients(self, obs: ArrayLike, config_index: ArrayLike | None = None) -> FloatArray:
         vb, _, vr = self.velocities(obs, config_index)
@@ -446,7 +476,7 @@ class MixedSHADD(_AccelerationController):
     """Mixed skyhook-ADD (Savaresi & Spelta 2007), per step and damper.
 
     c = c_max if (a_b² − α² v_b² ≤ 0 and v_b·v_rel > 0) or (a_b² − α² v_b² > 0 and
-    a_b·v_rel > 0), else c_min.
+    a_b·v_rel > 0), else c_off (default c_min).
 
     Args:
         alpha_switch_rad_s: the crossover frequency α (rad/s, >= 0) between the
@@ -455,8 +485,9 @@ class MixedSHADD(_AccelerationController):
 
     name = "mixed_sh_add"
 
-    def __init__(self, core: RideBatch, alpha_switch_rad_s: float = 2.0 * np.pi) -> None:
-        super().__init__(core)
+    def __init__(self, core: RideBatch, alpha_switch_rad_s: float = 2.0 * np.pi,
+                 c_off_N_s_per_m: ArrayLike | None = None) -> None:
+        super().__init__(core, c_off_N_s_per_m)
         a = float(alpha_switch_rad_s)
         if not (np.isfinite(a) and a >= 0.0):
             raise ValueError(f"alpha_switch_rad_s must be finite and >= 0, got "
@@ -471,7 +502,7 @@ class MixedSHADD(_AccelerationController):
         return self._on_off(on)
 
     def params(self) -> dict[str, Any]:
-        return {"alpha_switch_rad_s": self.alpha}
+        return {"alpha_switch_rad_s": self.alpha, "c_off_N_s_per_m": self.c_off.tolist()}
 
 
 #: Controller classes by name.

@@ -1,0 +1,280 @@
+"""The passive-versus-semi-active benchmark: every controller of every task on the
+held-out roads, with confidence intervals, a table, ``benchmark.md``, ``benchmark.json``
+and plots.
+
+Per task (:func:`run_task`):
+
+* controllers: the nominal passive vehicle, the best constant damping (tuned), every
+  tuned classical controller (:func:`agents.tuning.controller_specs`), the shipped learned
+  policy of the task (:mod:`agents.policies`) and, for tasks whose vehicle is not the
+  thesis's nominal one, the **thesis nominal passive vehicle** (the SeatDamper vehicle,
+  passive) on the same roads, as a reference row;
+* episodes: :func:`ride_env.envs.evaluation_scenarios` (seeds from ``EVAL_SEED_BASE``,
+  every road × load × speed once for 30 episodes), never used in training or tuning;
+* metrics: :mod:`agents.evaluation` (per episode, then mean ± 95 % t interval), and paired
+  changes of the task's target metric versus passive and versus the best classical
+  controller (the lowest target mean among the tuned classical controllers and the best
+  constant damping that stay within the stroke limits);
+* recordings: the driver's vertical and longitudinal accelerations (one-third-octave band
+  RMS from Welch PSDs averaged over the episodes, plotted against the ISO 2631 (1974)
+  reduced-comfort boundaries) and a bump crossing (time traces).
+
+Rollouts are cached in ``<out>/cache`` (one JSON per task, controller and settings; written
+atomically), so an interrupted benchmark resumes where it stopped; ``fresh=True`` ignores
+the cache.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.evaluation import (
+    BASE_METRICS,
+    STROKE_EXCEEDANCE_LIMIT,
+    ControllerSpec,
+    paired_change,
+    rollout,
+    summarize,
+    within_stroke_limits,
+)
+from agents.policies import policy_spec, shipped_policies
+from agents.tuning import controller_specs, load_tuned, make_spec
+from ride_env import iso2631
+from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
+from ride_env.envs.core import EVAL_SEED_BASE, evaluation_scenarios
+from ride_env.envs.tasks import TASKS, RideTask, make_task
+from ride_env.road import bump
+
+__all__ = ["BUMP", "TABLE_METRICS", "benchmark", "markdown_report", "run_task"]
+
+#: The bump of the time traces: 1 s after the episode start at 20 m/s, 1 m long, 30 mm.
+BUMP = {"delay_s": 1.0, "speed_m_s": 20.0, "length_m": 1.0, "height_m": 0.03,
+        "duration_s": 4.0}
+
+#: Columns of the table (besides the target metric and the changes).
+TABLE_METRICS = ("a_wz_m_s2", "a_wx_m_s2", "a_v_m_s2", "trailer_a_wz_m_s2", "vdv_z_m_s175",
+                 "stroke_peak_ratio", "exceedance")
+
+_RECORD = ("driver_vertical_acc", "driver_longitudinal_acc")
+_CACHE_VERSION = 1
+
+
+def _band_spectra(rec: Mapping[str, np.ndarray], fs_hz: float) -> dict[str, Any]:
+    """One-third-octave band RMS (m/s², unweighted) of the mean Welch PSD over episodes."""
+    from scipy import signal
+
+    fc, _, _ = iso2631.third_octave_bands(0.5, 31.5, "exact")
+    out: dict[str, Any] = {"fc_hz": fc.tolist()}
+    for name in _RECORD:
+        x = rec[name]
+        nper = min(4096, x.shape[1])
+        f, p = signal.welch(x, fs=fs_hz, nperseg=nper, axis=-1)
+        band = iso2631.band_rms_exact(f, p.mean(axis=0), fc, edges="exact")
+        out[name] = band.tolist()
+    return out
+
+
+def _bump_trace(task: RideTask, spec: ControllerSpec) -> dict[str, Any]:
+    b = BUMP
+    ev = bump(b["delay_s"] * b["speed_m_s"], b["length_m"], b["height_m"])
+    t = make_task(task, events=(ev,), roads=("smooth_highway",), episode_s=b["duration_s"])
+    elements = [d.element for d in t.dampers]
+    rec = (*_RECORD, f"{elements[0]}_stroke")
+    scen = [(EVAL_SEED_BASE, {"road": "smooth_highway", "trailer_load": "loaded",
+                              "speed_m_s": b["speed_m_s"]})]
+    r = rollout(t, spec, scen, record=rec)
+    step = 5  # 200 Hz is plenty for a plot
+    return {"time_s": (np.arange(r.recordings[rec[0]].shape[1]) * r.dt_s)[::step].tolist(),
+            **{k: r.recordings[k][0, ::step].tolist() for k in rec},
+            "stroke_element": elements[0]}
+
+
+def _spec_key(task: RideTask, spec: ControllerSpec, episodes: int) -> str:
+    extra = ""
+    path = spec.params.get("path") if spec.kind == "learned" else None
+    if path:
+        extra = hashlib.sha256((Path(path) / "model.zip").read_bytes()).hexdigest()[:16]
+    blob = json.dumps([_CACHE_VERSION, task.name, repr(task), spec.label, spec.kind,
+                       to_jsonable(dict(spec.params)), spec.vehicle_task, spec.full_state,
+                       episodes, BUMP, extra], sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:20]
+
+
+def _evaluate(task: RideTask, spec: ControllerSpec, scen: list, cache: Path | None,
+              fresh: bool) -> dict[str, Any]:
+    key = _spec_key(task, spec, len(scen))
+    path = cache / f"{task.name}_{key}.json" if cache else None
+    if path is not None and path.exists() and not fresh:
+        return json.loads(path.read_text())
+    t0 = time.perf_counter()
+    r = rollout(task, spec, scen, record=_RECORD)
+    res = {"label": spec.label, "kind": spec.kind, "params": to_jsonable(dict(spec.params)),
+           "vehicle_task": spec.vehicle_task, "full_state": spec.full_state,
+           "per_episode": {k: v.tolist() for k, v in r.metrics.items()},
+           "spectra": _band_spectra(r.recordings, 1.0 / r.dt_s),
+           "bump": _bump_trace(task, spec),
+           "elements": list(r.elements), "wall_clock_s": time.perf_counter() - t0}
+    if path is not None:
+        atomic_write_json(path, res)
+    return res
+
+
+def _specs(task: str, tuned: Mapping[str, Any], policies: Mapping[str, Path]
+           ) -> list[ControllerSpec]:
+    specs = controller_specs(task, tuned)
+    if task in policies:
+        specs.append(policy_spec(policies[task]))
+    if TASKS[task].overrides or TASKS[task].config != "nominal":
+        specs.append(ControllerSpec("thesis nominal passive", make_spec("passive").build,
+                                    full_state=False, kind="reference",
+                                    vehicle_task="SeatDamper"))
+    return specs
+
+
+def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | None = None,
+             policies: Mapping[str, Path] | None = None, cache: Path | None = None,
+             fresh: bool = False, task_changes: Mapping[str, Any] | None = None,
+             progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Evaluate every controller of one task (module docstring); a JSON-ready dict."""
+    task = make_task(task_name, **dict(task_changes or {}))
+    tuned = load_tuned() if tuned is None else tuned
+    policies = shipped_policies() if policies is None else policies
+    scen = evaluation_scenarios(episodes, task)
+    rows: list[dict[str, Any]] = []
+    for spec in _specs(task_name, tuned, policies):
+        if progress:
+            progress(f"{task_name}: {spec.label}")
+        rows.append(_evaluate(task, spec, scen, cache, fresh))
+    target = task.target_metric
+    elements = [d.element for d in task.dampers]
+    for row in rows:
+        pe = {k: np.asarray(v) for k, v in row["per_episode"].items()}
+        row["summary"] = summarize(pe)
+        els = row["elements"]
+        row["within_stroke_limits"] = within_stroke_limits(pe, els)
+        row["power_W"] = float(sum(np.mean(pe[f"{e}_power_W"]) for e in els))
+    passive = next(r for r in rows if r["label"] == "passive")
+    candidates = [r for r in rows if r["kind"] in ("classical", "passive")
+                  and r["label"] != "passive" and r["within_stroke_limits"]]
+    best = min(candidates, key=lambda r: r["summary"][target]["mean"]) if candidates else None
+    for row in rows:
+        v = np.asarray(row["per_episode"][target])
+        row["vs_passive"] = paired_change(v, passive["per_episode"][target])
+        row["vs_best_classical"] = (paired_change(v, best["per_episode"][target])
+                                    if best else None)
+    learned = next((r for r in rows if r["kind"] == "learned"), None)
+    verdict = None
+    if learned is not None and best is not None:
+        ch = learned["vs_best_classical"]
+        verdict = {"learned_beats_best_classical": bool(ch["mean"] + ch["ci"] < 0.0
+                                                         and learned["within_stroke_limits"]),
+                   "change": ch, "best_classical": best["label"]}
+    return {"task": task_name, "target_metric": target, "elements": elements,
+            "episodes": episodes, "seeds": [s for s, _ in scen],
+            "scenarios": [o for _, o in scen], "rows": rows,
+            "best_classical": best["label"] if best else None, "verdict": verdict,
+            "stroke_exceedance_limit": STROKE_EXCEEDANCE_LIMIT}
+
+
+def _fmt(s: Mapping[str, float], scale: float = 1.0, digits: int = 3) -> str:
+    return f"{s['mean'] * scale:.{digits}f} ± {s['ci'] * scale:.{digits}f}"
+
+
+def _pct(ch: Mapping[str, float] | None) -> str:
+    if ch is None:
+        return "–"
+    return f"{100 * ch['mean']:+.1f} ± {100 * ch['ci']:.1f} %"
+
+
+def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any]) -> str:
+    """``benchmark.md``: one table per task and the verdicts."""
+    lines = ["# Benchmark: passive versus semi-active damping", "",
+             f"Command: `{meta['command']}`; {meta['episodes']} held-out episodes per task "
+             f"(seeds {EVAL_SEED_BASE}…, every road × load × speed), 95 % Student-t intervals; "
+             "changes are paired by episode. 'Within limits': every damper beyond its usable "
+             f"stroke in at most {100 * STROKE_EXCEEDANCE_LIMIT:.1f} % of the samples.", ""]
+    for res in results:
+        tgt = res["target_metric"]
+        lab = BASE_METRICS[tgt][0]
+        lines += [f"## {res['task']} (target: {lab})", "",
+                  f"| controller | {lab} (m/s²) | vs passive | vs best classical | "
+                  "a_wz | a_wx | a_v | trailer a_wz | VDV (m/s^1.75) | stroke peak/limit | "
+                  "beyond stroke (%) | power (W) | within limits |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for row in res["rows"]:
+            s = row["summary"]
+            cells = [row["label"] + (" (best classical)" if row["label"] ==
+                                     res["best_classical"] else ""),
+                     _fmt(s[tgt]), _pct(row["vs_passive"]), _pct(row["vs_best_classical"]),
+                     *(f"{s[k]['mean']:.3f}" for k in TABLE_METRICS[:5]),
+                     f"{s['stroke_peak_ratio']['mean']:.2f}",
+                     f"{100 * s['exceedance']['mean']:.2f}", f"{row['power_W']:.0f}",
+                     "yes" if row["within_stroke_limits"] else "no"]
+            lines.append("| " + " | ".join(cells) + " |")
+        v = res["verdict"]
+        lines.append("")
+        if v is None:
+            lines.append("No learned policy was evaluated for this task.")
+        else:
+            word = "beats" if v["learned_beats_best_classical"] else "does not beat"
+            lines.append(f"The learned policy {word} the best classical controller "
+                         f"({v['best_classical']}) on {lab}: {_pct(v['change'])} "
+                         "(significant only if the interval excludes zero).")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _plots(results: Sequence[Mapping[str, Any]], out: Path) -> list[Path]:
+    from agents.plots import plot_bars, plot_bump, plot_spectra
+
+    paths = []
+    for res in results:
+        paths.append(plot_bars(res, out / f"bars_{res['task']}.png"))
+        paths.append(plot_spectra(res, out / f"spectra_{res['task']}.png"))
+        paths.append(plot_bump(res, out / f"bump_{res['task']}.png"))
+    return paths
+
+
+def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
+              out_dir: str | Path = "results/benchmark", tuned_path: str | Path | None = None,
+              policies: Mapping[str, Path] | None = None, plots: bool = True,
+              fresh: bool = False, task_changes: Mapping[str, Any] | None = None,
+              command: str = "", progress: bool = True) -> dict[str, Any]:
+    """Run the benchmark and write ``benchmark.json``, ``benchmark.md`` and the plots."""
+    from tqdm import tqdm
+
+    bad = [t for t in tasks if t not in TASKS]
+    if bad:
+        raise ValueError(f"unknown task {bad[0]!r}; allowed: {', '.join(TASKS)}")
+    if int(episodes) < 2:
+        raise ValueError(f"episodes must be >= 2 (for confidence intervals), got {episodes!r}")
+    out = Path(out_dir)
+    tuned = load_tuned(tuned_path)
+    policies = shipped_policies() if policies is None else policies
+    t0 = time.perf_counter()
+    bar = tqdm(total=len(tasks), desc="benchmark", unit="task", disable=not progress)
+    results = []
+    for name in tasks:
+        results.append(run_task(name, episodes=int(episodes), tuned=tuned, policies=policies,
+                                cache=out / "cache", fresh=fresh, task_changes=task_changes,
+                                progress=lambda m: bar.set_postfix_str(m[:60])))
+        bar.update(1)
+    bar.close()
+    meta = {"command": command or "ride-env benchmark", "episodes": int(episodes),
+            "wall_clock_s": round(time.perf_counter() - t0, 1),
+            "tuned_parameters": str(tuned_path or "configs/baselines/tuned.yaml"),
+            "policies": {k: str(v) for k, v in policies.items()}}
+    doc = {"meta": meta, "tasks": results}
+    atomic_write_json(out / "benchmark.json", doc)
+    atomic_write_text(out / "benchmark.md", markdown_report(results, meta))
+    if plots:
+        meta["plots"] = [str(p.name) for p in _plots(results, out)]
+        atomic_write_json(out / "benchmark.json", doc)
+    return doc

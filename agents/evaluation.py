@@ -1,0 +1,297 @@
+"""The evaluation protocol: batched rollouts of a controller on fixed roads, per-episode
+metrics and their aggregation with confidence intervals.
+
+A **controller** is anything with ``__call__(obs (n, obs_dim)) -> actions (n, n_act)`` and
+``reset(mask=None)`` (the classical controllers of :mod:`agents.classical`, the clipped
+LQR of :mod:`agents.lqr`, a learned policy of :mod:`agents.policies`). It is described by a
+:class:`ControllerSpec`: a label, a factory that builds it for a
+:class:`~ride_env.envs.RideBatch`, and the observation it reads (``full_state``).
+
+Episodes are ``(seed, options)`` pairs (:func:`ride_env.envs.evaluation_scenarios` for the
+held-out benchmark roads, :func:`ride_env.envs.validation_scenarios` for tuning and model
+selection, :func:`training_scenarios` for anything else). Every member of the batch gets a
+generator ``numpy.random.default_rng(seed)`` — what ``RideEnv.reset(seed=seed)`` uses — so
+the roads, speeds and loads are the same for every controller (paired comparisons), and
+the observation kind does not change the physics.
+
+Per-episode metrics (:data:`METRICS`), all over the whole episode after the warm-up:
+
+* ``a_wz_m_s2``, ``a_wx_m_s2``, ``a_v_m_s2`` (driver Wk vertical, Wd longitudinal and
+  √(a_wx² + a_wz²)), ``trailer_a_wz_m_s2``: ISO 2631-1 weighted RMS from the
+  environment's running RMS (the causal filters at the physics rate);
+* ``vdv_z_m_s175``: driver vertical vibration dose value (ISO 2631-1 §6.3.2),
+  (Σ a_wz⁴ Δt)^¼ over the episode, m/s^1.75;
+* per damper ``<element>_stroke_rms_m``, ``_stroke_peak_m`` (max |Δ|),
+  ``_exceedance`` (fraction of physics samples with |Δ| beyond the usable stroke),
+  ``_power_W`` (mean dissipated power, force × stroke rate);
+* ``stroke_peak_ratio``: max over dampers of peak / usable stroke (> 1: the limit was
+  reached); ``exceedance``: max over dampers of the exceedance fraction;
+  ``reward``: mean reward per control step.
+
+Aggregates (:func:`summarize`): mean, sample standard deviation and the half-width of the
+95 % Student-t confidence interval of the mean over episodes. Comparisons
+(:func:`paired_change`) are paired by episode: the mean of the per-episode ratios
+``m_i / m_ref,i − 1`` with its 95 % t interval.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ride_env.envs.core import RideBatch
+from ride_env.envs.tasks import RideTask, make_task
+
+__all__ = [
+    "BASE_METRICS",
+    "STROKE_EXCEEDANCE_LIMIT",
+    "Controller",
+    "ControllerSpec",
+    "Rollout",
+    "damper_metrics",
+    "paired_change",
+    "rollout",
+    "summarize",
+    "training_scenarios",
+    "within_stroke_limits",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: Whole-vehicle metrics of every episode: key -> (label, unit).
+BASE_METRICS: dict[str, tuple[str, str]] = {
+    "a_wz_m_s2": ("driver a_wz (Wk)", "m/s²"),
+    "a_wx_m_s2": ("driver a_wx (Wd)", "m/s²"),
+    "a_v_m_s2": ("driver a_v", "m/s²"),
+    "trailer_a_wz_m_s2": ("trailer a_wz (Wk)", "m/s²"),
+    "vdv_z_m_s175": ("driver VDV (Wk)", "m/s^1.75"),
+    "stroke_peak_ratio": ("max stroke peak / usable stroke", "1"),
+    "exceedance": ("max fraction of samples beyond the usable stroke", "1"),
+    "reward": ("mean reward per step", "1"),
+}
+
+#: Per-damper metrics: suffix -> (label, unit); the key is ``<element>_<suffix>``.
+DAMPER_METRICS: dict[str, tuple[str, str]] = {
+    "stroke_rms_m": ("stroke RMS", "m"),
+    "stroke_peak_m": ("stroke peak |Δ|", "m"),
+    "exceedance": ("fraction of samples beyond the usable stroke", "1"),
+    "power_W": ("mean dissipated power", "W"),
+}
+
+#: A controller is "within the stroke limits" on a set of episodes when the mean fraction
+#: of physics samples beyond the usable stroke is at most this (0.5 % of the time), for
+#: every damper. The nominal passive seat already exceeds its ±50 mm in about 0.1 % of
+#: the held-out samples (poor roads at high speed), so a zero tolerance would rule out
+#: the passive vehicle itself.
+STROKE_EXCEEDANCE_LIMIT = 0.005
+
+#: Seeds of :func:`training_scenarios` start here (below the validation seeds).
+TRAINING_SEED_BASE = 10_000
+
+
+class Controller(Protocol):
+    """What the evaluation needs of a controller."""
+
+    def __call__(self, obs: ArrayLike, config_index: ArrayLike | None = None) -> Any: ...
+
+    def reset(self, mask: ArrayLike | None = None) -> None: ...
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """A controller to evaluate.
+
+    Attributes:
+        label: name in tables and plots.
+        build: ``build(core) -> Controller`` for a :class:`RideBatch` of the task.
+        full_state: the observation the controller reads (the env's ``full_state``).
+        kind: ``passive``, ``classical``, ``learned`` or ``reference``.
+        params: parameters, for the record (plain Python types).
+        vehicle_task: evaluate on this task's vehicle instead (same roads, speeds, loads and
+            episode): the thesis's nominal passive vehicle as a reference row.
+    """
+
+    label: str
+    build: Callable[[RideBatch], Controller]
+    full_state: bool = True
+    kind: str = "classical"
+    params: Mapping[str, Any] = field(default_factory=dict)
+    vehicle_task: str | None = None
+
+
+def training_scenarios(n: int, task: RideTask, seed_base: int = TRAINING_SEED_BASE
+                       ) -> list[tuple[int, dict[str, Any]]]:
+    """``n`` episodes on training seeds (``seed_base + i``), cycling roads × loads × speeds
+    like :func:`ride_env.envs.evaluation_scenarios`."""
+    from ride_env.envs.core import VALIDATION_SEED_BASE, _scenarios
+
+    if seed_base + n > VALIDATION_SEED_BASE:
+        raise ValueError(f"training seeds must stay below {VALIDATION_SEED_BASE}, got "
+                         f"{seed_base} + {n}")
+    return _scenarios(n, task, seed_base)
+
+
+@dataclass
+class Rollout:
+    """Per-episode metrics (``metrics[key]`` is (n_episodes,)) and optional recordings.
+
+    Attributes:
+        scenarios: the ``(seed, options)`` of each episode.
+        metrics: per-episode values, keys of :data:`BASE_METRICS` and
+            ``<element>_<suffix>`` of :data:`DAMPER_METRICS`.
+        elements: the controlled dampers.
+        dt_s: physics step (s) of the recordings.
+        recordings: name -> (n_episodes, n_samples) physics-rate series when asked for.
+    """
+
+    scenarios: list[tuple[int, dict[str, Any]]]
+    metrics: dict[str, FloatArray]
+    elements: tuple[str, ...]
+    dt_s: float
+    recordings: dict[str, FloatArray] = field(default_factory=dict)
+
+
+def damper_metrics(elements: Sequence[str]) -> dict[str, tuple[str, str]]:
+    """The per-damper metric keys of a damper set: key -> (label, unit)."""
+    return {f"{e}_{k}": (f"{e} {lab}", unit) for e in elements
+            for k, (lab, unit) in DAMPER_METRICS.items()}
+
+
+def rollout(task: RideTask | str, spec: ControllerSpec,
+            scenarios: Sequence[tuple[int, Mapping[str, Any]]], *,
+            record: Sequence[str] = (), progress: Callable[[int], None] | None = None
+            ) -> Rollout:
+    """Run one episode per scenario, all in one batch, with the controller of ``spec``.
+
+    Args:
+        task: the task (its roads/speeds/loads are replaced by each scenario's options).
+        spec: the controller; its ``full_state`` sets the observation, its
+            ``vehicle_task`` (if any) the vehicle.
+        scenarios: ``(seed, options)`` per episode.
+        record: names of :attr:`RideBatch.sample_index` outputs to keep at the physics
+            rate (e.g. ``driver_vertical_acc``).
+        progress: called with the number of control steps done after each step.
+    """
+    task = make_task(task) if isinstance(task, str) else task
+    if spec.vehicle_task is not None:
+        v = make_task(spec.vehicle_task)
+        task = make_task(v, roads=task.roads, loads=task.loads,
+                         speed_range_m_s=task.speed_range_m_s, episode_s=task.episode_s,
+                         warmup_s=task.warmup_s, control_hz=task.control_hz,
+                         physics_hz=task.physics_hz, events=task.events)
+    task = make_task(task, full_state=spec.full_state, sensor_noise=0.0)
+    scen = [(int(s), dict(o)) for s, o in scenarios]
+    if not scen:
+        raise ValueError("rollout needs at least one scenario")
+    n = len(scen)
+    core = RideBatch(task, n)
+    ctrl = spec.build(core)
+    rngs = [np.random.default_rng(seed) for seed, _ in scen]
+    obs = core.reset(list(range(n)), rngs, [o for _, o in scen])
+    ctrl.reset()
+    idx = core.sample_index
+    elements = tuple(d.element for d in task.dampers)
+    i_stroke = np.array([idx[f"{e}_stroke"] for e in elements])
+    i_rate = np.array([idx[f"{e}_stroke_rate"] for e in elements])
+    i_force = np.array([idx[f"{e}_damper_force"] for e in elements])
+    i_wz = idx["driver_vertical_acc_wk"]
+    limit = np.array([d.stroke_limit_m for d in task.dampers])[None, :, None]
+    nd = len(elements)
+    sum4 = np.zeros(n)
+    sum_sq = np.zeros((n, nd))
+    peak = np.zeros((n, nd))
+    over = np.zeros((n, nd))
+    energy = np.zeros((n, nd))
+    reward = np.zeros(n)
+    rec: dict[str, list[FloatArray]] = {name: [] for name in record}
+    for name in record:
+        if name not in idx:
+            raise ValueError(f"cannot record {name!r}; allowed: {', '.join(idx)}")
+    info: dict[str, Any] = {}
+    for k in range(task.episode_steps):
+        action = ctrl(obs, core.config_index)
+        obs, r, _, info = core.step(action, rngs)
+        y = core.last_samples
+        assert y is not None
+        wz = y[:, i_wz]
+        sum4 += np.einsum("ij,ij,ij,ij->i", wz, wz, wz, wz)
+        d = y[:, i_stroke]
+        sum_sq += np.einsum("ijk,ijk->ij", d, d)
+        np.maximum(peak, np.abs(d).max(axis=2), out=peak)
+        over += (np.abs(d) > limit).sum(axis=2)
+        energy += np.einsum("ijk,ijk->ij", y[:, i_force], y[:, i_rate])
+        reward += r
+        for name in record:
+            rec[name].append(y[:, idx[name]].copy())
+        if progress is not None:
+            progress(k + 1)
+    n_samples = task.episode_steps * task.steps_per_action
+    dt = 1.0 / task.physics_hz
+    m: dict[str, FloatArray] = {
+        "a_wz_m_s2": np.asarray(info["a_wz_m_s2"], dtype=float).copy(),
+        "a_wx_m_s2": np.asarray(info["a_wx_m_s2"], dtype=float).copy(),
+        "a_v_m_s2": np.asarray(info["a_v_m_s2"], dtype=float).copy(),
+        "trailer_a_wz_m_s2": np.asarray(info["trailer_a_wz_m_s2"], dtype=float).copy(),
+        "vdv_z_m_s175": (sum4 * dt) ** 0.25,
+    }
+    rms = np.sqrt(sum_sq / n_samples)
+    frac = over / n_samples
+    power = energy / n_samples
+    lim = limit[0, :, 0]
+    m["stroke_peak_ratio"] = (peak / lim).max(axis=1)
+    m["exceedance"] = frac.max(axis=1)
+    m["reward"] = reward / task.episode_steps
+    for j, e in enumerate(elements):
+        m[f"{e}_stroke_rms_m"] = rms[:, j]
+        m[f"{e}_stroke_peak_m"] = peak[:, j]
+        m[f"{e}_exceedance"] = frac[:, j]
+        m[f"{e}_power_W"] = power[:, j]
+    recordings = {name: np.concatenate(v, axis=1) for name, v in rec.items()}
+    return Rollout(scen, m, elements, dt, recordings)
+
+
+def _t_half_width(x: FloatArray, confidence: float) -> float:
+    from scipy import stats
+
+    n = x.size
+    if n < 2:
+        return float("nan")
+    return float(stats.t.ppf(0.5 + confidence / 2.0, n - 1) * x.std(ddof=1) / np.sqrt(n))
+
+
+def summarize(metrics: Mapping[str, ArrayLike], confidence: float = 0.95
+              ) -> dict[str, dict[str, float]]:
+    """Mean, standard deviation, CI half-width (Student t) and n of every metric."""
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f"confidence must lie in (0, 1), got {confidence!r}")
+    out = {}
+    for k, v in metrics.items():
+        x = np.asarray(v, dtype=float).reshape(-1)
+        out[k] = {"mean": float(x.mean()), "std": float(x.std(ddof=1)) if x.size > 1 else 0.0,
+                  "ci": _t_half_width(x, confidence), "n": int(x.size)}
+    return out
+
+
+def paired_change(values: ArrayLike, reference: ArrayLike, confidence: float = 0.95
+                  ) -> dict[str, float]:
+    """Paired relative change: mean of ``values_i / reference_i − 1`` over episodes, with
+    the half-width of its Student-t confidence interval (fractions, −0.1 = 10 % lower)."""
+    a = np.asarray(values, dtype=float).reshape(-1)
+    b = np.asarray(reference, dtype=float).reshape(-1)
+    if a.shape != b.shape or a.size == 0:
+        raise ValueError(f"paired_change needs two equal-length, non-empty series, got "
+                         f"{a.shape} and {b.shape}")
+    if np.any(b <= 0):
+        raise ValueError("paired_change needs a positive reference in every episode")
+    r = a / b - 1.0
+    return {"mean": float(r.mean()), "ci": _t_half_width(r, confidence), "n": int(r.size)}
+
+
+def within_stroke_limits(metrics: Mapping[str, ArrayLike], elements: Sequence[str],
+                         limit: float = STROKE_EXCEEDANCE_LIMIT) -> bool:
+    """True when every damper's mean exceedance fraction is at most ``limit``."""
+    return all(float(np.mean(metrics[f"{e}_exceedance"])) <= limit for e in elements)

@@ -1,0 +1,98 @@
+"""Benchmark plots (matplotlib, Agg): bars per metric, driver band spectra, bump traces.
+
+Each takes one task's result of :func:`agents.benchmark.run_task`; the numbers plotted are
+in ``benchmark.json`` beside the PNGs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.evaluation import BASE_METRICS
+from ride_env.plots import new_figure, save_figure
+from ride_env.plots.analysis import plot_band_spectra
+
+__all__ = ["plot_bars", "plot_bump", "plot_spectra"]
+
+_BAR_METRICS = ("a_wz_m_s2", "a_wx_m_s2", "a_v_m_s2", "trailer_a_wz_m_s2", "vdv_z_m_s175",
+                "stroke_peak_ratio")
+
+
+def _highlight(res: Mapping[str, Any]) -> list[Mapping[str, Any]]:
+    """Passive, best classical, learned and the reference rows (for line plots)."""
+    keep = {"passive", res.get("best_classical"), "thesis nominal passive"}
+    return [r for r in res["rows"] if r["label"] in keep or r["kind"] == "learned"]
+
+
+def plot_bars(res: Mapping[str, Any], path: str | Path) -> Path:
+    """One panel per metric: mean ± 95 % interval of every controller."""
+    rows = res["rows"]
+    labels = [r["label"] for r in rows]
+    fig, axes = new_figure(2, 4, figsize=(16, 7.5))
+    axes = axes.ravel()
+    metrics = [*_BAR_METRICS, "power"]
+    y = np.arange(len(rows))
+    colours = ["tab:red" if r["kind"] == "learned" else "tab:green" if r["label"] ==
+               res.get("best_classical") else "tab:gray" if r["kind"] in ("passive",
+                                                                         "reference")
+               else "tab:blue" for r in rows]
+    for ax, key in zip(axes, metrics, strict=False):
+        if key == "power":
+            vals = [r["power_W"] for r in rows]
+            err = None
+            title, unit = "dissipated power (all dampers)", "W"
+        else:
+            vals = [r["summary"][key]["mean"] for r in rows]
+            err = [r["summary"][key]["ci"] for r in rows]
+            title, unit = BASE_METRICS[key]
+        ax.barh(y, vals, xerr=err, color=colours, capsize=3)
+        ax.set_yticks(y, labels if ax in (axes[0], axes[4]) else [""] * len(rows), fontsize=8)
+        ax.invert_yaxis()
+        ax.set_title(f"{title} ({unit})", fontsize=9)
+        ax.grid(True, axis="x", alpha=0.3)
+    axes[-1].axis("off")
+    fig.suptitle(f"{res['task']}: {res['episodes']} held-out episodes, mean ± 95 % CI "
+                 "(red: learned, green: best classical)")
+    return save_figure(fig, path)
+
+
+def plot_spectra(res: Mapping[str, Any], path: str | Path) -> Path:
+    """Driver one-third-octave band RMS (unweighted) against the ISO 2631 (1974)
+    reduced-comfort boundaries, for passive, best classical, learned and reference."""
+    rows = _highlight(res)
+    fc = np.asarray(rows[0]["spectra"]["fc_hz"])
+    curves = {r["label"]: (r["spectra"]["driver_vertical_acc"],
+                           r["spectra"]["driver_longitudinal_acc"]) for r in rows}
+    fig, (az, ax) = new_figure(1, 2, figsize=(12, 4.5))
+    plot_band_spectra(az, ax, fc, curves)
+    fig.suptitle(f"{res['task']}: driver one-third-octave spectra (mean PSD over the "
+                 "held-out episodes)")
+    return save_figure(fig, path)
+
+
+def plot_bump(res: Mapping[str, Any], path: str | Path) -> Path:
+    """Driver vertical acceleration and the first damper's stroke over a bump."""
+    rows = _highlight(res)
+    fig, (a1, a2) = new_figure(2, 1, figsize=(10, 6), sharex=True)
+    for r in rows:
+        b = r["bump"]
+        a1.plot(b["time_s"], b["driver_vertical_acc"], label=r["label"], lw=1)
+        if b["stroke_element"] == res["elements"][0]:  # the reference vehicle may differ
+            key = f"{b['stroke_element']}_stroke"
+            a2.plot(b["time_s"], 1000 * np.asarray(b[key]), label=r["label"], lw=1)
+    a1.set_ylabel("driver vertical acc. (m/s²)")
+    el = res["elements"][0]
+    a2.set_ylabel(f"{el} stroke (mm)")
+    a2.set_xlabel("time from episode start (s)")
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7)
+    from agents.benchmark import BUMP
+
+    fig.suptitle(f"{res['task']}: {1000 * BUMP['height_m']:.0f} mm × {BUMP['length_m']:g} m "
+                 f"bump at {BUMP['speed_m_s']:g} m/s on a smooth highway (loaded)")
+    return save_figure(fig, path)

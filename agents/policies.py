@@ -1,0 +1,157 @@
+"""Learned policies as batched controllers: an SB3 model, its VecNormalize statistics and
+the training config, evaluated deterministically.
+
+A policy directory (written by ``ride-env train``; the shipped ones are under
+``agents/policies/<Task>/``) holds ``model.zip``, ``vecnormalize.pkl`` and
+``train_config.yaml``. :func:`load_policy` reads it; :class:`LearnedPolicy` maps
+observations (n, obs_dim) to actions (n, n_act) in one forward pass:
+
+    a = π_det((clip((o − μ)/√(σ² + ε), ±clip_obs))
+
+(VecNormalize's observation normalisation with the saved statistics, frozen), and for a
+residual policy (:mod:`agents.residual`) the base action is appended to ``o`` first and
+added to the output. Evaluation is deterministic: the same observations give the same
+actions, bit for bit (CPU torch, one thread).
+"""
+
+from __future__ import annotations
+
+import pickle
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from agents.evaluation import ControllerSpec
+from ride_env.envs.core import RideBatch
+
+__all__ = ["LearnedPolicy", "PolicyFiles", "load_policy", "policy_spec", "shipped_policies",
+           "shipped_policy_dir"]
+
+SHIPPED_DIR = Path(__file__).resolve().parent / "policies"
+
+
+class PolicyFiles:
+    """The files of a policy directory, loaded once (model, normalisation, config)."""
+
+    def __init__(self, path: str | Path) -> None:
+        import yaml
+
+        self.path = Path(path)
+        need = ["model.zip", "vecnormalize.pkl", "train_config.yaml"]
+        missing = [f for f in need if not (self.path / f).exists()]
+        if missing:
+            raise ValueError(f"policy directory {str(self.path)!r} lacks {', '.join(missing)}"
+                             f" (a policy needs {', '.join(need)})")
+        self.config: dict[str, Any] = yaml.safe_load((self.path / "train_config.yaml")
+                                                     .read_text()) or {}
+        with open(self.path / "vecnormalize.pkl", "rb") as fh:
+            vn = pickle.load(fh)  # SB3 pickles VecNormalize without its venv
+        self.norm_obs = bool(getattr(vn, "norm_obs", True))
+        rms = vn.obs_rms
+        self.obs_mean = np.asarray(rms.mean, dtype=np.float64)
+        self.obs_var = np.asarray(rms.var, dtype=np.float64)
+        self.clip_obs = float(vn.clip_obs)
+        self.epsilon = float(vn.epsilon)
+        self.algo = str(self.config.get("algo", "ppo")).lower()
+        self.env_kwargs: dict[str, Any] = dict(self.config.get("env_kwargs") or {})
+        self.residual: Mapping[str, Any] | None = self.config.get("residual")
+        self._model: Any = None
+
+    @property
+    def model(self) -> Any:
+        """The SB3 model (loaded on first use, on the CPU)."""
+        if self._model is None:
+            import torch
+            from stable_baselines3 import PPO, SAC, TD3
+
+            torch.set_num_threads(1)
+            algos = {"ppo": PPO, "sac": SAC, "td3": TD3}
+            if self.algo not in algos:
+                raise ValueError(f"{self.path}/train_config.yaml: algo {self.algo!r} is not "
+                                 f"allowed; allowed: {', '.join(algos)}")
+            self._model = algos[self.algo].load(self.path / "model.zip", device="cpu")
+        return self._model
+
+    def normalize(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
+        if not self.norm_obs:
+            return obs
+        o = (obs - self.obs_mean) / np.sqrt(self.obs_var + self.epsilon)
+        return np.clip(o, -self.clip_obs, self.clip_obs).astype(np.float32)
+
+
+class LearnedPolicy:
+    """A loaded policy bound to a :class:`RideBatch` (``__call__(obs) -> actions``)."""
+
+    name = "learned"
+
+    def __init__(self, files: PolicyFiles, core: RideBatch) -> None:
+        self.files = files
+        self.core = core
+        self.residual = None
+        if files.residual:
+            from agents.residual import ResidualAction
+
+            self.residual = ResidualAction(core, files.residual)
+        dim = core.obs_dim + (core.n_act if self.residual else 0)
+        if files.obs_mean.shape != (dim,):
+            raise ValueError(f"policy {files.path} expects {files.obs_mean.shape[0]} "
+                             f"observation entries, the env gives {dim}: make the env with "
+                             f"the policy's env_kwargs {files.env_kwargs!r}")
+
+    def __call__(self, obs: ArrayLike, config_index: ArrayLike | None = None
+                 ) -> NDArray[np.float32]:
+        o = np.asarray(obs, dtype=np.float32)
+        if o.ndim == 1:
+            o = o[None]
+        base = None
+        if self.residual is not None:
+            base = self.residual.base_action(o, config_index)
+            o = self.residual.augment(o, base)
+        act, _ = self.files.model.predict(self.files.normalize(o), deterministic=True)
+        act = np.asarray(act, dtype=np.float32).reshape(o.shape[0], -1)
+        if base is not None:
+            return self.residual.combine(base, act)
+        return np.clip(act, -1.0, 1.0)
+
+    def reset(self, mask: ArrayLike | None = None) -> None:
+        """Stateless (nothing to forget)."""
+
+
+def load_policy(path: str | Path) -> PolicyFiles:
+    """The files of a policy directory (see the module docstring)."""
+    return PolicyFiles(path)
+
+
+def policy_spec(path: str | Path, label: str | None = None) -> ControllerSpec:
+    """A :class:`ControllerSpec` of a policy directory for the evaluation protocol."""
+    files = load_policy(path)
+    full = bool(files.env_kwargs.get("full_state", False))
+    extra = set(files.env_kwargs) - {"full_state"}
+    if extra:
+        raise ValueError(f"policy {path}: env_kwargs {sorted(extra)} change the task; the "
+                         "benchmark evaluates policies on the task's own roads and dampers")
+
+    def build(core: RideBatch) -> LearnedPolicy:
+        return LearnedPolicy(files, core)
+
+    params = {"path": str(path), "algo": files.algo}
+    if files.residual:
+        params["residual"] = dict(files.residual)
+    return ControllerSpec(label or ("learned residual" if files.residual else "learned"),
+                          build, full_state=full, kind="learned", params=params)
+
+
+def shipped_policy_dir(task: str) -> Path:
+    """``agents/policies/<task>`` (may not exist)."""
+    return SHIPPED_DIR / task
+
+
+def shipped_policies() -> dict[str, Path]:
+    """Task -> directory of every shipped policy."""
+    if not SHIPPED_DIR.is_dir():
+        return {}
+    return {p.name: p for p in sorted(SHIPPED_DIR.iterdir())
+            if (p / "model.zip").exists()}

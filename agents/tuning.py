@@ -1,0 +1,240 @@
+"""Reproducible tuning of the classical controllers, per task, on validation roads.
+
+Each controller family has a search space (:data:`SEARCH_SPACES`): per-damper
+coefficients on geometric grids between the damper's c_min and c_max, switching
+frequencies and blend factors on fixed grids, the LQR weights on log grids. The search is
+a deterministic coordinate descent: starting from the defaults, each parameter (each
+damper's entry separately) is set in turn to the best value of its grid with the others
+held, for ``passes`` passes, stopping early when a pass changes nothing.
+
+Objective (lower is better): the paired mean of ``m_i / m_passive,i`` over the tuning
+episodes, ``m`` the task's ``target_metric`` (driver a_wz for the seat, a_v otherwise)
+and ``m_passive`` the nominal passive vehicle on the same episode; a candidate whose mean
+exceedance fraction of any damper is above
+:data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT` scores ``1 + ratio + excess/limit``,
+so any feasible candidate beats every infeasible one.
+
+Episodes: :func:`ride_env.envs.validation_scenarios` (never the held-out benchmark
+roads), by default 30 episodes of 8 s (every road × load × speed of the task once). The
+result is written to ``configs/baselines/tuned.yaml`` by ``scripts/tune_baselines.py``
+with the command, the episodes and the objective of every controller, and read back by
+:func:`load_tuned` / :func:`controller_specs`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.classical import CONTROLLERS, ClassicalController
+from agents.evaluation import (
+    STROKE_EXCEEDANCE_LIMIT,
+    ControllerSpec,
+    rollout,
+)
+from agents.lqr import ClippedLQR
+from ride_env.envs.core import RideBatch, validation_scenarios
+from ride_env.envs.tasks import TASKS, RideTask, make_task
+
+__all__ = ["FAMILIES", "SEARCH_SPACES", "Candidate", "controller_specs", "default_tuned_path",
+           "load_tuned", "make_spec", "tune_controller", "tune_task"]
+
+#: Controller families the benchmark evaluates, in table order.
+FAMILIES = ("passive_best", "skyhook_on_off", "skyhook_continuous", "groundhook", "hybrid",
+            "add", "mixed_sh_add", "clipped_lqr")
+
+_CLASS = {**CONTROLLERS, "passive_best": CONTROLLERS["passive"], "clipped_lqr": ClippedLQR}
+
+_FULL_STATE = {"passive_best": False}
+
+
+def _c_grid(task: RideTask, j: int, n: int = 9) -> list[float]:
+    d = task.dampers[j]
+    return [float(v) for v in np.geomspace(d.c_min_N_s_per_m, d.c_max_N_s_per_m, n)]
+
+
+#: Per family: parameter name -> ("per_damper", grid function) or ("scalar", values).
+SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
+    "passive_best": {"c_N_s_per_m": ("per_damper", _c_grid)},
+    "skyhook_on_off": {"c_off_N_s_per_m": ("per_damper", _c_grid)},
+    "skyhook_continuous": {"c_sky_N_s_per_m": ("per_damper", _c_grid)},
+    "groundhook": {"c_ground_N_s_per_m": ("per_damper", _c_grid)},
+    "hybrid": {"alpha": ("scalar", [0.0, 0.25, 0.5, 0.75, 0.9, 1.0]),
+               "c_h_N_s_per_m": ("per_damper", _c_grid)},
+    "add": {"c_off_N_s_per_m": ("per_damper", _c_grid)},
+    "mixed_sh_add": {"alpha_switch_rad_s": ("scalar", [float(v) for v in
+                                                       2 * np.pi * np.geomspace(0.25, 16, 7)]),
+                     "c_off_N_s_per_m": ("per_damper", _c_grid)},
+    "clipped_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1e3, 7)]),
+                    "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
+                    "q_stroke": ("scalar", [0.0, 0.01, 0.1, 1.0])},
+}
+
+
+def _defaults(family: str, task: RideTask, core_c_passive: np.ndarray) -> dict[str, Any]:
+    n = len(task.dampers)
+    if family == "passive_best":
+        return {"c_N_s_per_m": [float(v) for v in core_c_passive]}
+    d: dict[str, Any] = {}
+    for name, (kind, grid) in SEARCH_SPACES[family].items():
+        if name == "c_off_N_s_per_m":  # the on-off laws start from their textbook form
+            d[name] = [float(task.dampers[j].c_min_N_s_per_m) for j in range(n)]
+        elif kind == "per_damper":
+            d[name] = [float(np.sqrt(task.dampers[j].c_min_N_s_per_m
+                                     * task.dampers[j].c_max_N_s_per_m)) for j in range(n)]
+        else:
+            d[name] = grid[len(grid) // 2]
+    return d
+
+
+def make_spec(family: str, params: Mapping[str, Any] | None = None,
+              label: str | None = None) -> ControllerSpec:
+    """The :class:`ControllerSpec` of a family with parameters (defaults if None)."""
+    if family not in _CLASS:
+        raise ValueError(f"unknown controller family {family!r}; allowed: "
+                         f"{', '.join(sorted(_CLASS))}")
+    cls = _CLASS[family]
+    p = dict(params or {})
+
+    def build(core: RideBatch) -> ClassicalController:
+        return cls(core, **p)
+
+    full = _FULL_STATE.get(family, cls.needs_state)
+    return ControllerSpec(label or family, build, full_state=full,
+                          kind="passive" if family.startswith("passive") else "classical",
+                          params=p)
+
+
+@dataclasses.dataclass
+class Candidate:
+    """One evaluated parameter set."""
+
+    params: dict[str, Any]
+    score: float
+    ratio: float
+    exceedance: float
+
+
+def _score(task: RideTask, spec: ControllerSpec, scenarios: Sequence[tuple[int, dict]],
+           reference: np.ndarray) -> Candidate:
+    r = rollout(task, spec, scenarios)
+    ratio = float(np.mean(r.metrics[task.target_metric] / reference))
+    exc = max(float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements)
+    score = ratio
+    if exc > STROKE_EXCEEDANCE_LIMIT:
+        score = 1.0 + ratio + (exc - STROKE_EXCEEDANCE_LIMIT) / STROKE_EXCEEDANCE_LIMIT
+    return Candidate(dict(spec.params), score, ratio, exc)
+
+
+def tune_controller(task: RideTask, family: str, scenarios: Sequence[tuple[int, dict]],
+                    reference: np.ndarray, *, passes: int = 2,
+                    progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Coordinate descent of one family (module docstring); returns the best parameters,
+    their objective and every evaluated candidate."""
+    core_c = RideBatch(make_task(task, exact_road=False), 1).c_passive[0]
+    params = _defaults(family, task, core_c)
+    cache: dict[str, Candidate] = {}
+
+    def evaluate(p: dict[str, Any]) -> Candidate:
+        key = repr(sorted(p.items()))
+        if key not in cache:
+            try:
+                cache[key] = _score(task, make_spec(family, p), scenarios, reference)
+            except ValueError as exc:  # e.g. an LQR design without a stabilising solution
+                cache[key] = Candidate(dict(p), float("inf"), float("nan"), float("nan"))
+                if progress:
+                    progress(f"{family} {p}: {exc}")
+            if progress:
+                progress(f"{family}: {cache[key].score:.4f} {p}")
+        return cache[key]
+
+    best = evaluate(params)
+    space = SEARCH_SPACES[family]
+    coords: list[tuple[str, int | None, list[Any]]] = []
+    for name, (kind, grid) in space.items():
+        if kind == "per_damper":
+            coords += [(name, j, grid(task, j)) for j in range(len(task.dampers))]
+        else:
+            coords.append((name, None, list(grid)))
+    for _ in range(passes if coords else 0):
+        changed = False
+        for name, j, values in coords:
+            for v in values:
+                p = {k: (list(val) if isinstance(val, list) else val)
+                     for k, val in best.params.items()}
+                if j is None:
+                    p[name] = v
+                else:
+                    p[name][j] = v
+                cand = evaluate(p)
+                if cand.score < best.score - 1e-9:
+                    best, changed = cand, True
+        if not changed:
+            break
+    return {"params": best.params, "objective": best.score, "ratio_to_passive": best.ratio,
+            "exceedance": best.exceedance, "evaluations": len(cache)}
+
+
+def tune_task(task: RideTask | str, families: Sequence[str] = FAMILIES, *,
+              n_episodes: int = 30, episode_s: float = 8.0, passes: int = 2,
+              progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Tune every family for a task on validation episodes; returns a YAML-ready dict."""
+    task = make_task(task) if isinstance(task, str) else task
+    bad = [f for f in families if f not in SEARCH_SPACES]
+    if bad:
+        raise ValueError(f"unknown controller family {bad[0]!r}; allowed: "
+                         f"{', '.join(FAMILIES)}")
+    t = make_task(task, episode_s=episode_s)
+    scen = validation_scenarios(n_episodes, t)
+    ref = rollout(t, make_spec("passive"), scen).metrics[t.target_metric]
+    out: dict[str, Any] = {"target_metric": t.target_metric, "episodes": n_episodes,
+                           "episode_s": episode_s, "seeds": [s for s, _ in scen],
+                           "passive_target_mean": float(np.mean(ref)), "controllers": {}}
+    for fam in families:
+        out["controllers"][fam] = tune_controller(t, fam, scen, ref, passes=passes,
+                                                  progress=progress)
+    return out
+
+
+def default_tuned_path() -> Path:
+    """``configs/baselines/tuned.yaml`` of the repository (or of the installed wheel)."""
+    from ride_env.config import config_dir
+
+    return Path(config_dir()) / "baselines" / "tuned.yaml"
+
+
+def load_tuned(path: str | Path | None = None) -> dict[str, Any]:
+    """The tuned parameters, ``{task: {"controllers": {family: {"params": ...}}}}``;
+    an empty dict when the file does not exist."""
+    import yaml
+
+    p = Path(path) if path is not None else default_tuned_path()
+    if not p.exists():
+        if path is not None:
+            raise ValueError(f"tuned-parameter file {str(p)!r} does not exist")
+        return {}
+    data = yaml.safe_load(p.read_text()) or {}
+    tasks = data.get("tasks", {})
+    bad = [k for k in tasks if k not in TASKS]
+    if bad:
+        raise ValueError(f"{p}: tasks.{bad[0]} is not a task; allowed: {', '.join(TASKS)}")
+    return tasks
+
+
+def controller_specs(task: str, tuned: Mapping[str, Any] | None = None,
+                     families: Sequence[str] = FAMILIES) -> list[ControllerSpec]:
+    """Passive (nominal) plus every family with its tuned parameters (defaults when the
+    task was not tuned), in table order."""
+    tuned = load_tuned() if tuned is None else tuned
+    entry = tuned.get(task, {}).get("controllers", {})
+    specs = [make_spec("passive", label="passive")]
+    for fam in families:
+        params = entry.get(fam, {}).get("params")
+        if fam == "passive_best" and params is None:
+            continue  # without tuning there is no "best" constant damping
+        specs.append(make_spec(fam, params))
+    return specs

@@ -1,0 +1,63 @@
+"""``ride-env benchmark``: passive, the tuned classical controllers and the shipped learned
+policies on the held-out roads (:mod:`agents.benchmark`)."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+
+__all__ = ["register"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from ride_env.envs.tasks import TASKS
+
+    p = sub.add_parser("benchmark", help="compare passive, classical and learned damper "
+                                         "control on held-out roads",
+                       description="Evaluate every controller of each task on the held-out "
+                                   "roads; print a table and write benchmark.md, "
+                                   "benchmark.json and plots.")
+    p.add_argument("--tasks", nargs="+", default=list(TASKS), metavar="TASK",
+                   help=f"tasks (default: all of {', '.join(TASKS)})")
+    p.add_argument("--episodes", type=int, default=30,
+                   help="held-out episodes per task (default 30: every road × load × speed)")
+    p.add_argument("--out", default="results/benchmark", help="output directory")
+    p.add_argument("--tuned", default=None,
+                   help="tuned-parameter YAML (default configs/baselines/tuned.yaml)")
+    p.add_argument("--policies", default=None, metavar="DIR",
+                   help="folder of policy directories named by task (default: the shipped "
+                        "agents/policies)")
+    p.add_argument("--episode-s", type=float, default=None,
+                   help="episode length (s) instead of the task's (for quick looks)")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNGs")
+    p.add_argument("--fresh", action="store_true", help="ignore cached rollouts in OUT/cache")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from agents.benchmark import benchmark, markdown_report
+    from ride_env.envs.tasks import TASKS
+
+    bad = [t for t in args.tasks if t not in TASKS]
+    if bad:
+        raise ValueError(f"unknown task {bad[0]!r}; allowed: {', '.join(TASKS)}")
+    policies = None
+    if args.policies is not None:
+        root = Path(args.policies)
+        if not root.is_dir():
+            raise ValueError(f"--policies {args.policies!r} is not a directory")
+        policies = {p.name: p for p in root.iterdir() if (p / "model.zip").exists()}
+    changes = {"episode_s": args.episode_s} if args.episode_s else None
+    cmd = "ride-env " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else ""
+    doc = benchmark(args.tasks, episodes=args.episodes, out_dir=args.out,
+                    tuned_path=args.tuned, policies=policies, plots=not args.no_plots,
+                    fresh=args.fresh, task_changes=changes, command=cmd or
+                    "ride-env benchmark", progress=not args.no_progress)
+    print(markdown_report(doc["tasks"], doc["meta"]))
+    print(f"wrote {args.out}/benchmark.md, benchmark.json"
+          + ("" if args.no_plots else " and plots"))
+    return 0

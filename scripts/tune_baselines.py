@@ -1,0 +1,70 @@
+"""Tune every classical controller for every task on validation roads (reproducible).
+
+    python scripts/tune_baselines.py                      # all tasks, ≈ 15 min on 2 cores
+    python scripts/tune_baselines.py --tasks SeatDamper --families clipped_lqr
+
+Writes ``configs/baselines/tuned.yaml`` (atomically; tasks not tuned in this run are kept
+from the existing file). The search, its objective and the episodes are described in
+:mod:`agents.tuning`; the held-out benchmark roads are never used.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import sys
+import time
+from pathlib import Path
+
+import yaml
+from tqdm import tqdm
+
+from agents.tuning import FAMILIES, default_tuned_path, load_tuned, tune_task
+from ride_env._io import atomic_write_text, to_jsonable
+from ride_env.envs.tasks import TASKS
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
+    p.add_argument("--families", nargs="+", default=list(FAMILIES), choices=list(FAMILIES))
+    p.add_argument("--episodes", type=int, default=30, help="validation episodes (default 30)")
+    p.add_argument("--episode-s", type=float, default=8.0, help="episode length (s)")
+    p.add_argument("--passes", type=int, default=2, help="coordinate-descent passes")
+    p.add_argument("--out", type=Path, default=default_tuned_path())
+    args = p.parse_args(argv)
+    existing = load_tuned(args.out) if args.out.exists() else {}
+    tasks = dict(existing)
+    bar = tqdm(desc="tuning", unit="eval", file=sys.stderr)
+
+    def progress(msg: str) -> None:
+        bar.update(1)
+        bar.set_postfix_str(msg[:70])
+
+    for name in args.tasks:
+        t0 = time.perf_counter()
+        res = tune_task(name, args.families, n_episodes=args.episodes,
+                        episode_s=args.episode_s, passes=args.passes, progress=progress)
+        res["wall_clock_s"] = round(time.perf_counter() - t0, 1)
+        if name in existing and set(args.families) != set(FAMILIES):
+            old = dict(existing[name].get("controllers", {}))
+            old.update(res["controllers"])
+            res["controllers"] = old
+        tasks[name] = res
+        best = min(res["controllers"].items(), key=lambda kv: kv[1]["objective"])
+        tqdm.write(f"{name}: best {best[0]} ratio {best[1]['ratio_to_passive']:.3f} "
+                   f"({res['wall_clock_s']} s)", file=sys.stderr)
+        doc = {"generated_by": "python scripts/tune_baselines.py " + " ".join(argv or
+                                                                            sys.argv[1:]),
+               "date": datetime.date.today().isoformat(),
+               "method": "coordinate descent on validation roads (agents/tuning.py); "
+                         "objective = mean ratio of the task's target metric to passive",
+               "tasks": tasks}
+        atomic_write_text(args.out, yaml.safe_dump(to_jsonable(doc), sort_keys=False,
+                                                   width=100))
+    bar.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
