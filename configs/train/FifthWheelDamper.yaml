@@ -1,0 +1,65 @@
+# Training configuration of the FifthWheelDamper task: the fifth-wheel damper (target: driver total a_v).
+#
+#   ride-env train --env FifthWheelDamper             # PPO, the default algo below
+#   ride-env train --env FifthWheelDamper --algo sac  # the algos.sac section
+#
+# Top-level keys apply to every algorithm; algos.<algo> holds what is specific to one (a
+# mapping there, e.g. hyperparams or normalize, is merged key by key into the top-level
+# one). Loading is strict: an unknown key or a bad value is an error naming its key path
+# (agents/train.py, TrainConfig). configs/rl_zoo3/*.yml are generated from these files;
+# after a change run: python scripts/export_rl_zoo3.py
+env: FifthWheelDamper
+algo: ppo
+seed: 0
+env_kwargs:
+  full_state: true        # observe the model state, the information the classical controllers get
+normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}  # gamma: hyperparams.gamma
+eval: {freq_steps: 100000, episodes: 30}  # validation roads; 30 cover road x load x speed once
+checkpoint_freq_steps: 100000
+policy: MlpPolicy
+algos:
+  ppo:
+    n_envs: 16
+    timesteps: 2000000    # about 7k steps/s on one core
+    policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -0.5}
+    hyperparams:
+      learning_rate: 3.0e-4
+      n_steps: 512        # rollout 16 x 512 = 8192 steps, 8 minibatches of 1024
+      batch_size: 1024
+      n_epochs: 10
+      gamma: 0.99
+      gae_lambda: 0.9
+      clip_range: 0.2
+      ent_coef: 0.0
+  sac:
+    n_envs: 8
+    timesteps: 500000
+    normalize: {norm_reward: false}
+    policy_kwargs: {net_arch: [128, 128], activation_fn: relu}
+    hyperparams:
+      learning_rate: 1.0e-3
+      buffer_size: 300000
+      batch_size: 256
+      train_freq: 1       # per env step, i.e. every 8 transitions with 8 envs
+      gradient_steps: 2
+      learning_starts: 5000
+      tau: 0.01
+      gamma: 0.99
+  td3:
+    n_envs: 8
+    timesteps: 500000
+    normalize: {norm_reward: false}
+    policy_kwargs: {net_arch: [128, 128], activation_fn: relu}
+    hyperparams:
+      learning_rate: 1.0e-3
+      buffer_size: 300000
+      batch_size: 256
+      train_freq: 1
+      gradient_steps: 2
+      learning_starts: 5000
+      tau: 0.005
+      gamma: 0.99
+      policy_delay: 2
+      target_policy_noise: 0.2
+      target_noise_clip: 0.5
+      action_noise_std: 0.1  # Gaussian exploration noise on the [-1, 1] actions

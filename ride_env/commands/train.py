@@ -1,0 +1,101 @@
+"""``ride-env train``: train a PPO, SAC or TD3 damper policy (needs the ``train`` extra).
+
+The training code (:mod:`agents.train`, torch, Stable-Baselines3) is imported only when
+the command runs, so the other commands never import torch.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+ALGOS = ("ppo", "sac", "td3")  # = agents.train.ALGOS (not imported here: it needs the extra)
+
+_EPILOG = """\
+configs:  configs/train/<Task>.yaml holds every algorithm of a task (--algo picks one);
+          a run's own train_config.yaml reproduces it exactly
+output:   DIR/model.zip + vecnormalize.pkl (the best validation model), last_model.zip,
+          best/, checkpoints/, evaluations.json, train_config.yaml, meta.json, tensorboard/
+resume:   an interrupted run continues from its latest checkpoint with the same command
+          and --resume (a larger --timesteps extends a finished run)
+
+examples:
+  ride-env train --env SeatDamper
+  ride-env train --env ride_env/AllDampers-v0 --algo sac --seed 1 --timesteps 300000
+  ride-env train --env SeatDamper --resume
+"""
+
+
+def register(sub: Any) -> None:
+    """Add the ``train`` sub-command."""
+    p = sub.add_parser(
+        "train", help="train a PPO, SAC or TD3 damper policy (Stable-Baselines3)",
+        description="Train a learned semi-active damper policy on one task with "
+                    "Stable-Baselines3, evaluating on the validation roads during training "
+                    "and keeping the best model. Needs the training extra: "
+                    "pip install 'ride_env[train]'.",
+        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--algo", choices=ALGOS, default=None,
+                   help="algorithm (default: the config's algo, ppo in the shipped configs)")
+    p.add_argument("--env", metavar="ID",
+                   help="task name or env id, e.g. SeatDamper or ride_env/SeatDamper-v0 "
+                        "(default: the config's env)")
+    p.add_argument("--config", metavar="YAML",
+                   help="training config (default: the shipped configs/train/<Task>.yaml)")
+    p.add_argument("--timesteps", type=int, metavar="N", help="total environment steps "
+                   "(default: the config's)")
+    p.add_argument("--seed", type=int, metavar="S", help="seed (default: the config's)")
+    p.add_argument("--out", metavar="DIR",
+                   help="output directory (default: results/train/<Task>_<algo>_seed<S>)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the run in --out from its latest checkpoint")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the sub-command."""
+    try:
+        import stable_baselines3  # noqa: F401
+        import torch  # noqa: F401
+
+        from agents.train import default_config_path, load_train_config, task_name, train
+    except ModuleNotFoundError as exc:
+        if exc.name and exc.name.split(".")[0] in ("torch", "stable_baselines3", "agents"):
+            print(f"ride-env train: error: {exc.name} is not installed; install the training "
+                  "extra: pip install 'ride_env[train]'", file=sys.stderr)
+            return 2
+        raise
+    from ride_env.config import ConfigError
+
+    if args.config is None and args.env is None:
+        raise ConfigError("give --env (e.g. SeatDamper) or --config")
+    path = args.config or default_config_path(args.env)
+    cfg = load_train_config(path, algo=args.algo)
+    if args.env is not None and task_name(args.env) != cfg.env:
+        raise ConfigError(f"--env {args.env!r} does not match the config's env {cfg.env!r} "
+                          f"({path})")
+    seed = cfg.seed if args.seed is None else args.seed
+    out = Path(args.out) if args.out else Path("results") / "train" / (
+        f"{cfg.env}_{cfg.algo}_seed{seed}")
+    try:
+        train(cfg, out, timesteps=args.timesteps, seed=args.seed, resume=args.resume,
+              progress=not args.no_progress)
+    except KeyboardInterrupt:
+        print("ride-env train: interrupted; continue with the same command and --resume",
+              file=sys.stderr)
+        return 130
+    meta = json.loads((out / "meta.json").read_text())
+    best, final = meta["validation"]["best"], meta["validation"]["final"]
+    metric = meta["target_metric"]
+    rate = f" ({meta['steps_per_s']:,.0f} steps/s)" if meta["steps_per_s"] else ""
+    print(f"trained {cfg.algo} on {cfg.env_id}: {meta['timesteps']:,} steps in "
+          f"{meta['wall_clock_s']:.0f} s{rate}\n"
+          f"validation {metric} (mean of {meta['validation']['episodes']} episodes): "
+          f"best {best['target']:.4f} m/s² at step {best['steps']:,}, final "
+          f"{final['target']:.4f} m/s²\n"
+          f"model (best): {out / 'model.zip'} + {out / 'vecnormalize.pkl'}")
+    return 0
