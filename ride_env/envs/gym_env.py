@@ -76,10 +76,12 @@ _MANUAL = """
     Per control step, from the causal ISO 2631-1 filters (Wk vertical, Wd longitudinal) at
     the physics rate, averaged over the step's physics samples:
 
-        r = −(a_wx² + a_wz²) / a_ref² − w_s · Σ_dampers (max(|Δ| − Δ_max, 0) / Δ_max)²
+        r = −(w_x a_wx² + w_z a_wz²) / a_ref² − w_s · Σ_dampers (max(|Δ| − Δ_max, 0) / Δ_max)²
 
-    with a_ref = 0.45 m/s² (the thesis's nominal driver a_v) and w_s = 10. The episode's
-    mean comfort term is −a_v²/a_ref², so a_v = a_ref·√(−mean comfort reward).
+    with a_ref = 0.45 m/s² (the thesis's nominal driver a_v), w_s = 10 and
+    ``reward_weights`` (w_z, w_x) = (1, 1). The episode's mean comfort term is then
+    −a_v²/a_ref², so a_v = a_ref·√(−mean comfort reward); ``reward_weights=(1, 0)``
+    rewards the vertical axis only (the only one a seat damper changes).
     ``info`` holds ``reward_comfort``, ``reward_stroke``, the running ISO metrics of the
     episode (``a_wz_m_s2``, ``a_wx_m_s2``, ``a_v_m_s2``, ``trailer_a_wz_m_s2``), the actual
     damper coefficients, the strokes, ``stroke_over_limit`` and ``action_clipped``, and the

@@ -77,6 +77,8 @@ class RideTask:
         speed_range_m_s: speeds drawn uniformly at reset (m/s).
         loads: trailer loads drawn uniformly at reset (``loaded``, ``unloaded``).
         reward_reference_m_s2: a_ref of the comfort reward (m/s²).
+        reward_weights: weights (w_z, w_x) of a_wz² and a_wx² in the comfort reward
+            (default (1, 1): the driver's a_v²; (1, 0) rewards the seat's own axis only).
         stroke_penalty_weight: weight of the stroke-limit penalty.
         sensor_noise: standard deviation of Gaussian noise on the scaled sensors.
         full_state: observe the full model state instead of the sensors.
@@ -102,6 +104,7 @@ class RideTask:
     speed_range_m_s: tuple[float, float] = (15.0, 30.0)
     loads: tuple[str, ...] = ("loaded", "unloaded")
     reward_reference_m_s2: float = 0.45
+    reward_weights: tuple[float, float] = (1.0, 1.0)
     stroke_penalty_weight: float = 10.0
     sensor_noise: float = 0.0
     full_state: bool = False
@@ -132,6 +135,10 @@ class RideTask:
             raise ValueError("a task needs at least one controlled damper")
         if self.reward_reference_m_s2 <= 0 or self.stroke_penalty_weight < 0:
             raise ValueError("reward_reference_m_s2 must be > 0 and stroke_penalty_weight >= 0")
+        wz, wx = self.reward_weights
+        if not (wz >= 0 and wx >= 0 and wz + wx > 0):
+            raise ValueError(f"reward_weights must be two weights >= 0, not both 0, got "
+                             f"{self.reward_weights!r}")
         if self.sensor_noise < 0:
             raise ValueError(f"sensor_noise must be >= 0, got {self.sensor_noise!r}")
         for ev in self.events:
@@ -197,7 +204,8 @@ def make_task(task: str | RideTask, **changes: Any) -> RideTask:
             raise ValueError(f"unknown environment argument {bad[0]!r}; allowed: "
                              f"{', '.join(sorted(names))}"
                              + (f". Did you mean {hint[0]!r}?" if hint else ""))
-        for key in ("roads", "loads", "dampers", "speed_range_m_s", "overrides", "events"):
+        for key in ("roads", "loads", "dampers", "speed_range_m_s", "overrides", "events",
+                    "reward_weights"):
             if key in changes and not isinstance(changes[key], tuple):
                 changes[key] = tuple(changes[key])
         task = dataclasses.replace(task, **changes)

@@ -1,0 +1,250 @@
+"""Evaluation protocol (agents/evaluation.py), clipped LQR (agents/lqr.py), tuning
+(agents/tuning.py) and the residual wrapper (agents/residual.py), each against an
+independent computation: recorded samples, scipy's t interval, python-control's lqr, a
+brute-force grid, hand-computed actions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from agents import SkyhookOnOff
+from agents.evaluation import (
+    ControllerSpec,
+    paired_change,
+    rollout,
+    summarize,
+    training_scenarios,
+    within_stroke_limits,
+)
+from agents.lqr import ClippedLQR, lqr_gain
+from agents.tuning import make_spec, tune_controller
+from ride_env.envs import RideEnv, evaluation_scenarios, make_task, validation_scenarios
+from ride_env.envs.core import EVAL_SEED_BASE, VALIDATION_SEED_BASE
+from ride_env.model import N_DOF, output_table
+from ride_env.road import bump
+
+TINY = {"episode_s": 0.5, "warmup_s": 0.5}
+
+
+@pytest.fixture(scope="module")
+def seat_rollout():
+    task = make_task("SeatDamper", **TINY)
+    scen = validation_scenarios(3, task)
+    rec = ("driver_vertical_acc_wk", "seat_stroke", "seat_stroke_rate", "seat_damper_force")
+    return task, rollout(task, make_spec("passive"), scen, record=rec)
+
+
+def test_metrics_against_the_recorded_samples(seat_rollout):
+    task, r = seat_rollout
+    wk = r.recordings["driver_vertical_acc_wk"]
+    n_samples = task.episode_steps * task.steps_per_action
+    assert wk.shape == (3, n_samples)
+    # the env's running ISO RMS against the recorded weighted signal
+    np.testing.assert_allclose(r.metrics["a_wz_m_s2"], np.sqrt((wk**2).mean(axis=1)),
+                               rtol=1e-10)
+    # VDV >= RMS · T^(1/4) (Hölder), and VDV from the samples
+    T = n_samples * r.dt_s
+    assert np.all(r.metrics["vdv_z_m_s175"] >= r.metrics["a_wz_m_s2"] * T**0.25)
+    np.testing.assert_allclose(r.metrics["vdv_z_m_s175"], ((wk**4).sum(axis=1) * r.dt_s)**0.25,
+                               rtol=1e-12)
+    d = r.recordings["seat_stroke"]
+    np.testing.assert_allclose(r.metrics["seat_stroke_rms_m"], np.sqrt((d**2).mean(axis=1)))
+    np.testing.assert_allclose(r.metrics["seat_stroke_peak_m"], np.abs(d).max(axis=1))
+    np.testing.assert_allclose(r.metrics["seat_exceedance"], (np.abs(d) > 0.05).mean(axis=1))
+    # a passive damper dissipates exactly c·mean(Δ̇²): the nominal seat c = 1,140 N s/m
+    rate = r.recordings["seat_stroke_rate"]
+    np.testing.assert_allclose(r.metrics["seat_power_W"], 1140.0 * (rate**2).mean(axis=1),
+                               rtol=1e-6)  # the force is the exact step mean, rate a sample
+    assert np.all(r.metrics["seat_power_W"] > 0)
+
+
+def test_rollout_is_the_single_env(seat_rollout):
+    """The batched rollout of passive equals RideEnv stepped with the passive action."""
+    task, r = seat_rollout
+    seed, opts = r.scenarios[1]
+    env = RideEnv(task)
+    env.reset(seed=seed, options=opts)
+    a = env.unwrapped.passive_action()
+    for _ in range(task.episode_steps):
+        _, _, _, _, info = env.step(a)
+    assert info["a_wz_m_s2"] == pytest.approx(r.metrics["a_wz_m_s2"][1], rel=1e-9)
+
+
+def test_observation_kind_does_not_change_the_physics():
+    task = make_task("SeatDamper", **TINY)
+    scen = validation_scenarios(2, task)
+    a = rollout(task, ControllerSpec("p", make_spec("passive").build, full_state=False), scen)
+    b = rollout(task, ControllerSpec("p", make_spec("passive").build, full_state=True), scen)
+    np.testing.assert_array_equal(a.metrics["a_wz_m_s2"], b.metrics["a_wz_m_s2"])
+
+
+def test_summaries_and_paired_changes():
+    x = np.array([1.0, 2.0, 4.0, 3.0])
+    s = summarize({"m": x})["m"]
+    lo, hi = stats.t.interval(0.95, 3, loc=x.mean(), scale=stats.sem(x))
+    assert s["mean"] == pytest.approx(2.5)
+    assert s["ci"] == pytest.approx((hi - lo) / 2)
+    ch = paired_change([0.9, 1.8, 3.6], [1.0, 2.0, 4.0])
+    assert ch["mean"] == pytest.approx(-0.1) and ch["ci"] == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="equal-length"):
+        paired_change([1.0], [1.0, 2.0])
+    with pytest.raises(ValueError, match="confidence"):
+        summarize({"m": x}, confidence=1.5)
+    assert within_stroke_limits({"seat_exceedance": [0.0, 0.004]}, ["seat"])
+    assert not within_stroke_limits({"seat_exceedance": [0.0, 0.02]}, ["seat"])
+
+
+def test_scenario_sets_are_disjoint():
+    task = make_task("SeatDamper")
+    ev = {s for s, _ in evaluation_scenarios(30, task)}
+    va = {s for s, _ in validation_scenarios(30, task)}
+    tr = {s for s, _ in training_scenarios(30, task)}
+    assert min(ev) == EVAL_SEED_BASE and min(va) == VALIDATION_SEED_BASE
+    assert not (ev & va) and not (ev & tr) and not (va & tr)
+    combos = {(o["road"], o["trailer_load"], o["speed_m_s"])
+              for _, o in evaluation_scenarios(30, task)}
+    assert len(combos) == 30  # every road × load × speed once
+    with pytest.raises(ValueError, match="below"):
+        training_scenarios(10, task, seed_base=VALIDATION_SEED_BASE - 5)
+
+
+def test_events_shift_to_the_episode_start():
+    """A bump 20 m after the episode start at 20 m/s reaches axle 1 after 1 s: the run with
+    the bump equals the run without it until then."""
+    scen = [(0, {"road": "smooth_highway", "trailer_load": "loaded", "speed_m_s": 20.0})]
+    recs = []
+    for events in ((), (bump(20.0, 1.0, 0.03),)):
+        task = make_task("SeatDamper", episode_s=2.0, warmup_s=0.5, events=events)
+        recs.append(rollout(task, make_spec("passive"), scen,
+                            record=("zt_acc",)).recordings["zt_acc"][0])
+    diff = np.abs(recs[1] - recs[0])
+    t_first = np.argmax(diff > 1e-9) * 1e-3
+    assert 0.995 <= t_first <= 1.005
+    with pytest.raises(ValueError, match="RoadEvent"):
+        make_task("SeatDamper", events=("bump",))
+
+
+# --------------------------------------------------------------------------- LQR
+
+
+def test_lqr_gain_equals_python_control():
+    control = pytest.importorskip("control")
+    env = RideEnv("CabDampers", full_state=True, **TINY)
+    core = env.unwrapped.core
+    model = core.model.select([0])
+    els = ("cab_front", "cab_rear")
+    K = lqr_gain(model, els, core.c_max, np.array([0.03, 0.03]), rho=0.1, w_x=1.0,
+                 q_stroke=0.1)[0]
+    # the same problem assembled independently
+    G = np.stack([model.elements[e].g[0] for e in els], axis=1)
+    C0 = model.C[0] - sum(model.elements[e].c_N_s_per_m[0] * np.outer(G[:, j], G[:, j])
+                          for j, e in enumerate(els))
+    Mi = np.linalg.inv(model.M[0])
+    A = np.block([[np.zeros((N_DOF, N_DOF)), np.eye(N_DOF)], [-Mi @ model.K[0], -Mi @ C0]])
+    B = np.vstack([np.zeros((N_DOF, 2)), -Mi @ G])
+    tab = output_table(model)
+    Cz = np.array([tab[n].ca[0] @ A[N_DOF:] for n in ("driver_vertical_acc",
+                                                       "driver_longitudinal_acc")])
+    Dz = np.array([tab[n].ca[0] @ B[N_DOF:] for n in ("driver_vertical_acc",
+                                                       "driver_longitudinal_acc")])
+    S = np.hstack([G.T / 0.03, np.zeros((2, N_DOF))])
+    Q = Cz.T @ Cz + 0.1 * S.T @ S
+    R = Dz.T @ Dz + 0.1 * np.diag(1.0 / (core.c_max * 0.1)**2)
+    N = Cz.T @ Dz
+    K_ref, _, _ = control.lqr(A, B, Q, R, N)
+    np.testing.assert_allclose(K, K_ref, rtol=1e-6, atol=1e-9 * np.abs(K_ref).max())
+
+
+def test_clipped_lqr_hand_computed_action():
+    env = RideEnv("SeatDamper", full_state=True, **TINY)
+    ctrl = ClippedLQR.for_env(env, rho=1.0, w_x=0.0)
+    K = ctrl.gain[0, 0]  # (30,)
+    g = np.asarray(env.unwrapped.core.model.elements["seat"].g[0])
+    obs = np.zeros((2, env.observation_space.shape[0]), dtype=np.float32)
+    x = np.zeros(2 * N_DOF)
+    x[N_DOF + 0] = 0.1  # zs rate (m/s)
+    x[3] = 0.002  # some displacement
+    obs[:, :N_DOF] = x[:N_DOF] / 0.01
+    obs[:, N_DOF:2 * N_DOF] = x[N_DOF:] / 0.1
+    x32 = np.concatenate([obs[0, :N_DOF] * 0.01, obs[0, N_DOF:2 * N_DOF] * 0.1])
+    f = -K @ x32
+    d_rate = g @ x32[N_DOF:]
+    c_expected = np.clip(f / d_rate, 200.0, 4000.0) if f * d_rate > 0 else 200.0
+    c = ctrl.coefficients(obs, np.zeros(2, int))  # before clipping
+    assert (c[0, 0] == pytest.approx(f / d_rate, rel=1e-9) if f * d_rate > 0
+            else c[0, 0] == 200.0)
+    a = ctrl(obs, np.zeros(2, int))
+    assert a[0, 0] == pytest.approx(2 * (c_expected - 200) / 3800 - 1, abs=1e-6)
+    # reversing the state reverses f and Δ̇: the same coefficient (the law is even)
+    np.testing.assert_allclose(ctrl.coefficients(-obs, np.zeros(2, int)), c, rtol=1e-9)
+
+
+def test_clipped_lqr_beats_passive_and_bad_weights():
+    task = make_task("SeatDamper", episode_s=2.0, warmup_s=1.0)
+    scen = validation_scenarios(4, task)
+    p = rollout(task, make_spec("passive"), scen).metrics["a_wz_m_s2"]
+    q = rollout(task, make_spec("clipped_lqr", {"rho": 10.0}), scen).metrics["a_wz_m_s2"]
+    assert np.mean(q / p) < 0.85
+    env = RideEnv("SeatDamper", full_state=True, **TINY)
+    with pytest.raises(ValueError, match="rho"):
+        ClippedLQR.for_env(env, rho=0.0)
+    with pytest.raises(ValueError, match="w_x"):
+        ClippedLQR.for_env(env, w_x=-1.0)
+    with pytest.raises(ValueError, match="full_state"):
+        ClippedLQR.for_env(RideEnv("SeatDamper", **TINY))
+
+
+# --------------------------------------------------------------------------- tuning
+
+
+def test_coordinate_search_finds_the_grid_minimum():
+    """For one damper and one parameter, coordinate descent is a brute-force grid search."""
+    task = make_task("SeatDamper", episode_s=0.5, warmup_s=0.5)
+    scen = validation_scenarios(2, task)
+    ref = rollout(task, make_spec("passive"), scen).metrics["a_wz_m_s2"]
+    res = tune_controller(task, "passive_best", scen, ref, passes=1)
+    grid = np.geomspace(200.0, 4000.0, 9)
+    ratios = [np.mean(rollout(task, make_spec("passive_best", {"c_N_s_per_m": [c]}),
+                              scen).metrics["a_wz_m_s2"] / ref) for c in grid]
+    assert res["params"]["c_N_s_per_m"][0] == pytest.approx(grid[int(np.argmin(ratios))])
+    assert res["ratio_to_passive"] == pytest.approx(min(min(ratios), 1.0))
+
+
+def test_c_off_of_on_off_laws():
+    env = RideEnv("SeatDamper", full_state=True, **TINY)
+    ctrl = SkyhookOnOff.for_env(env, c_off_N_s_per_m=500.0)
+    obs = np.zeros((1, env.observation_space.shape[0]), dtype=np.float32)
+    assert ctrl.coefficients(obs)[0, 0] == 500.0  # v = 0: "off"
+    with pytest.raises(ValueError, match="c_off_N_s_per_m"):
+        SkyhookOnOff.for_env(env, c_off_N_s_per_m=10.0)
+
+
+# --------------------------------------------------------------------------- residual
+
+
+def test_zero_residual_reproduces_the_base_controller():
+    pytest.importorskip("stable_baselines3")
+    from agents.residual import ResidualVecEnv
+    from ride_env.envs.sb3 import RideSB3VecEnv
+
+    spec = {"family": "clipped_lqr", "params": {"rho": 10.0}, "scale": 1.0}
+    venv = ResidualVecEnv(RideSB3VecEnv(2, "SeatDamper", seed=3, full_state=True, **TINY), spec)
+    obs = venv.reset()
+    assert obs.shape == (2, venv.venv.observation_space.shape[0] + 1)
+    task = make_task("SeatDamper", full_state=True, **TINY)
+    # member i of the VecEnv is seeded 3 + i; empty options draw the scenario as it does
+    ref = rollout(task, make_spec("clipped_lqr", {"rho": 10.0}), [(3, {}), (4, {})])
+    for _ in range(task.episode_steps):
+        obs, _, done, infos = venv.step(np.zeros((2, 1), dtype=np.float32))
+    assert done.all()
+    got = np.array([i["a_wz_m_s2"] for i in infos])
+    np.testing.assert_allclose(got, ref.metrics["a_wz_m_s2"], rtol=1e-9)
+    assert infos[0]["terminal_observation"].shape == obs.shape[1:]
+    from agents.residual import check_residual
+
+    with pytest.raises(ValueError, match="residual.family"):
+        check_residual({"family": "add"})
+    with pytest.raises(ValueError, match="residual.scale"):
+        check_residual({"family": "clipped_lqr", "scale": 5})
