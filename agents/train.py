@@ -1011,13 +1011,14 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
     out.mkdir(parents=True, exist_ok=True)
     _recover_best(out)
     run = _Run(cfg, out, progress)
+    if ckpts:
+        run.restore(ckpts[-1])  # first: a mismatching config must not touch the run
     atomic_write_text(out / "train_config.yaml", cfg.to_yaml())
 
     cls = _algo_class(cfg.algo)
     tb = str(out / "tensorboard")
     if ckpts:
         ckpt = ckpts[-1]
-        run.restore(ckpt)
         env_seed = _resume_seed(cfg.seed, cfg.n_envs, run.start_steps)
         venv = RideSB3VecEnv(cfg.n_envs, run.task, seed=env_seed)
         vecnorm = _load_vecnormalize(ckpt / "vecnormalize.pkl", venv)

@@ -1,0 +1,69 @@
+# rl-zoo3 hyperparameters (ppo) of the ride_env tasks. GENERATED from configs/train/*.yaml by
+# scripts/export_rl_zoo3.py: edit those files, then re-run the script (a test checks
+# that this file is in sync). Usage:
+#   python -m rl_zoo3.train --algo ppo --env ride_env/SeatDamper-v0 --gym-packages ride_env \
+#       --conf-file configs/rl_zoo3/ppo.yml
+ride_env/SeatDamper-v0:
+  n_envs: 16
+  n_timesteps: 2000000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    full_state: true
+  learning_rate: 0.0003
+  n_steps: 512
+  batch_size: 1024
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.9
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-0.5)"
+ride_env/CabDampers-v0:
+  n_envs: 16
+  n_timesteps: 2000000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    full_state: true
+  learning_rate: 0.0003
+  n_steps: 512
+  batch_size: 1024
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.9
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-0.5)"
+ride_env/FifthWheelDamper-v0:
+  n_envs: 16
+  n_timesteps: 2000000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    full_state: true
+  learning_rate: 0.0003
+  n_steps: 512
+  batch_size: 1024
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.9
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-0.5)"
+ride_env/AllDampers-v0:
+  n_envs: 16
+  n_timesteps: 2000000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    full_state: true
+  learning_rate: 0.0003
+  n_steps: 512
+  batch_size: 1024
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.9
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-0.5)"

@@ -1,0 +1,69 @@
+# rl-zoo3 hyperparameters (sac) of the ride_env tasks. GENERATED from configs/train/*.yaml by
+# scripts/export_rl_zoo3.py: edit those files, then re-run the script (a test checks
+# that this file is in sync). Usage:
+#   python -m rl_zoo3.train --algo sac --env ride_env/SeatDamper-v0 --gym-packages ride_env \
+#       --conf-file configs/rl_zoo3/sac.yml
+ride_env/SeatDamper-v0:
+  n_envs: 8
+  n_timesteps: 500000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    full_state: true
+  learning_rate: 0.001
+  buffer_size: 300000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 2
+  learning_starts: 5000
+  tau: 0.01
+  gamma: 0.99
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.ReLU)"
+ride_env/CabDampers-v0:
+  n_envs: 8
+  n_timesteps: 500000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    full_state: true
+  learning_rate: 0.001
+  buffer_size: 300000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 2
+  learning_starts: 5000
+  tau: 0.01
+  gamma: 0.99
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.ReLU)"
+ride_env/FifthWheelDamper-v0:
+  n_envs: 8
+  n_timesteps: 500000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    full_state: true
+  learning_rate: 0.001
+  buffer_size: 300000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 2
+  learning_starts: 5000
+  tau: 0.01
+  gamma: 0.99
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.ReLU)"
+ride_env/AllDampers-v0:
+  n_envs: 8
+  n_timesteps: 500000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    full_state: true
+  learning_rate: 0.001
+  buffer_size: 300000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 2
+  learning_starts: 5000
+  tau: 0.01
+  gamma: 0.99
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.ReLU)"
