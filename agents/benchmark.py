@@ -85,7 +85,8 @@ def _bump_trace(task: RideTask, spec: ControllerSpec) -> dict[str, Any]:
     b = BUMP
     ev = bump(b["delay_s"] * b["speed_m_s"], b["length_m"], b["height_m"])
     t = make_task(task, events=(ev,), roads=("smooth_highway",), episode_s=b["duration_s"])
-    elements = [d.element for d in t.dampers]
+    vehicle = make_task(spec.vehicle_task) if spec.vehicle_task else t
+    elements = [d.element for d in vehicle.dampers]
     rec = (*_RECORD, f"{elements[0]}_stroke")
     scen = [(EVAL_SEED_BASE, {"road": "smooth_highway", "trailer_load": "loaded",
                               "speed_m_s": b["speed_m_s"]})]

@@ -69,9 +69,9 @@ SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
     "mixed_sh_add": {"alpha_switch_rad_s": ("scalar", [float(v) for v in
                                                        2 * np.pi * np.geomspace(0.25, 16, 7)]),
                      "c_off_N_s_per_m": ("per_damper", _c_grid)},
-    "clipped_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1e3, 7)]),
-                    "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
-                    "q_stroke": ("scalar", [0.0, 0.01, 0.1, 1.0])},
+    "clipped_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-2, 1e2, 9)]),
+                    "q_stroke": ("scalar", [0.0, 0.03, 0.1, 0.3, 1.0, 3.0]),
+                    "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0])},
 }
 
 

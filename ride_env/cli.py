@@ -23,6 +23,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "ride_env.commands.optimize",
     "ride_env.commands.spectra_check",
     "ride_env.commands.train",
+    "ride_env.commands.benchmark",
 )
 
 

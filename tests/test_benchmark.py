@@ -1,0 +1,143 @@
+"""The benchmark (agents/benchmark.py, ``ride-env benchmark``) on a tiny configuration, and
+saved policies (agents/policies.py): reload, determinism, residual arithmetic."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+pytest.importorskip("stable_baselines3")
+
+from agents.benchmark import run_task  # noqa: E402
+from agents.evaluation import paired_change, rollout  # noqa: E402
+from agents.policies import LearnedPolicy, load_policy, policy_spec  # noqa: E402
+from agents.tuning import make_spec  # noqa: E402
+from ride_env.cli import main  # noqa: E402
+from ride_env.envs import make_task, validation_scenarios  # noqa: E402
+
+TINY = {"episode_s": 0.5, "warmup_s": 0.5}
+
+
+def save_untrained_policy(path, task="SeatDamper", residual=None, seed=0):
+    """An untrained PPO policy saved like ``ride-env train`` saves one."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from agents.residual import ResidualVecEnv
+    from ride_env.envs.sb3 import RideSB3VecEnv
+
+    torch.set_num_threads(1)
+    venv = RideSB3VecEnv(2, task, seed=seed, full_state=True, **TINY)
+    if residual:
+        venv = ResidualVecEnv(venv, residual)
+    env = VecNormalize(venv)
+    env.reset()
+    for _ in range(5):  # some statistics
+        env.step(np.zeros((2, venv.action_space.shape[0]), dtype=np.float32))
+    model = PPO("MlpPolicy", env, n_steps=16, batch_size=16, seed=seed, device="cpu")
+    path.mkdir(parents=True, exist_ok=True)
+    model.save(path / "model.zip")
+    env.save(str(path / "vecnormalize.pkl"))
+    cfg = {"algo": "ppo", "env": task, "env_kwargs": {"full_state": True}}
+    if residual:
+        cfg["residual"] = residual
+    (path / "train_config.yaml").write_text(yaml.safe_dump(cfg))
+    return model, env
+
+
+def test_saved_policy_reloads_and_is_deterministic(tmp_path):
+    model, env = save_untrained_policy(tmp_path / "p")
+    task = make_task("SeatDamper", **TINY)
+    scen = validation_scenarios(2, task)
+    spec = policy_spec(tmp_path / "p")
+    a = rollout(task, spec, scen).metrics
+    b = rollout(task, policy_spec(tmp_path / "p"), scen).metrics
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k])
+    # the loaded policy's action is SB3's deterministic predict on the normalised obs
+    files = load_policy(tmp_path / "p")
+    from ride_env.envs import RideBatch
+
+    core = RideBatch(make_task(task, full_state=True), 1)
+    obs = core.reset([0], [np.random.default_rng(0)], [None])
+    pol = LearnedPolicy(files, core)
+    env.training = False
+    ref, _ = model.predict(env.normalize_obs(obs), deterministic=True)
+    np.testing.assert_allclose(pol(obs), np.clip(ref, -1, 1), rtol=1e-6, atol=1e-7)
+    # a policy for another observation fails with a clear message
+    core2 = RideBatch(make_task(task), 1)
+    with pytest.raises(ValueError, match="observation entries"):
+        LearnedPolicy(files, core2)
+    with pytest.raises(ValueError, match="lacks"):
+        load_policy(tmp_path)
+
+
+def test_residual_policy_is_base_plus_scaled_output(tmp_path):
+    res = {"family": "clipped_lqr", "params": {"rho": 10.0}, "scale": 0.5}
+    model, env = save_untrained_policy(tmp_path / "r", residual=res)
+    files = load_policy(tmp_path / "r")
+    from ride_env.envs import RideBatch
+
+    core = RideBatch(make_task("SeatDamper", full_state=True, **TINY), 2)
+    obs = core.reset([0, 1], [np.random.default_rng(s) for s in (5, 6)], [None, None])
+    pol = LearnedPolicy(files, core)
+    base = make_spec("clipped_lqr", {"rho": 10.0}).build(core)(obs, core.config_index)
+    env.training = False
+    aug = np.concatenate([obs, base], axis=1)
+    out, _ = model.predict(env.normalize_obs(aug), deterministic=True)
+    np.testing.assert_allclose(pol(obs, core.config_index), np.clip(base + 0.5 * out, -1, 1),
+                               rtol=1e-6, atol=1e-6)
+
+
+def test_benchmark_tiny(tmp_path):
+    pol_root = tmp_path / "policies"
+    save_untrained_policy(pol_root / "SeatDamper")
+    out = tmp_path / "bench"
+    argv = ["benchmark", "--tasks", "SeatDamper", "FifthWheelDamper", "--episodes", "2",
+            "--episode-s", "0.5", "--out", str(out), "--policies", str(pol_root),
+            "--no-progress"]
+    assert main(argv) == 0
+    for f in ("benchmark.md", "benchmark.json", "bars_SeatDamper.png",
+              "spectra_SeatDamper.png", "bump_FifthWheelDamper.png"):
+        assert (out / f).stat().st_size > 0
+    doc = json.loads((out / "benchmark.json").read_text())
+    seat, fw = doc["tasks"]
+    labels = [r["label"] for r in seat["rows"]]
+    assert labels[0] == "passive" and "clipped_lqr" in labels and "learned" in labels
+    assert "thesis nominal passive" not in labels
+    assert [r["label"] for r in fw["rows"]][-1] == "thesis nominal passive"
+    rows = {r["label"]: r for r in seat["rows"]}
+    tgt = seat["target_metric"]
+    assert tgt == "a_wz_m_s2"
+    assert rows["passive"]["vs_passive"]["mean"] == 0.0
+    # best classical: the lowest target mean among the classical rows within the limits
+    cands = [r for r in seat["rows"] if r["kind"] in ("classical", "passive")
+             and r["label"] != "passive" and r["within_stroke_limits"]]
+    best = min(cands, key=lambda r: r["summary"][tgt]["mean"])
+    assert seat["best_classical"] == best["label"]
+    ch = paired_change(rows["learned"]["per_episode"][tgt], best["per_episode"][tgt])
+    assert seat["verdict"]["change"]["mean"] == pytest.approx(ch["mean"])
+    # the table's numbers are the JSON's
+    md = (out / "benchmark.md").read_text()
+    assert f"{rows['passive']['summary'][tgt]['mean']:.3f}" in md
+    # the cache: a second run reads the rollouts back and gives the same numbers
+    assert main(argv + ["--no-plots"]) == 0
+    doc2 = json.loads((out / "benchmark.json").read_text())
+    assert doc2["tasks"][0]["rows"] == doc["tasks"][0]["rows"]
+
+
+def test_benchmark_bad_input(tmp_path, capsys):
+    assert main(["benchmark", "--tasks", "Seat", "--out", str(tmp_path)]) == 2
+    assert "unknown task 'Seat'" in capsys.readouterr().err
+    assert main(["benchmark", "--tasks", "SeatDamper", "--episodes", "1",
+                 "--out", str(tmp_path)]) == 2
+    assert "episodes must be >= 2" in capsys.readouterr().err
+
+
+def test_run_task_without_policy_has_no_verdict():
+    res = run_task("SeatDamper", episodes=2, policies={}, task_changes=TINY)
+    assert res["verdict"] is None
