@@ -391,13 +391,6 @@ def _check_env_kwargs(env: str, kw: Any, path: str) -> dict[str, Any]:
     return out
 
 
-def _check_sub(raw: Any, checks: Mapping[str, Checker], path: str, what: str) -> dict[str, Any]:
-    if not isinstance(raw, Mapping):
-        raise _bad(path, raw, f"must be a mapping of {what}")
-    _check_keys(raw, checks, path)
-    return {k: checks[k](v, f"{path}.{k}") for k, v in raw.items()}
-
-
 def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]:
     """Validate and normalise TrainConfig field values; ``paths`` map field (or
     ``field.key``) to the key path to report (the default is the field name itself)."""
@@ -902,21 +895,24 @@ class _Run:
         d = self.out / "checkpoints" / f"step_{steps:012d}"
         atomic_write_bytes(d / "model.zip", _model_bytes(model))
         atomic_write_bytes(d / "vecnormalize.pkl", pickle.dumps(model.get_vec_normalize_env()))
-        off = self.cfg.algo in OFF_POLICY
-        if off:
+        if self.cfg.algo in OFF_POLICY:
             buf = io.BytesIO()
             model.save_replay_buffer(buf)
             atomic_write_bytes(d / "replay_buffer.pkl", buf.getvalue())
-        atomic_write_json(d / "state.json", {
-            "num_timesteps": int(steps), "reason": reason, "config": self.cfg.to_dict(),
-            "evaluations": self.evaluations, "best": self.best,
-            "wall_clock_s": self.wall_clock_s(), "replay_buffer": off,
-            "ride_env_version": _versions()["ride_env"],
-        })
+        self.write_state(d, steps, reason)
         self.last_ckpt = steps
         for old in _ckpt_dirs(self.out)[:-1]:  # only the latest keeps its (large) buffer
             (old / "replay_buffer.pkl").unlink(missing_ok=True)
         return d
+
+    def write_state(self, d: Path, steps: int, reason: str) -> None:
+        """The checkpoint's state.json (written last: it marks the checkpoint complete)."""
+        atomic_write_json(d / "state.json", {
+            "num_timesteps": int(steps), "reason": reason, "config": self.cfg.to_dict(),
+            "evaluations": self.evaluations, "best": self.best,
+            "wall_clock_s": self.wall_clock_s(), "replay_buffer": self.cfg.algo in OFF_POLICY,
+            "ride_env_version": _versions()["ride_env"],
+        })
 
     def restore(self, ckpt: Path) -> dict[str, Any]:
         state = json.loads((ckpt / "state.json").read_text())
@@ -1062,10 +1058,13 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
         run.bar.close()
     learn_s = time.perf_counter() - t_learn
     steps = int(model.num_timesteps)
-    if run.last_eval != steps:
+    evaluated = run.last_eval != steps
+    if evaluated:
         run.evaluate(model, steps)
     if run.last_ckpt != steps:
         run.checkpoint(model, steps, reason="final")
+    elif evaluated:  # the checkpoint at this step predates the final validation
+        run.write_state(out / "checkpoints" / f"step_{steps:012d}", steps, "final")
     final = next(e for e in reversed(run.evaluations) if e["steps"] == steps)
 
     atomic_write_bytes(out / "last_model.zip", _model_bytes(model))

@@ -295,6 +295,7 @@ def test_cli_train_end_to_end(tmp_path, monkeypatch, capsys):
     assert "already holds a training run" in capsys.readouterr().err
     assert main([*argv, "--resume", "--timesteps", "640"]) == 0
     assert json.loads((out / "meta.json").read_text())["timesteps"] == 640
+    assert json.loads((out / "evaluations.json").read_text())["steps"] == [512, 640]
     # bad input: one line on stderr, exit code 2
     assert main(["train", "--env", "CabDampers", "--config", str(path)]) == 2
     assert "does not match the config's env 'SeatDamper'" in capsys.readouterr().err
