@@ -52,7 +52,10 @@ otherwise). Output directory::
       tensorboard/<ALGO>_1/                  SB3 scalars and eval/* (validation means)
 
 Every file is written atomically; a checkpoint is complete once its ``state.json``
-(written last) exists, and ``meta.json`` (written last) marks a finished run.
+(written last) exists, and ``meta.json`` (written last) marks a finished run. Validation
+and checkpoints happen at the first vectorised step at or past each multiple of their
+frequency. PPO collects whole rollouts (``n_envs × n_steps``), so it may end up to one
+rollout past ``timesteps`` (SB3's behaviour); the steps reached are in ``meta.json``.
 
 Resuming
 --------
