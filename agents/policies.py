@@ -32,6 +32,13 @@ __all__ = ["LearnedPolicy", "PolicyFiles", "load_policy", "policy_spec", "shippe
 
 SHIPPED_DIR = Path(__file__).resolve().parent / "policies"
 
+#: Task fields a policy may have been trained with differently from the task itself: the
+#: reward and the training distribution. They do not change what the policy observes or
+#: the vehicle it acts on, so it is evaluated on the task as registered.
+TRAINING_ONLY_FIELDS = ("reward_reference_m_s2", "reward_weights", "stroke_penalty_weight",
+                        "episode_s", "warmup_s", "roads", "speed_range_m_s", "loads",
+                        "exact_road")
+
 
 class PolicyFiles:
     """The files of a policy directory, loaded once (model, normalisation, config)."""
@@ -129,10 +136,12 @@ def policy_spec(path: str | Path, label: str | None = None) -> ControllerSpec:
     """A :class:`ControllerSpec` of a policy directory for the evaluation protocol."""
     files = load_policy(path)
     full = bool(files.env_kwargs.get("full_state", False))
-    extra = set(files.env_kwargs) - {"full_state"}
+    extra = set(files.env_kwargs) - set(TRAINING_ONLY_FIELDS) - {"full_state"}
     if extra:
-        raise ValueError(f"policy {path}: env_kwargs {sorted(extra)} change the task; the "
-                         "benchmark evaluates policies on the task's own roads and dampers")
+        raise ValueError(f"policy {path}: env_kwargs {sorted(extra)} change the vehicle, the "
+                         "dampers or the observation; the benchmark evaluates policies on the "
+                         "task's own hardware (allowed to differ in training: "
+                         f"{', '.join(TRAINING_ONLY_FIELDS)})")
 
     def build(core: RideBatch) -> LearnedPolicy:
         return LearnedPolicy(files, core)

@@ -385,7 +385,8 @@ def _check_env_kwargs(env: str, kw: Any, path: str) -> dict[str, Any]:
         else:  # tuples: roads, loads, speed_range_m_s
             if not isinstance(value, list | tuple):
                 raise _bad(p, value, f"must be a list like {list(default)!r}")
-            out[key] = [_float()(v, f"{p}[{i}]") if key == "speed_range_m_s" else v
+            out[key] = [_float()(v, f"{p}[{i}]") if key in ("speed_range_m_s",
+                                                              "reward_weights") else v
                         for i, v in enumerate(value)]
     try:
         make_task(env, **_task_changes(out))
@@ -415,6 +416,14 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
                                            at("checkpoint_freq_steps"))
     out["policy"] = _choice(*POLICIES)(v["policy"], at("policy"))
     out["env_kwargs"] = _check_env_kwargs(out["env"], v["env_kwargs"], at("env_kwargs"))
+    out["residual"] = None
+    if v.get("residual") is not None:
+        from agents.residual import check_residual
+
+        try:
+            out["residual"] = check_residual(v["residual"])
+        except ValueError as exc:
+            raise ConfigError(f"{at('residual')}: {exc}") from None
 
     def sub(name: str, checks: Mapping[str, Checker], what: str) -> dict[str, Any]:
         raw = v[name]
@@ -479,6 +488,9 @@ class TrainConfig:
         policy_kwargs: ``net_arch``, ``activation_fn`` (a name of :data:`ACTIVATIONS`),
             ``log_std_init``, ...
         hyperparams: SB3 constructor arguments (see :data:`HYPERPARAMS`).
+        residual: None, or a residual policy on top of a classical controller
+            (:mod:`agents.residual`): ``{family, params, scale}``; the agent's action is
+            then the correction, and its observation gets the base action appended.
         source: the file it was loaded from (informative; not compared).
     """
 
@@ -494,6 +506,7 @@ class TrainConfig:
     policy: str = "MlpPolicy"
     policy_kwargs: dict[str, Any] = field(default_factory=dict)
     hyperparams: dict[str, Any] = field(default_factory=dict)
+    residual: dict[str, Any] | None = None
     source: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
@@ -522,6 +535,7 @@ class TrainConfig:
             "checkpoint_freq_steps": self.checkpoint_freq_steps, "policy": self.policy,
             "policy_kwargs": _plain(self.policy_kwargs),
             "hyperparams": _plain(self.hyperparams),
+            **({"residual": _plain(self.residual)} if self.residual else {}),
         }
 
     def to_yaml(self) -> str:
@@ -539,12 +553,13 @@ class TrainConfig:
 
 
 _TOP_KEYS = ("algo", "env", "n_envs", "timesteps", "seed", "env_kwargs", "normalize", "eval",
-             "checkpoint_freq_steps", "policy", "policy_kwargs", "hyperparams", "algos")
+             "checkpoint_freq_steps", "policy", "policy_kwargs", "hyperparams", "residual",
+             "algos")
 _SECTION_KEYS = tuple(k for k in _TOP_KEYS if k not in ("algo", "env", "algos"))
 _MAPPING_FIELDS = ("env_kwargs", "normalize", "eval", "policy_kwargs", "hyperparams")
 _DEFAULTS: dict[str, Any] = {"seed": 0, "env_kwargs": {}, "normalize": {}, "eval": {},
                              "checkpoint_freq_steps": 100_000, "policy": "MlpPolicy",
-                             "policy_kwargs": {}, "hyperparams": {}}
+                             "policy_kwargs": {}, "hyperparams": {}, "residual": None}
 
 
 def _merge(raw: Mapping[str, Any], algo: str | None) -> tuple[dict[str, Any], dict[str, str]]:
@@ -707,24 +722,38 @@ def _sb3_kwargs(cfg: TrainConfig, n_act: int) -> tuple[dict[str, Any], dict[str,
 
 
 def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideTask,
-                           episodes: int, core: RideBatch | None = None) -> dict[str, float]:
+                           episodes: int, core: RideBatch | None = None,
+                           residual: Mapping[str, Any] | None = None) -> dict[str, float]:
     """Mean ISO 2631-1 metrics (m/s²) and return of ``episodes`` validation episodes.
 
     The episodes are :func:`~ride_env.envs.validation_scenarios` (seeds from
     ``VALIDATION_SEED_BASE``), run in one batch with the deterministic policy on
     observations normalised by ``vecnorm``'s statistics (not updated). Returns
     ``{metric: mean}`` for :data:`METRICS` and ``return`` (mean undiscounted episode return,
-    unnormalised), ``target`` (the mean of ``task.target_metric``).
+    unnormalised), ``target`` (the mean of ``task.target_metric``). With ``residual`` the
+    policy acts as in :class:`agents.residual.ResidualAction` (base action appended to the
+    observation, then added to the output).
     """
     scen = validation_scenarios(episodes, task)
     core = core if core is not None else RideBatch(task, episodes)
+    res = None
+    if residual:
+        from agents.residual import ResidualAction
+
+        res = ResidualAction(core, residual)
     rngs = [np.random.default_rng(seed) for seed, _ in scen]
     obs = core.reset(list(range(episodes)), rngs, [opt for _, opt in scen])
     ret = np.zeros(episodes)
     info: dict[str, Any] = {}
     for _ in range(task.episode_steps):
+        base = None
+        if res is not None:
+            base = res.base_action(obs, core.config_index)
+            obs = res.augment(obs, base)
         x = vecnorm.normalize_obs(obs) if vecnorm is not None else obs
         a = model.predict(x, deterministic=True)[0]
+        if base is not None:
+            a = res.combine(base, a)
         obs, rew, _, info = core.step(a, rngs)
         ret += rew
     out = {k: float(np.mean(info[k])) for k in METRICS}
@@ -745,6 +774,15 @@ def _load_vecnormalize(path: Path, venv: Any) -> VecNormalize:
     return vn
 
 
+def _wrap(venv: Any, cfg: TrainConfig) -> Any:
+    """The training env of a config: the batched env, inside the residual wrapper if any."""
+    if cfg.residual:
+        from agents.residual import ResidualVecEnv
+
+        return ResidualVecEnv(venv, cfg.residual)
+    return venv
+
+
 def load_run(run_dir: str | Path, which: str = "model", n_envs: int = 1
              ) -> tuple[BaseAlgorithm, VecNormalize, TrainConfig]:
     """Reload a trained run: ``(model, vecnormalize, config)``.
@@ -761,7 +799,7 @@ def load_run(run_dir: str | Path, which: str = "model", n_envs: int = 1
             "best/model": "best/vecnormalize"}
     if which not in stem:
         raise ValueError(f"which={which!r} is not allowed; allowed: {', '.join(stem)}")
-    venv = RideSB3VecEnv(n_envs, cfg.make_task())
+    venv = _wrap(RideSB3VecEnv(n_envs, cfg.make_task()), cfg)
     vn = _load_vecnormalize(run / f"{stem[which]}.pkl", venv)
     vn.training = False
     vn.norm_reward = False
@@ -845,7 +883,8 @@ class _Run:
         if self._core is None:
             self._core = RideBatch(self.task, self.cfg.eval.episodes)
         vecnorm = model.get_vec_normalize_env()
-        m = evaluate_on_validation(model, vecnorm, self.task, self.cfg.eval.episodes, self._core)
+        m = evaluate_on_validation(model, vecnorm, self.task, self.cfg.eval.episodes, self._core,
+                                   residual=self.cfg.residual)
         rec = {"steps": int(steps), "wall_clock_s": self.wall_clock_s(), **m}
         self.evaluations.append(rec)
         self.last_eval = steps
@@ -1019,7 +1058,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
     if ckpts:
         ckpt = ckpts[-1]
         env_seed = _resume_seed(cfg.seed, cfg.n_envs, run.start_steps)
-        venv = RideSB3VecEnv(cfg.n_envs, run.task, seed=env_seed)
+        venv = _wrap(RideSB3VecEnv(cfg.n_envs, run.task, seed=env_seed), cfg)
         vecnorm = _load_vecnormalize(ckpt / "vecnormalize.pkl", venv)
         _, _, device = _sb3_kwargs(cfg, venv.action_space.shape[0])
         model = cls.load(ckpt / "model.zip", env=vecnorm, device=device, tensorboard_log=tb,
@@ -1033,7 +1072,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
                 print(f"warning: {buf} is missing; continuing with an empty replay buffer",
                       file=sys.stderr)
     else:
-        venv = RideSB3VecEnv(cfg.n_envs, run.task, seed=cfg.seed)
+        venv = _wrap(RideSB3VecEnv(cfg.n_envs, run.task, seed=cfg.seed), cfg)
         n = cfg.normalize
         vecnorm = VecNormalize(venv, training=True, norm_obs=n.norm_obs,
                                norm_reward=n.norm_reward, clip_obs=n.clip_obs, gamma=n.gamma)
@@ -1148,6 +1187,9 @@ def rl_zoo3_yaml(algo: str, configs: Iterable[str | Path] | None = None) -> str:
             "configs/train/*.yaml by\n# scripts/export_rl_zoo3.py: edit those files, then "
             "re-run the script (a test checks\n# that this file is in sync). Usage:\n"
             f"#   python -m rl_zoo3.train --algo {algo} --env ride_env/SeatDamper-v0 "
-            f"--gym-packages ride_env \\\n#       --conf-file configs/rl_zoo3/{algo}.yml\n")
+            f"--gym-packages ride_env \\\n#       --conf-file configs/rl_zoo3/{algo}.yml\n"
+            "# A 'residual' setting of configs/train (a correction on top of a classical\n"
+            "# controller, agents/residual.py) has no rl-zoo3 form: these entries train the\n"
+            "# plain policy with the same hyperparameters.\n")
     body = _dump_yaml(rl_zoo3_hyperparams(algo, configs))
     return head + body

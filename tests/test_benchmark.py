@@ -11,12 +11,12 @@ import yaml
 
 pytest.importorskip("stable_baselines3")
 
-from agents.benchmark import run_task  # noqa: E402
-from agents.evaluation import paired_change, rollout  # noqa: E402
-from agents.policies import LearnedPolicy, load_policy, policy_spec  # noqa: E402
-from agents.tuning import make_spec  # noqa: E402
-from ride_env.cli import main  # noqa: E402
-from ride_env.envs import make_task, validation_scenarios  # noqa: E402
+from agents.benchmark import run_task
+from agents.evaluation import paired_change, rollout
+from agents.policies import LearnedPolicy, load_policy, policy_spec
+from agents.tuning import make_spec
+from ride_env.cli import main
+from ride_env.envs import make_task, validation_scenarios
 
 TINY = {"episode_s": 0.5, "warmup_s": 0.5}
 
@@ -125,7 +125,7 @@ def test_benchmark_tiny(tmp_path):
     md = (out / "benchmark.md").read_text()
     assert f"{rows['passive']['summary'][tgt]['mean']:.3f}" in md
     # the cache: a second run reads the rollouts back and gives the same numbers
-    assert main(argv + ["--no-plots"]) == 0
+    assert main([*argv, "--no-plots"]) == 0
     doc2 = json.loads((out / "benchmark.json").read_text())
     assert doc2["tasks"][0]["rows"] == doc["tasks"][0]["rows"]
 

@@ -244,7 +244,7 @@ def test_zero_residual_reproduces_the_base_controller():
     assert infos[0]["terminal_observation"].shape == obs.shape[1:]
     from agents.residual import check_residual
 
-    with pytest.raises(ValueError, match="residual.family"):
+    with pytest.raises(ValueError, match=r"residual\.family"):
         check_residual({"family": "add"})
-    with pytest.raises(ValueError, match="residual.scale"):
+    with pytest.raises(ValueError, match=r"residual\.scale"):
         check_residual({"family": "clipped_lqr", "scale": 5})

@@ -60,15 +60,21 @@ def test_every_shipped_config_loads_for_every_algo(task):
     for algo in ALGOS:
         cfg = load_train_config(path, algo=algo)
         assert (cfg.algo, cfg.env, cfg.env_id) == (algo, task, f"ride_env/{task}-v0")
-        assert cfg.env_kwargs == {"full_state": True} and cfg.make_task().full_state
+        assert cfg.env_kwargs["full_state"] is True and cfg.make_task().full_state
         assert cfg.normalize.gamma == cfg.hyperparams["gamma"]  # defaulted from the algo
         # the resolved config (train_config.yaml of a run) reads back equal
         assert TrainConfig.from_dict(yaml.safe_load(cfg.to_yaml())) == cfg
     ppo = load_train_config(path, algo="ppo")
-    assert (ppo.n_envs, ppo.timesteps, ppo.hyperparams["n_steps"]) == (16, 2_000_000, 512)
-    assert ppo.policy_kwargs == {"net_arch": [128, 128], "activation_fn": "tanh",
-                                 "log_std_init": -0.5}
+    raw = yaml.safe_load(path.read_text())
+    assert ppo.n_envs == raw["algos"]["ppo"]["n_envs"]
+    assert ppo.policy_kwargs == raw["algos"]["ppo"]["policy_kwargs"]
     assert load_train_config(path, algo="sac").normalize.norm_reward is False
+    # a residual policy sits on the tuned controller of configs/baselines/tuned.yaml
+    if ppo.residual:
+        from agents.tuning import load_tuned
+
+        tuned = load_tuned()[task]["controllers"][ppo.residual["family"]]["params"]
+        assert ppo.residual["params"] == pytest.approx(tuned)
 
 
 def test_ids_and_task_names_are_accepted():
@@ -350,3 +356,25 @@ def test_export_script_check_mode():
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "export_rl_zoo3.py"), "--check"],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
+
+
+def test_residual_policy_trains_and_validates_like_the_benchmark(tmp_path):
+    """A residual PPO run: the wrapper trains, the saved policy evaluates through
+    agents.policies exactly as the training's own validation did."""
+    from agents.evaluation import rollout
+    from agents.policies import policy_spec
+    from ride_env.envs import make_task, validation_scenarios
+
+    res = {"family": "clipped_lqr", "params": {"rho": 3.0}, "scale": 0.5}
+    cfg = tiny(residual=res, timesteps=256, eval={"freq_steps": 256, "episodes": 2})
+    out = T.train(cfg, tmp_path / "run", progress=False)
+    saved = yaml.safe_load((out / "train_config.yaml").read_text())
+    assert saved["residual"] == {"family": "clipped_lqr", "params": {"rho": 3.0},
+                                 "scale": 0.5}
+    best = json.loads((out / "best" / "metrics.json").read_text())
+    task = cfg.make_task()
+    r = rollout(make_task(task), policy_spec(out), validation_scenarios(2, task))
+    assert best["a_wz_m_s2"] == pytest.approx(float(np.mean(r.metrics["a_wz_m_s2"])),
+                                              rel=1e-6)
+    with pytest.raises(ConfigError, match="residual"):
+        tiny(residual={"family": "add"})

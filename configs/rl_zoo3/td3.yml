@@ -3,6 +3,9 @@
 # that this file is in sync). Usage:
 #   python -m rl_zoo3.train --algo td3 --env ride_env/SeatDamper-v0 --gym-packages ride_env \
 #       --conf-file configs/rl_zoo3/td3.yml
+# A 'residual' setting of configs/train (a correction on top of a classical
+# controller, agents/residual.py) has no rl-zoo3 form: these entries train the
+# plain policy with the same hyperparameters.
 ride_env/SeatDamper-v0:
   n_envs: 8
   n_timesteps: 500000
@@ -10,6 +13,8 @@ ride_env/SeatDamper-v0:
   normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
   env_kwargs:
     full_state: true
+    reward_weights: [1.0, 0.0]
+    stroke_penalty_weight: 100.0
   noise_type: normal
   noise_std: 0.1
   learning_rate: 0.001
