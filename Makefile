@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 # Pinned so that pip takes a CPU build where one lies on disk; any machine
 # can install the same pin from PyPI.
 TORCH  ?= torch==2.13.0
-OUT    ?= results/nominal
+OUT    ?= results
 
 .PHONY: run test lint install clean
 
@@ -22,7 +22,8 @@ $(BIN)/.installed: pyproject.toml
 install: $(BIN)/.installed
 
 run: $(BIN)/.installed
-	$(BIN)/ride-env analyze --plots $(OUT)
+	$(BIN)/ride-env benchmark --out $(OUT)/benchmark
+	$(BIN)/ride-env analyze --plots $(OUT)/nominal
 
 test: $(BIN)/.installed
 	$(BIN)/ruff check .

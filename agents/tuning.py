@@ -15,7 +15,8 @@ exceedance fraction of any damper is above
 so any feasible candidate beats every infeasible one.
 
 Episodes: :func:`ride_env.envs.validation_scenarios` (never the held-out benchmark
-roads), by default 30 episodes of 8 s (every road × load × speed of the task once). The
+roads), by default 30 episodes of 20 s (every road × load × speed of the task once, as
+long as the benchmark's episodes, so that the stroke rule is judged alike). The
 result is written to ``configs/baselines/tuned.yaml`` by ``scripts/tune_baselines.py``
 with the command, the episodes and the objective of every controller, and read back by
 :func:`load_tuned` / :func:`controller_specs`.
@@ -52,7 +53,7 @@ _CLASS = {**CONTROLLERS, "passive_best": CONTROLLERS["passive"], "clipped_lqr": 
 _FULL_STATE = {"passive_best": False}
 
 
-def _c_grid(task: RideTask, j: int, n: int = 9) -> list[float]:
+def _c_grid(task: RideTask, j: int, n: int = 7) -> list[float]:
     d = task.dampers[j]
     return [float(v) for v in np.geomspace(d.c_min_N_s_per_m, d.c_max_N_s_per_m, n)]
 
@@ -180,7 +181,7 @@ def tune_controller(task: RideTask, family: str, scenarios: Sequence[tuple[int, 
 
 
 def tune_task(task: RideTask | str, families: Sequence[str] = FAMILIES, *,
-              n_episodes: int = 30, episode_s: float = 8.0, passes: int = 2,
+              n_episodes: int = 30, episode_s: float = 20.0, passes: int = 2,
               progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Tune every family for a task on validation episodes; returns a YAML-ready dict."""
     task = make_task(task) if isinstance(task, str) else task

@@ -1,6 +1,6 @@
 """Tune every classical controller for every task on validation roads (reproducible).
 
-    python scripts/tune_baselines.py                      # all tasks, ≈ 15 min on 2 cores
+    python scripts/tune_baselines.py                      # all tasks, ≈ 45 min on one core
     python scripts/tune_baselines.py --tasks SeatDamper --families clipped_lqr
 
 Writes ``configs/baselines/tuned.yaml`` (atomically; tasks not tuned in this run are kept
@@ -29,7 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
     p.add_argument("--families", nargs="+", default=list(FAMILIES), choices=list(FAMILIES))
     p.add_argument("--episodes", type=int, default=30, help="validation episodes (default 30)")
-    p.add_argument("--episode-s", type=float, default=8.0, help="episode length (s)")
+    p.add_argument("--episode-s", type=float, default=20.0, help="episode length (s)")
     p.add_argument("--passes", type=int, default=2, help="coordinate-descent passes")
     p.add_argument("--out", type=Path, default=default_tuned_path())
     args = p.parse_args(argv)

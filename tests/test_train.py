@@ -122,7 +122,7 @@ def test_config_rejects_bad_values_naming_path_value_and_rule(tmp_path):
     raw["algos"]["ppo"]["hyperparams"]["batch_size"] = 1000
     msg = _err(tmp_path, raw)
     assert "algos.ppo.hyperparams.batch_size: 1000 is not allowed; must divide the rollout " \
-           "n_steps × n_envs = 512 × 16 = 8192" in msg
+           "n_steps × n_envs = 1024 × 16 = 16384" in msg
     raw = yaml.safe_load((ROOT / "configs/train/SeatDamper.yaml").read_text())
     raw["algos"]["sac"]["policy_kwargs"]["activation_fn"] = "sigmoid"
     msg = _err(tmp_path, raw, algo="sac")
@@ -341,7 +341,7 @@ def test_rl_zoo3_files_are_in_sync_and_valid_for_sb3(algo):
         e = dict(entry)
         assert (e.pop("n_envs"), e.pop("n_timesteps"), e.pop("policy")) == (
             cfg.n_envs, cfg.timesteps, "MlpPolicy")
-        assert e.pop("env_kwargs") == {"full_state": True}
+        assert e.pop("env_kwargs") == cfg.env_kwargs and cfg.env_kwargs["full_state"]
         norm = eval(e.pop("normalize"))  # rl-zoo3 evaluates these strings
         assert set(norm) <= set(inspect.signature(VecNormalize.__init__).parameters)
         assert norm["gamma"] == e["gamma"]

@@ -20,7 +20,7 @@ env_kwargs:
 # Remove this block to learn from scratch (docs/BENCHMARKS.md: what that reaches).
 residual:
   family: clipped_lqr
-  params: {rho: 3.1622776601683795, q_stroke: 0.03, w_x: 1.0}
+  params: {rho: 3.1622776601683795, q_stroke: 0.1, w_x: 1.0}
   scale: 0.5
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}  # gamma: hyperparams.gamma
 eval: {freq_steps: 200000, episodes: 30}  # validation roads; 30 cover road x load x speed once

@@ -1,0 +1,60 @@
+"""Copy a finished training run's shipped model into ``agents/policies/<Task>/``.
+
+    python scripts/ship_policy.py results/train/SeatDamper_ppo_seed0
+
+Copies ``model.zip``, ``vecnormalize.pkl`` (the best validation model), ``train_config.yaml``,
+``meta.json`` and ``evaluations.json``, and writes a ``README.md`` with the command that
+reproduces the run and its wall clock.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import yaml
+
+from ride_env._io import atomic_write_bytes, atomic_write_text
+
+FILES = ("model.zip", "vecnormalize.pkl", "train_config.yaml", "meta.json", "evaluations.json")
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("run", type=Path, help="a finished ride-env train output directory")
+    p.add_argument("--dest", type=Path, default=Path(__file__).resolve().parents[1] / "agents"
+                   / "policies")
+    args = p.parse_args(argv)
+    if not (args.run / "meta.json").exists():
+        raise SystemExit(f"{args.run} is not a finished run (no meta.json)")
+    cfg = yaml.safe_load((args.run / "train_config.yaml").read_text())
+    meta = json.loads((args.run / "meta.json").read_text())
+    dest = args.dest / cfg["env"]
+    for f in FILES:
+        atomic_write_bytes(dest / f, (args.run / f).read_bytes())
+    best = meta["validation"]["best"]
+    res = cfg.get("residual")
+    text = [f"# Shipped policy: {cfg['env']}", "",
+            f"{cfg['algo'].upper()}" + (f" residual on `{res['family']}` {res['params']} "
+                                        f"(scale {res['scale']})" if res else "")
+            + f", {meta['timesteps']:,} steps, seed {cfg['seed']}; the best validation "
+            f"model (step {best['steps']:,}, validation {meta['target_metric']} "
+            f"{best['target']:.4f} m/s²).", "",
+            f"Training wall clock: {meta['wall_clock_s'] / 60:.1f} min "
+            f"({meta.get('steps_per_s') or 0:,.0f} steps/s) on this project's 2-core machine.",
+            "", "Reproduce (from the repository root):", "",
+            "```sh", f"ride-env train --env {cfg['env']} --algo {cfg['algo']} "
+            f"--seed {cfg['seed']} --timesteps {cfg['timesteps']}",
+            f"python scripts/ship_policy.py results/train/{cfg['env']}_{cfg['algo']}_seed"
+            f"{cfg['seed']}", "```", "",
+            "A re-run is not bit-identical (PyTorch CPU kernels, thread scheduling), but it "
+            "reaches the same validation numbers within their noise.", ""]
+    atomic_write_text(dest / "README.md", "\n".join(text))
+    print(f"shipped {args.run} -> {dest}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
