@@ -141,3 +141,30 @@ def test_benchmark_bad_input(tmp_path, capsys):
 def test_run_task_without_policy_has_no_verdict():
     res = run_task("SeatDamper", episodes=2, policies={}, task_changes=TINY)
     assert res["verdict"] is None
+
+
+def test_shipped_policies_load_evaluate_deterministically_and_match_their_configs():
+    from agents.policies import shipped_policies
+    from agents.train import load_train_config
+    from agents.tuning import load_tuned
+    from ride_env.envs import TASKS
+
+    shipped = shipped_policies()
+    assert set(shipped) == set(TASKS), "every task ships a policy"
+    tuned = load_tuned()
+    for task, path in shipped.items():
+        cfg = load_train_config(path / "train_config.yaml")
+        assert cfg.env == task
+        shipped_cfg = load_train_config(task)  # configs/train/<task>.yaml reproduces it
+        assert cfg.residual == shipped_cfg.residual and cfg.env_kwargs == shipped_cfg.env_kwargs
+        if cfg.residual:
+            fam = cfg.residual["family"]
+            assert cfg.residual["params"] == pytest.approx(tuned[task]["controllers"][fam]
+                                                           ["params"])
+        t = make_task(task, episode_s=0.3, warmup_s=0.3)
+        scen = validation_scenarios(2, t)
+        a = rollout(t, policy_spec(path), scen).metrics
+        b = rollout(t, policy_spec(path), scen).metrics
+        for k in a:
+            np.testing.assert_array_equal(a[k], b[k])
+        assert (path / "README.md").read_text().count("ride-env train") == 1

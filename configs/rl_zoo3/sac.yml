@@ -48,6 +48,7 @@ ride_env/FifthWheelDamper-v0:
   normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
   env_kwargs:
     full_state: true
+    stroke_penalty_weight: 100.0
   learning_rate: 0.001
   buffer_size: 300000
   batch_size: 256
@@ -64,6 +65,7 @@ ride_env/AllDampers-v0:
   normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
   env_kwargs:
     full_state: true
+    stroke_penalty_weight: 100.0
   learning_rate: 0.001
   buffer_size: 300000
   batch_size: 256

@@ -58,6 +58,7 @@ ride_env/FifthWheelDamper-v0:
   normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
   env_kwargs:
     full_state: true
+    stroke_penalty_weight: 100.0
   noise_type: normal
   noise_std: 0.1
   learning_rate: 0.001
@@ -79,6 +80,7 @@ ride_env/AllDampers-v0:
   normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
   env_kwargs:
     full_state: true
+    stroke_penalty_weight: 100.0
   noise_type: normal
   noise_std: 0.1
   learning_rate: 0.001

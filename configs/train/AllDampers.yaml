@@ -13,22 +13,30 @@ algo: ppo
 seed: 0
 env_kwargs:
   full_state: true        # observe the model state, the information the classical controllers get
+  stroke_penalty_weight: 100.0 # keep within the usable strokes (the benchmark's 0.5 % rule)
+# The shipped policy is a residual on top of the tuned clipped LQR (configs/baselines/
+# tuned.yaml, AllDampers.clipped_lqr): a = clip(a_LQR + scale * pi(obs, a_LQR), -1, 1).
+# Remove this block to learn from scratch (docs/BENCHMARKS.md: what that reaches).
+residual:
+  family: clipped_lqr
+  params: {rho: 0.03162277660168379, q_stroke: 1.0, w_x: 0.0}
+  scale: 1.0             # the LQR's commands are mostly saturated: room to move
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}  # gamma: hyperparams.gamma
-eval: {freq_steps: 100000, episodes: 30}  # validation roads; 30 cover road x load x speed once
+eval: {freq_steps: 200000, episodes: 30}  # validation roads; 30 cover road x load x speed once
 checkpoint_freq_steps: 100000
 policy: MlpPolicy
 algos:
   ppo:
     n_envs: 16
-    timesteps: 2000000    # about 7k steps/s on one core
-    policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -0.5}
+    timesteps: 3000000    # about 5k steps/s on one core
+    policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -1.0}
     hyperparams:
       learning_rate: 3.0e-4
-      n_steps: 512        # rollout 16 x 512 = 8192 steps, 8 minibatches of 1024
-      batch_size: 1024
+      n_steps: 1024       # rollout 16 x 1024 = 16384 steps, 8 minibatches of 2048
+      batch_size: 2048
       n_epochs: 10
-      gamma: 0.99
-      gae_lambda: 0.9
+      gamma: 0.9          # the comfort reward answers an action within ~0.1 s
+      gae_lambda: 0.8
       clip_range: 0.2
       ent_coef: 0.0
   sac:

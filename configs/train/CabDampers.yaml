@@ -20,7 +20,7 @@ env_kwargs:
 residual:
   family: clipped_lqr
   params: {rho: 1.0, q_stroke: 1.0, w_x: 2.0}
-  scale: 0.5
+  scale: 1.0             # the LQR's commands are saturated ~70 % of the time: room to move
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}  # gamma: hyperparams.gamma
 eval: {freq_steps: 200000, episodes: 30}  # validation roads; 30 cover road x load x speed once
 checkpoint_freq_steps: 100000
@@ -29,9 +29,9 @@ algos:
   ppo:
     n_envs: 16
     timesteps: 3000000    # about 5k steps/s on one core
-    policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -2.0}
+    policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -1.0}
     hyperparams:
-      learning_rate: 1.0e-4
+      learning_rate: 3.0e-4
       n_steps: 1024       # rollout 16 x 1024 = 16384 steps, 8 minibatches of 2048
       batch_size: 2048
       n_epochs: 10
