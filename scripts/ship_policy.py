@@ -43,7 +43,8 @@ def main(argv: list[str] | None = None) -> int:
             f"model (step {best['steps']:,}, validation {meta['target_metric']} "
             f"{best['target']:.4f} m/s²).", "",
             f"Training wall clock: {meta['wall_clock_s'] / 60:.1f} min "
-            f"({meta.get('steps_per_s') or 0:,.0f} steps/s) on this project's 2-core machine.",
+            f"({meta['timesteps'] / meta['wall_clock_s']:,.0f} steps/s including validation) "
+            "on this project's 2-core machine, sharing it with other runs.",
             "", "Reproduce (from the repository root):", "",
             "```sh", f"ride-env train --env {cfg['env']} --algo {cfg['algo']} "
             f"--seed {cfg['seed']} --timesteps {cfg['timesteps']}",
