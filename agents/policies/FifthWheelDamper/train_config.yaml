@@ -1,0 +1,38 @@
+algo: ppo
+env: FifthWheelDamper
+n_envs: 16
+timesteps: 2000000
+seed: 0
+env_kwargs:
+  full_state: true
+  stroke_penalty_weight: 100.0
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+  gamma: 0.9
+eval:
+  freq_steps: 200000
+  episodes: 30
+checkpoint_freq_steps: 100000
+policy: MlpPolicy
+policy_kwargs:
+  net_arch: [128, 128]
+  activation_fn: tanh
+  log_std_init: -1.0
+hyperparams:
+  learning_rate: 0.0003
+  n_steps: 1024
+  batch_size: 2048
+  n_epochs: 10
+  gamma: 0.9
+  gae_lambda: 0.8
+  clip_range: 0.2
+  ent_coef: 0.0
+residual:
+  family: clipped_lqr
+  params:
+    rho: 0.01
+    q_stroke: 0.0
+    w_x: 1.0
+  scale: 1.0
