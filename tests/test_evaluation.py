@@ -248,3 +248,21 @@ def test_zero_residual_reproduces_the_base_controller():
         check_residual({"family": "add"})
     with pytest.raises(ValueError, match=r"residual\.scale"):
         check_residual({"family": "clipped_lqr", "scale": 5})
+
+
+def test_reward_weights_against_the_weighted_samples():
+    """comfort = −(w_z Σ a_wz² + w_x Σ a_wx²) / (n_sub a_ref²) over the step's samples."""
+    from ride_env.envs import RideBatch
+
+    for weights in ((1.0, 0.0), (0.5, 2.0)):
+        core = RideBatch(make_task("SeatDamper", reward_weights=weights, **TINY), 2)
+        rngs = [np.random.default_rng(s) for s in (1, 2)]
+        core.reset([0, 1], rngs, [None, None])
+        _, _, _, info = core.step(np.zeros((2, 1)), rngs)
+        y = core.last_samples
+        idx = core.sample_index
+        wz, wx = y[:, idx["driver_vertical_acc_wk"]], y[:, idx["driver_longitudinal_acc_wd"]]
+        expect = -(weights[0] * (wz**2).sum(1) + weights[1] * (wx**2).sum(1)) / (10 * 0.45**2)
+        np.testing.assert_allclose(info["reward_comfort"], expect, rtol=1e-12)
+    with pytest.raises(ValueError, match="reward_weights"):
+        make_task("SeatDamper", reward_weights=(0.0, 0.0))

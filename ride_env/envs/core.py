@@ -180,7 +180,6 @@ class RideBatch:
         self._out = {name: i for i, name in enumerate(outputs)}
         self._i_stroke = np.array([self._out[s] for s in strokes])
         self._i_rate = np.array([self._out[s] for s in rates])
-        self._i_force = np.array([self._out[s] for s in forces])
         self._i_sensor = np.array([self._out[s] for s in self._sensor_names])
         self.sim = Simulator(self.model, self.dt_s, dampers=dampers, outputs=outputs)
         self._warm_outputs = [*self._sensor_names, *strokes, *rates]
