@@ -38,7 +38,9 @@ seeds ``seed .. seed + n_envs - 1``) inside ``VecNormalize``, evaluates every
 ``eval.freq_steps`` on the **validation** roads (:func:`~ride_env.envs.validation_scenarios`,
 never the held-out evaluation roads) and keeps the model with the lowest mean target
 metric of the task (``task.target_metric``: ``a_wz_m_s2`` for SeatDamper, ``a_v_m_s2``
-otherwise). Output directory::
+otherwise) among those within the benchmark's stroke rule (no damper beyond its usable
+stroke more than 0.5 % of the time; any model within it ranks before every model beyond
+it). Output directory::
 
     out_dir/
       model.zip, vecnormalize.pkl            the shipped artefact: the BEST validation model
@@ -730,7 +732,9 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     ``VALIDATION_SEED_BASE``), run in one batch with the deterministic policy on
     observations normalised by ``vecnorm``'s statistics (not updated). Returns
     ``{metric: mean}`` for :data:`METRICS` and ``return`` (mean undiscounted episode return,
-    unnormalised), ``target`` (the mean of ``task.target_metric``). With ``residual`` the
+    unnormalised), ``target`` (the mean of ``task.target_metric``) and ``exceedance`` (the
+    largest mean fraction of physics samples a damper spends beyond its usable stroke, as
+    in :mod:`agents.evaluation`). With ``residual`` the
     policy acts as in :class:`agents.residual.ResidualAction` (base action appended to the
     observation, then added to the output).
     """
@@ -745,6 +749,10 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     obs = core.reset(list(range(episodes)), rngs, [opt for _, opt in scen])
     ret = np.zeros(episodes)
     info: dict[str, Any] = {}
+    idx = core.sample_index
+    i_stroke = [idx[f"{d.element}_stroke"] for d in task.dampers]
+    limit = np.array([d.stroke_limit_m for d in task.dampers])[None, :, None]
+    over = np.zeros((episodes, len(i_stroke)))
     for _ in range(task.episode_steps):
         base = None
         if res is not None:
@@ -756,7 +764,12 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
             a = res.combine(base, a)
         obs, rew, _, info = core.step(a, rngs)
         ret += rew
+        y = core.last_samples
+        assert y is not None
+        over += (np.abs(y[:, i_stroke]) > limit).sum(axis=2)
     out = {k: float(np.mean(info[k])) for k in METRICS}
+    n_samples = task.episode_steps * task.steps_per_action
+    out["exceedance"] = float((over / n_samples).mean(axis=0).max())
     out["return"] = float(ret.mean())
     out["target"] = out[task.target_metric]
     return out
@@ -861,6 +874,13 @@ def _git_commit() -> str | None:
     return (r.stdout.strip() or None) if r.returncode == 0 else None
 
 
+def _rank(m: Mapping[str, Any]) -> tuple[bool, float]:
+    """Model selection: within the stroke rule first (agents.evaluation), then the target."""
+    from agents.evaluation import STROKE_EXCEEDANCE_LIMIT
+
+    return (m.get("exceedance", 0.0) > STROKE_EXCEEDANCE_LIMIT, m["target"])
+
+
 class _Run:
     """State of one training session (validation history, best model, checkpoints)."""
 
@@ -888,12 +908,12 @@ class _Run:
         rec = {"steps": int(steps), "wall_clock_s": self.wall_clock_s(), **m}
         self.evaluations.append(rec)
         self.last_eval = steps
-        if self.best is None or m["target"] < self.best["target"]:
+        if self.best is None or _rank(m) < _rank(self.best):
             self.best = dict(rec)
             self._save_best(model, vecnorm, rec)
         logger = getattr(model, "_logger", None)  # set by learn()
         if logger is not None:
-            for k in (*METRICS, "return", "target"):
+            for k in (*METRICS, "return", "target", "exceedance"):
                 logger.record(f"eval/{k}", m[k])
             logger.record("eval/best_target", self.best["target"])
             logger.dump(steps)
@@ -925,7 +945,8 @@ class _Run:
             "episodes": self.cfg.eval.episodes, "seeds": [scen[0][0], scen[-1][0]],
             "steps": [e["steps"] for e in ev],
             "wall_clock_s": [e["wall_clock_s"] for e in ev],
-            "metrics": {k: [e[k] for e in ev] for k in (*METRICS, "return")},
+            "metrics": {k: [e.get(k) for e in ev] for k in (*METRICS, "return",
+                                                             "exceedance")},
             "best": self.best,
         })
 

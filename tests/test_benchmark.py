@@ -159,8 +159,7 @@ def test_shipped_policies_load_evaluate_deterministically_and_match_their_config
         assert cfg.residual == shipped_cfg.residual and cfg.env_kwargs == shipped_cfg.env_kwargs
         if cfg.residual:
             fam = cfg.residual["family"]
-            assert cfg.residual["params"] == pytest.approx(tuned[task]["controllers"][fam]
-                                                           ["params"])
+            assert cfg.residual["params"] == tuned[task]["controllers"][fam]["params"]
         t = make_task(task, episode_s=0.3, warmup_s=0.3)
         scen = validation_scenarios(2, t)
         a = rollout(t, policy_spec(path), scen).metrics

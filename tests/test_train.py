@@ -74,7 +74,7 @@ def test_every_shipped_config_loads_for_every_algo(task):
         from agents.tuning import load_tuned
 
         tuned = load_tuned()[task]["controllers"][ppo.residual["family"]]["params"]
-        assert ppo.residual["params"] == pytest.approx(tuned)
+        assert ppo.residual["params"] == tuned
 
 
 def test_ids_and_task_names_are_accepted():
@@ -136,8 +136,8 @@ def test_config_rejects_bad_values_naming_path_value_and_rule(tmp_path):
     raw["env"] = "SeatDampers"
     assert "env: 'SeatDampers' is not allowed; allowed: SeatDamper" in _err(tmp_path, raw)
     raw = yaml.safe_load((ROOT / "configs/train/SeatDamper.yaml").read_text())
-    raw["normalize"]["gamma"] = 0.9
-    assert "normalize.gamma: 0.9 is not allowed; the reward normaliser must discount like " \
+    raw["normalize"]["gamma"] = 0.95
+    assert "normalize.gamma: 0.95 is not allowed; the reward normaliser must discount like " \
            "the algorithm" in _err(tmp_path, raw)
     with pytest.raises(ConfigError, match=r"--algo: 'a2c' is not allowed; allowed: ppo, sac"):
         load_train_config(ROOT / "configs/train/SeatDamper.yaml", algo="a2c")

@@ -8,13 +8,13 @@
 # plain policy with the same hyperparameters.
 ride_env/SeatDamper-v0:
   n_envs: 16
-  n_timesteps: 3000000
+  n_timesteps: 2000000
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.9}"
   env_kwargs:
     full_state: true
     reward_weights: [1.0, 0.0]
-    stroke_penalty_weight: 100.0
+    stroke_penalty_weight: 500.0
   learning_rate: 0.0001
   n_steps: 1024
   batch_size: 2048
@@ -26,13 +26,13 @@ ride_env/SeatDamper-v0:
   policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-2.0)"
 ride_env/CabDampers-v0:
   n_envs: 16
-  n_timesteps: 3000000
+  n_timesteps: 2000000
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.9}"
   env_kwargs:
     full_state: true
-    stroke_penalty_weight: 100.0
-  learning_rate: 0.0003
+    stroke_penalty_weight: 2000.0
+  learning_rate: 0.0001
   n_steps: 1024
   batch_size: 2048
   n_epochs: 10
@@ -40,7 +40,7 @@ ride_env/CabDampers-v0:
   gae_lambda: 0.8
   clip_range: 0.2
   ent_coef: 0.0
-  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-1.0)"
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-2.0)"
 ride_env/FifthWheelDamper-v0:
   n_envs: 16
   n_timesteps: 3000000
@@ -60,12 +60,12 @@ ride_env/FifthWheelDamper-v0:
   policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-1.0)"
 ride_env/AllDampers-v0:
   n_envs: 16
-  n_timesteps: 3000000
+  n_timesteps: 2400000
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.9}"
   env_kwargs:
     full_state: true
-    stroke_penalty_weight: 100.0
+    stroke_penalty_weight: 2000.0
   learning_rate: 0.0003
   n_steps: 1024
   batch_size: 2048

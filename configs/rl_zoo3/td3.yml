@@ -14,7 +14,7 @@ ride_env/SeatDamper-v0:
   env_kwargs:
     full_state: true
     reward_weights: [1.0, 0.0]
-    stroke_penalty_weight: 100.0
+    stroke_penalty_weight: 500.0
   noise_type: normal
   noise_std: 0.1
   learning_rate: 0.001
@@ -36,7 +36,7 @@ ride_env/CabDampers-v0:
   normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
   env_kwargs:
     full_state: true
-    stroke_penalty_weight: 100.0
+    stroke_penalty_weight: 2000.0
   noise_type: normal
   noise_std: 0.1
   learning_rate: 0.001
@@ -80,7 +80,7 @@ ride_env/AllDampers-v0:
   normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
   env_kwargs:
     full_state: true
-    stroke_penalty_weight: 100.0
+    stroke_penalty_weight: 2000.0
   noise_type: normal
   noise_std: 0.1
   learning_rate: 0.001

@@ -14,7 +14,7 @@ seed: 0
 env_kwargs:
   full_state: true        # observe the model state, the information the classical controllers get
   reward_weights: [1.0, 0.0]   # reward the seat's own axis (a_wz); a_wx is road noise to it
-  stroke_penalty_weight: 100.0 # keep within the usable stroke (the benchmark's 0.5 % rule)
+  stroke_penalty_weight: 500.0 # keep within the usable stroke: the benchmark allows 0.5 % of the time beyond
 # The shipped policy is a residual on top of the tuned clipped LQR (configs/baselines/
 # tuned.yaml, SeatDamper.clipped_lqr): a = clip(a_LQR + scale * pi(obs, a_LQR), -1, 1).
 # Remove this block to learn from scratch (docs/BENCHMARKS.md: what that reaches).
@@ -29,7 +29,7 @@ policy: MlpPolicy
 algos:
   ppo:
     n_envs: 16
-    timesteps: 3000000    # about 5k steps/s on one core
+    timesteps: 2000000    # about 5k steps/s on one core
     policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -2.0}
     hyperparams:
       learning_rate: 1.0e-4
