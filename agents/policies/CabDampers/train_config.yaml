@@ -5,7 +5,7 @@ timesteps: 1200000
 seed: 0
 env_kwargs:
   full_state: true
-  stroke_penalty_weight: 100.0
+  stroke_penalty_weight: 2000.0
 normalize:
   norm_obs: true
   norm_reward: true
@@ -19,9 +19,9 @@ policy: MlpPolicy
 policy_kwargs:
   net_arch: [128, 128]
   activation_fn: tanh
-  log_std_init: -1.0
+  log_std_init: -2.0
 hyperparams:
-  learning_rate: 0.0003
+  learning_rate: 0.0001
   n_steps: 1024
   batch_size: 2048
   n_epochs: 10
@@ -30,9 +30,8 @@ hyperparams:
   clip_range: 0.2
   ent_coef: 0.0
 residual:
-  family: clipped_lqr
+  family: hybrid
   params:
-    rho: 1.0
-    q_stroke: 1.0
-    w_x: 2.0
-  scale: 1.0
+    alpha: 0.75
+    c_h_N_s_per_m: [20000.0, 20000.0]
+  scale: 0.5
