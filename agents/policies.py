@@ -36,8 +36,8 @@ SHIPPED_DIR = Path(__file__).resolve().parent / "policies"
 #: reward and the training distribution. They do not change what the policy observes or
 #: the vehicle it acts on, so it is evaluated on the task as registered.
 TRAINING_ONLY_FIELDS = ("reward_reference_m_s2", "reward_weights", "stroke_penalty_weight",
-                        "episode_s", "warmup_s", "roads", "speed_range_m_s", "loads",
-                        "exact_road")
+                        "stroke_penalty_start", "episode_s", "warmup_s", "roads",
+                        "speed_range_m_s", "loads", "exact_road")
 
 
 class PolicyFiles:

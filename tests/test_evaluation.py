@@ -266,3 +266,21 @@ def test_reward_weights_against_the_weighted_samples():
         np.testing.assert_allclose(info["reward_comfort"], expect, rtol=1e-12)
     with pytest.raises(ValueError, match="reward_weights"):
         make_task("SeatDamper", reward_weights=(0.0, 0.0))
+
+
+def test_stroke_penalty_start_against_the_recorded_strokes():
+    """penalty = w Σ_samples ((|Δ| / (start·Δmax) − 1)⁺)² / n_sub."""
+    from ride_env.envs import RideBatch
+
+    core = RideBatch(make_task("SeatDamper", stroke_penalty_start=0.05,
+                               stroke_penalty_weight=7.0, **TINY), 2)
+    rngs = [np.random.default_rng(s) for s in (1, 2)]
+    core.reset([0, 1], rngs, [{"road": "iso_c"}, {"road": "iso_c"}])
+    for _ in range(5):
+        _, _, _, info = core.step(np.ones((2, 1)), rngs)
+    d = core.last_samples[:, core.sample_index["seat_stroke"]]
+    over = np.maximum(np.abs(d) / (0.05 * 0.05) - 1.0, 0.0)
+    np.testing.assert_allclose(info["reward_stroke"], -7.0 * (over**2).sum(1) / 10, rtol=1e-12)
+    assert np.all(info["reward_stroke"] < 0)
+    with pytest.raises(ValueError, match="stroke_penalty_start"):
+        make_task("SeatDamper", stroke_penalty_start=1.5)

@@ -13,7 +13,8 @@ algo: ppo
 seed: 0
 env_kwargs:
   full_state: true        # observe the model state, the information the classical controllers get
-  stroke_penalty_weight: 2000.0 # keep within the usable strokes: the benchmark allows 0.5 % of the time beyond
+  stroke_penalty_weight: 500.0 # keep within the usable strokes: the benchmark allows 0.5 % of the time beyond
+  stroke_penalty_start: 0.8    # ... so penalise from 80 % of each stroke (a margin to the stops)
 # The shipped policy is a residual on top of the tuned clipped LQR (configs/baselines/
 # tuned.yaml, AllDampers.clipped_lqr): a = clip(a_LQR + scale * pi(obs, a_LQR), -1, 1).
 # Remove this block to learn from scratch (docs/BENCHMARKS.md: what that reaches).
@@ -28,7 +29,7 @@ policy: MlpPolicy
 algos:
   ppo:
     n_envs: 16
-    timesteps: 2400000    # about 5k steps/s on one core
+    timesteps: 1600000    # about 5k steps/s on one core
     policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -1.0}
     hyperparams:
       learning_rate: 3.0e-4

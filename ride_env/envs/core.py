@@ -204,7 +204,8 @@ class RideBatch:
         # w_s · Σ_dampers mean_samples ((|Δ|/Δ_max − 1)⁺)²
         self._comfort_scale = 1.0 / (self.n_sub * task.reward_reference_m_s2**2)
         self._penalty_scale = task.stroke_penalty_weight / self.n_sub
-        self._inv_limit = (1.0 / self.stroke_limit)[None, :, None]
+        # the penalty starts at stroke_penalty_start × the usable stroke
+        self._inv_limit = (1.0 / (self.stroke_limit * task.stroke_penalty_start))[None, :, None]
         self._half_span = 0.5 * (self.c_max - self.c_min)
         self._speed = np.zeros(self.n)
         # compiled bookkeeping (sensor observations without noise; numba optional)

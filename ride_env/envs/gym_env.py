@@ -76,15 +76,18 @@ _MANUAL = """
     Per control step, from the causal ISO 2631-1 filters (Wk vertical, Wd longitudinal) at
     the physics rate, averaged over the step's physics samples:
 
-        r = −(w_x a_wx² + w_z a_wz²) / a_ref² − w_s · Σ_dampers (max(|Δ| − Δ_max, 0) / Δ_max)²
+        r = −(w_x a_wx² + w_z a_wz²) / a_ref² − w_s · Σ_dampers (max(|Δ| − Δ_p, 0) / Δ_p)²
 
-    with a_ref = 0.45 m/s² (the thesis's nominal driver a_v), w_s = 10 and
+    with a_ref = 0.45 m/s² (the thesis's nominal driver a_v), w_s = 10
+    (``stroke_penalty_weight``), Δ_p = ``stroke_penalty_start`` × Δ_max (default 1: the
+    usable stroke) and
     ``reward_weights`` (w_z, w_x) = (1, 1). The episode's mean comfort term is then
     −a_v²/a_ref², so a_v = a_ref·√(−mean comfort reward); ``reward_weights=(1, 0)``
     rewards the vertical axis only (the only one a seat damper changes).
     ``info`` holds ``reward_comfort``, ``reward_stroke``, the running ISO metrics of the
     episode (``a_wz_m_s2``, ``a_wx_m_s2``, ``a_v_m_s2``, ``trailer_a_wz_m_s2``), the actual
-    damper coefficients, the strokes, ``stroke_over_limit`` and ``action_clipped``, and the
+    damper coefficients, the strokes, ``stroke_over_limit`` (a stroke beyond Δ_p in the
+    step) and ``action_clipped``, and the
     episode's ``road``, ``speed_m_s`` and ``trailer_load``.
 
     ## Starting State
@@ -106,8 +109,9 @@ _MANUAL = """
 
     Every field of :class:`ride_env.envs.RideTask` may be passed to ``gym.make``:
     ``episode_s``, ``warmup_s``, ``control_hz``, ``physics_hz``, ``roads``,
-    ``speed_range_m_s``, ``loads``, ``reward_reference_m_s2``, ``stroke_penalty_weight``,
-    ``sensor_noise``, ``full_state``, ``dampers``, ``config``, ``overrides``, ``exact_road``;
+    ``speed_range_m_s``, ``loads``, ``reward_reference_m_s2``, ``reward_weights``,
+    ``stroke_penalty_weight``, ``stroke_penalty_start``, ``sensor_noise``, ``full_state``,
+    ``dampers``, ``config``, ``overrides``, ``exact_road``, ``events``, ``target_metric``;
     and ``render_mode="rgb_array"`` (a side view of the truck with exaggerated motion and
     the live signals).
 

@@ -80,6 +80,9 @@ class RideTask:
         reward_weights: weights (w_z, w_x) of a_wz² and a_wx² in the comfort reward
             (default (1, 1): the driver's a_v²; (1, 0) rewards the seat's own axis only).
         stroke_penalty_weight: weight of the stroke-limit penalty.
+        stroke_penalty_start: fraction of each usable stroke where the penalty starts
+            (default 1: at the limit; 0.8 penalises from 80 % of it, so that a policy
+            keeps a margin to the end stops).
         sensor_noise: standard deviation of Gaussian noise on the scaled sensors.
         full_state: observe the full model state instead of the sensors.
         exact_road: exact per-axle road series (fast; memory 5 floats per physics step
@@ -106,6 +109,7 @@ class RideTask:
     reward_reference_m_s2: float = 0.45
     reward_weights: tuple[float, float] = (1.0, 1.0)
     stroke_penalty_weight: float = 10.0
+    stroke_penalty_start: float = 1.0
     sensor_noise: float = 0.0
     full_state: bool = False
     exact_road: bool | None = None
@@ -135,6 +139,9 @@ class RideTask:
             raise ValueError("a task needs at least one controlled damper")
         if self.reward_reference_m_s2 <= 0 or self.stroke_penalty_weight < 0:
             raise ValueError("reward_reference_m_s2 must be > 0 and stroke_penalty_weight >= 0")
+        if not 0.0 < self.stroke_penalty_start <= 1.0:
+            raise ValueError(f"stroke_penalty_start must lie in (0, 1], got "
+                             f"{self.stroke_penalty_start!r}")
         wz, wx = self.reward_weights
         if not (wz >= 0 and wx >= 0 and wz + wx > 0):
             raise ValueError(f"reward_weights must be two weights >= 0, not both 0, got "
