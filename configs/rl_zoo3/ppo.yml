@@ -60,12 +60,13 @@ ride_env/FifthWheelDamper-v0:
   policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-1.0)"
 ride_env/AllDampers-v0:
   n_envs: 16
-  n_timesteps: 2400000
+  n_timesteps: 1600000
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.9}"
   env_kwargs:
     full_state: true
-    stroke_penalty_weight: 2000.0
+    stroke_penalty_weight: 500.0
+    stroke_penalty_start: 0.8
   learning_rate: 0.0003
   n_steps: 1024
   batch_size: 2048

@@ -65,7 +65,8 @@ ride_env/AllDampers-v0:
   normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
   env_kwargs:
     full_state: true
-    stroke_penalty_weight: 2000.0
+    stroke_penalty_weight: 500.0
+    stroke_penalty_start: 0.8
   learning_rate: 0.001
   buffer_size: 300000
   batch_size: 256
