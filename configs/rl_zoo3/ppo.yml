@@ -15,6 +15,7 @@ ride_env/SeatDamper-v0:
     full_state: true
     reward_weights: [1.0, 0.0]
     stroke_penalty_weight: 500.0
+    stroke_penalty_start: 0.8
   learning_rate: 0.0001
   n_steps: 1024
   batch_size: 2048

@@ -15,6 +15,7 @@ env_kwargs:
   full_state: true        # observe the model state, the information the classical controllers get
   reward_weights: [1.0, 0.0]   # reward the seat's own axis (a_wz); a_wx is road noise to it
   stroke_penalty_weight: 500.0 # keep within the usable stroke: the benchmark allows 0.5 % of the time beyond
+  stroke_penalty_start: 0.8    # ... so penalise from 80 % of the stroke (a margin to the stops)
 # The shipped policy is a residual on top of the tuned clipped LQR (configs/baselines/
 # tuned.yaml, SeatDamper.clipped_lqr): a = clip(a_LQR + scale * pi(obs, a_LQR), -1, 1).
 # Remove this block to learn from scratch (docs/BENCHMARKS.md: what that reaches).

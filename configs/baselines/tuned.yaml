@@ -1,0 +1,375 @@
+generated_by: python scripts/tune_baselines.py --families passive_best skyhook_on_off skyhook_continuous
+  groundhook hybrid add mixed_sh_add
+date: '2026-12-12'
+method: coordinate descent on validation roads (agents/tuning.py); objective = mean ratio of the task's
+  target metric to passive
+tasks:
+  SeatDamper:
+    target_metric: a_wz_m_s2
+    episodes: 30
+    episode_s: 20.0
+    seeds:
+    - 500000
+    - 500001
+    - 500002
+    - 500003
+    - 500004
+    - 500005
+    - 500006
+    - 500007
+    - 500008
+    - 500009
+    - 500010
+    - 500011
+    - 500012
+    - 500013
+    - 500014
+    - 500015
+    - 500016
+    - 500017
+    - 500018
+    - 500019
+    - 500020
+    - 500021
+    - 500022
+    - 500023
+    - 500024
+    - 500025
+    - 500026
+    - 500027
+    - 500028
+    - 500029
+    passive_target_mean: 0.37763501109324715
+    controllers:
+      clipped_lqr:
+        params:
+          rho: 3.1622776601683795
+          q_stroke: 0.1
+          w_x: 1.0
+        objective: 0.6633200426207105
+        ratio_to_passive: 0.6633200426207105
+        exceedance: 0.004951666666666666
+        evaluations: 25
+      passive_best:
+        params:
+          c_N_s_per_m:
+          - 894.4271909999161
+        objective: 0.8989861375068136
+        ratio_to_passive: 0.8989861375068136
+        exceedance: 0.0017250000000000002
+        evaluations: 8
+      skyhook_on_off:
+        params:
+          c_off_N_s_per_m:
+          - 200.0
+        objective: 1.320807349391703
+        ratio_to_passive: 1.320807349391703
+        exceedance: 0.0009383333333333333
+        evaluations: 7
+      skyhook_continuous:
+        params:
+          c_sky_N_s_per_m:
+          - 1473.6125994561548
+        objective: 0.7318249435648817
+        ratio_to_passive: 0.7318249435648817
+        exceedance: 0.004213333333333334
+        evaluations: 8
+      groundhook:
+        params:
+          c_ground_N_s_per_m:
+          - 4000.0
+        objective: 3.8383775754917893
+        ratio_to_passive: 1.9487109088251227
+        exceedance: 0.009448333333333333
+        evaluations: 8
+      hybrid:
+        params:
+          alpha: 1.0
+          c_h_N_s_per_m:
+          - 1473.6125994561548
+        objective: 0.7318249435648817
+        ratio_to_passive: 0.7318249435648817
+        exceedance: 0.004213333333333334
+        evaluations: 24
+      add:
+        params:
+          c_off_N_s_per_m:
+          - 542.8835233189814
+        objective: 0.7871713171690492
+        ratio_to_passive: 0.7871713171690492
+        exceedance: 0.0037749999999999997
+        evaluations: 7
+      mixed_sh_add:
+        params:
+          alpha_switch_rad_s: 3.141592653589793
+          c_off_N_s_per_m:
+          - 200.0
+        objective: 0.7644426269706187
+        ratio_to_passive: 0.7644426269706187
+        exceedance: 0.0044533333333333334
+        evaluations: 13
+    wall_clock_s: 243.2
+  CabDampers:
+    target_metric: a_v_m_s2
+    episodes: 30
+    episode_s: 20.0
+    seeds:
+    - 500000
+    - 500001
+    - 500002
+    - 500003
+    - 500004
+    - 500005
+    - 500006
+    - 500007
+    - 500008
+    - 500009
+    - 500010
+    - 500011
+    - 500012
+    - 500013
+    - 500014
+    - 500015
+    - 500016
+    - 500017
+    - 500018
+    - 500019
+    - 500020
+    - 500021
+    - 500022
+    - 500023
+    - 500024
+    - 500025
+    - 500026
+    - 500027
+    - 500028
+    - 500029
+    passive_target_mean: 0.5834234712001075
+    controllers:
+      clipped_lqr:
+        params:
+          rho: 1.0
+          q_stroke: 1.0
+          w_x: 2.0
+        objective: 0.8553675281462191
+        ratio_to_passive: 0.8553675281462191
+        exceedance: 0.0
+        evaluations: 33
+      passive_best:
+        params:
+          c_N_s_per_m:
+          - 20000.0
+          - 20000.0
+        objective: 0.8446434476393686
+        ratio_to_passive: 0.8446434476393686
+        exceedance: 0.0
+        evaluations: 21
+      skyhook_on_off:
+        params:
+          c_off_N_s_per_m:
+          - 20000.0
+          - 12987.93798338865
+        objective: 0.844570448831465
+        ratio_to_passive: 0.844570448831465
+        exceedance: 0.0
+        evaluations: 24
+      skyhook_continuous:
+        params:
+          c_sky_N_s_per_m:
+          - 20000.0
+          - 20000.0
+        objective: 0.8808558690865393
+        ratio_to_passive: 0.8808558690865393
+        exceedance: 0.0005083333333333333
+        evaluations: 21
+      groundhook:
+        params:
+          c_ground_N_s_per_m:
+          - 20000.0
+          - 20000.0
+        objective: 1.1481178999873272
+        ratio_to_passive: 1.1481178999873272
+        exceedance: 0.004965
+        evaluations: 21
+      hybrid:
+        params:
+          alpha: 0.75
+          c_h_N_s_per_m:
+          - 20000.0
+          - 20000.0
+        objective: 0.842796164578631
+        ratio_to_passive: 0.842796164578631
+        exceedance: 0.0
+        evaluations: 37
+      add:
+        params:
+          c_off_N_s_per_m:
+          - 20000.0
+          - 20000.0
+        objective: 0.8446434476393686
+        ratio_to_passive: 0.8446434476393686
+        exceedance: 0.0
+        evaluations: 24
+      mixed_sh_add:
+        params:
+          alpha_switch_rad_s: 50.265482457436704
+          c_off_N_s_per_m:
+          - 20000.0
+          - 20000.0
+        objective: 0.8446434476393686
+        ratio_to_passive: 0.8446434476393686
+        exceedance: 0.0
+        evaluations: 37
+    wall_clock_s: 799.3
+  FifthWheelDamper:
+    target_metric: a_v_m_s2
+    episodes: 30
+    episode_s: 20.0
+    seeds:
+    - 500000
+    - 500001
+    - 500002
+    - 500003
+    - 500004
+    - 500005
+    - 500006
+    - 500007
+    - 500008
+    - 500009
+    - 500010
+    - 500011
+    - 500012
+    - 500013
+    - 500014
+    - 500015
+    - 500016
+    - 500017
+    - 500018
+    - 500019
+    - 500020
+    - 500021
+    - 500022
+    - 500023
+    - 500024
+    - 500025
+    - 500026
+    - 500027
+    - 500028
+    - 500029
+    passive_target_mean: 0.5673694064369773
+    controllers:
+      clipped_lqr:
+        params:
+          rho: 0.01
+          q_stroke: 0.0
+          w_x: 1.0
+        objective: 0.9929913346858974
+        ratio_to_passive: 0.9929913346858974
+        exceedance: 0.0
+        evaluations: 32
+      passive_best:
+        params:
+          c_N_s_per_m:
+          - 40000.0
+        objective: 0.9936468151524555
+        ratio_to_passive: 0.9936468151524555
+        exceedance: 0.0
+        evaluations: 8
+      skyhook_on_off:
+        params:
+          c_off_N_s_per_m:
+          - 24278.489240116694
+        objective: 0.9936041379207381
+        ratio_to_passive: 0.9936041379207381
+        exceedance: 0.0
+        evaluations: 7
+      skyhook_continuous:
+        params:
+          c_sky_N_s_per_m:
+          - 40000.0
+        objective: 0.9943698820590728
+        ratio_to_passive: 0.9943698820590728
+        exceedance: 0.0
+        evaluations: 8
+      groundhook:
+        params:
+          c_ground_N_s_per_m:
+          - 40000.0
+        objective: 1.0052283688108898
+        ratio_to_passive: 1.0052283688108898
+        exceedance: 0.0002916666666666667
+        evaluations: 8
+      hybrid:
+        params:
+          alpha: 0.75
+          c_h_N_s_per_m:
+          - 40000.0
+        objective: 0.9939663335117742
+        ratio_to_passive: 0.9939663335117742
+        exceedance: 0.0
+        evaluations: 24
+      add:
+        params:
+          c_off_N_s_per_m:
+          - 24278.489240116694
+        objective: 0.9935811245092163
+        ratio_to_passive: 0.9935811245092163
+        exceedance: 0.0
+        evaluations: 7
+      mixed_sh_add:
+        params:
+          alpha_switch_rad_s: 25.132741228718345
+          c_off_N_s_per_m:
+          - 3295.0979448841317
+        objective: 0.9931667270394454
+        ratio_to_passive: 0.9931667270394454
+        exceedance: 0.0
+        evaluations: 19
+    wall_clock_s: 391.0
+  AllDampers:
+    target_metric: a_v_m_s2
+    episodes: 30
+    episode_s: 20.0
+    seeds:
+    - 500000
+    - 500001
+    - 500002
+    - 500003
+    - 500004
+    - 500005
+    - 500006
+    - 500007
+    - 500008
+    - 500009
+    - 500010
+    - 500011
+    - 500012
+    - 500013
+    - 500014
+    - 500015
+    - 500016
+    - 500017
+    - 500018
+    - 500019
+    - 500020
+    - 500021
+    - 500022
+    - 500023
+    - 500024
+    - 500025
+    - 500026
+    - 500027
+    - 500028
+    - 500029
+    passive_target_mean: 0.5673694087935541
+    controllers:
+      clipped_lqr:
+        params:
+          rho: 0.03162277660168379
+          q_stroke: 1.0
+          w_x: 0.0
+        objective: 0.7905681723280169
+        ratio_to_passive: 0.7905681723280169
+        exceedance: 0.004938333333333334
+        evaluations: 33
+    wall_clock_s: 204.9
