@@ -1,5 +1,6 @@
-generated_by: python scripts/tune_baselines.py --families passive_best skyhook_on_off skyhook_continuous
-  groundhook hybrid add mixed_sh_add
+generated_by: 'python scripts/tune_baselines.py (run in three parts on a shared machine: --families clipped_lqr
+  for every task, then the other families for SeatDamper, CabDampers, FifthWheelDamper, then for AllDampers;
+  the same result as one run)'
 date: '2026-12-12'
 method: coordinate descent on validation roads (agents/tuning.py); objective = mean ratio of the task's
   target metric to passive
@@ -41,15 +42,6 @@ tasks:
     - 500029
     passive_target_mean: 0.37763501109324715
     controllers:
-      clipped_lqr:
-        params:
-          rho: 3.1622776601683795
-          q_stroke: 0.1
-          w_x: 1.0
-        objective: 0.6633200426207105
-        ratio_to_passive: 0.6633200426207105
-        exceedance: 0.004951666666666666
-        evaluations: 25
       passive_best:
         params:
           c_N_s_per_m:
@@ -108,6 +100,15 @@ tasks:
         ratio_to_passive: 0.7644426269706187
         exceedance: 0.0044533333333333334
         evaluations: 13
+      clipped_lqr:
+        params:
+          rho: 3.1622776601683795
+          q_stroke: 0.1
+          w_x: 1.0
+        objective: 0.6633200426207105
+        ratio_to_passive: 0.6633200426207105
+        exceedance: 0.004951666666666666
+        evaluations: 25
     wall_clock_s: 243.2
   CabDampers:
     target_metric: a_v_m_s2
@@ -146,15 +147,6 @@ tasks:
     - 500029
     passive_target_mean: 0.5834234712001075
     controllers:
-      clipped_lqr:
-        params:
-          rho: 1.0
-          q_stroke: 1.0
-          w_x: 2.0
-        objective: 0.8553675281462191
-        ratio_to_passive: 0.8553675281462191
-        exceedance: 0.0
-        evaluations: 33
       passive_best:
         params:
           c_N_s_per_m:
@@ -220,6 +212,15 @@ tasks:
         ratio_to_passive: 0.8446434476393686
         exceedance: 0.0
         evaluations: 37
+      clipped_lqr:
+        params:
+          rho: 1.0
+          q_stroke: 1.0
+          w_x: 2.0
+        objective: 0.8553675281462191
+        ratio_to_passive: 0.8553675281462191
+        exceedance: 0.0
+        evaluations: 33
     wall_clock_s: 799.3
   FifthWheelDamper:
     target_metric: a_v_m_s2
@@ -258,15 +259,6 @@ tasks:
     - 500029
     passive_target_mean: 0.5673694064369773
     controllers:
-      clipped_lqr:
-        params:
-          rho: 0.01
-          q_stroke: 0.0
-          w_x: 1.0
-        objective: 0.9929913346858974
-        ratio_to_passive: 0.9929913346858974
-        exceedance: 0.0
-        evaluations: 32
       passive_best:
         params:
           c_N_s_per_m:
@@ -325,6 +317,15 @@ tasks:
         ratio_to_passive: 0.9931667270394454
         exceedance: 0.0
         evaluations: 19
+      clipped_lqr:
+        params:
+          rho: 0.01
+          q_stroke: 0.0
+          w_x: 1.0
+        objective: 0.9929913346858974
+        ratio_to_passive: 0.9929913346858974
+        exceedance: 0.0
+        evaluations: 32
     wall_clock_s: 391.0
   AllDampers:
     target_metric: a_v_m_s2
@@ -363,6 +364,85 @@ tasks:
     - 500029
     passive_target_mean: 0.5673694087935541
     controllers:
+      passive_best:
+        params:
+          c_N_s_per_m:
+          - 894.4271909999161
+          - 20000.0
+          - 20000.0
+          - 40000.0
+        objective: 0.8025873208378527
+        ratio_to_passive: 0.8025873208378527
+        exceedance: 0.00299
+        evaluations: 53
+      skyhook_on_off:
+        params:
+          c_off_N_s_per_m:
+          - 200.0
+          - 1500.0
+          - 12987.93798338865
+          - 40000.0
+        objective: 0.9700262859762605
+        ratio_to_passive: 0.9700262859762605
+        exceedance: 0.0011883333333333333
+        evaluations: 43
+      skyhook_continuous:
+        params:
+          c_sky_N_s_per_m:
+          - 2427.8489240116696
+          - 12987.93798338865
+          - 20000.0
+          - 40000.0
+        objective: 0.8276686953011426
+        ratio_to_passive: 0.8276686953011426
+        exceedance: 0.0033866666666666667
+        evaluations: 47
+      groundhook:
+        params:
+          c_ground_N_s_per_m:
+          - 4000.0
+          - 20000.0
+          - 3556.8933044900646
+          - 24278.489240116694
+        objective: 6.87320185393698
+        ratio_to_passive: 1.8018685206036449
+        exceedance: 0.025356666666666673
+        evaluations: 47
+      hybrid:
+        params:
+          alpha: 0.9
+          c_h_N_s_per_m:
+          - 1473.6125994561548
+          - 12987.93798338865
+          - 12987.93798338865
+          - 40000.0
+        objective: 0.739019737766469
+        ratio_to_passive: 0.739019737766469
+        exceedance: 0.004651666666666667
+        evaluations: 57
+      add:
+        params:
+          c_off_N_s_per_m:
+          - 542.8835233189814
+          - 1500.0
+          - 1500.0
+          - 8944.271909999161
+        objective: 2.4030078112546693
+        ratio_to_passive: 1.0103411445880024
+        exceedance: 0.006963333333333334
+        evaluations: 43
+      mixed_sh_add:
+        params:
+          alpha_switch_rad_s: 12.56637061435917
+          c_off_N_s_per_m:
+          - 200.0
+          - 20000.0
+          - 20000.0
+          - 40000.0
+        objective: 0.787699206979778
+        ratio_to_passive: 0.787699206979778
+        exceedance: 0.0038333333333333336
+        evaluations: 61
       clipped_lqr:
         params:
           rho: 0.03162277660168379
@@ -372,4 +452,4 @@ tasks:
         ratio_to_passive: 0.7905681723280169
         exceedance: 0.004938333333333334
         evaluations: 33
-    wall_clock_s: 204.9
+    wall_clock_s: 1987.2
