@@ -68,7 +68,7 @@ ride_env/AllDampers-v0:
     full_state: true
     stroke_penalty_weight: 500.0
     stroke_penalty_start: 0.8
-  learning_rate: 0.0003
+  learning_rate: 0.0001
   n_steps: 1024
   batch_size: 2048
   n_epochs: 10
@@ -76,4 +76,4 @@ ride_env/AllDampers-v0:
   gae_lambda: 0.8
   clip_range: 0.2
   ent_coef: 0.0
-  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-1.0)"
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-2.0)"

@@ -15,13 +15,17 @@ env_kwargs:
   full_state: true        # observe the model state, the information the classical controllers get
   stroke_penalty_weight: 500.0 # keep within the usable strokes: the benchmark allows 0.5 % of the time beyond
   stroke_penalty_start: 0.8    # ... so penalise from 80 % of each stroke (a margin to the stops)
-# The shipped policy is a residual on top of the tuned clipped LQR (configs/baselines/
-# tuned.yaml, AllDampers.clipped_lqr): a = clip(a_LQR + scale * pi(obs, a_LQR), -1, 1).
-# Remove this block to learn from scratch (docs/BENCHMARKS.md: what that reaches).
+# The shipped policy is a residual on top of the tuned hybrid skyhook-groundhook law, the
+# best classical controller of this task on the validation roads (configs/baselines/
+# tuned.yaml, AllDampers.hybrid): a = clip(a_base + scale * pi(obs, a_base), -1, 1).
+# On the clipped LQR the residual gained 9-12 % but could not be kept inside the stroke
+# rule (docs/BENCHMARKS.md).
 residual:
-  family: clipped_lqr
-  params: {rho: 0.03162277660168379, q_stroke: 1.0, w_x: 0.0}
-  scale: 1.0             # the LQR's commands are mostly saturated: room to move
+  family: hybrid
+  params:
+    alpha: 0.9
+    c_h_N_s_per_m: [1473.6125994561548, 12987.93798338865, 12987.93798338865, 40000.0]
+  scale: 0.5
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}  # gamma: hyperparams.gamma
 eval: {freq_steps: 200000, episodes: 30}  # validation roads; 30 cover road x load x speed once
 checkpoint_freq_steps: 100000
@@ -30,9 +34,9 @@ algos:
   ppo:
     n_envs: 16
     timesteps: 1600000    # about 5k steps/s on one core
-    policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -1.0}
+    policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -2.0}
     hyperparams:
-      learning_rate: 3.0e-4
+      learning_rate: 1.0e-4
       n_steps: 1024       # rollout 16 x 1024 = 16384 steps, 8 minibatches of 2048
       batch_size: 2048
       n_epochs: 10

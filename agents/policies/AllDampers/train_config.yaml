@@ -1,11 +1,12 @@
 algo: ppo
 env: AllDampers
 n_envs: 16
-timesteps: 2000000
+timesteps: 1600000
 seed: 0
 env_kwargs:
   full_state: true
-  stroke_penalty_weight: 100.0
+  stroke_penalty_weight: 500.0
+  stroke_penalty_start: 0.8
 normalize:
   norm_obs: true
   norm_reward: true
@@ -19,9 +20,9 @@ policy: MlpPolicy
 policy_kwargs:
   net_arch: [128, 128]
   activation_fn: tanh
-  log_std_init: -1.0
+  log_std_init: -2.0
 hyperparams:
-  learning_rate: 0.0003
+  learning_rate: 0.0001
   n_steps: 1024
   batch_size: 2048
   n_epochs: 10
@@ -30,9 +31,8 @@ hyperparams:
   clip_range: 0.2
   ent_coef: 0.0
 residual:
-  family: clipped_lqr
+  family: hybrid
   params:
-    rho: 0.03162277660168379
-    q_stroke: 1.0
-    w_x: 0.0
-  scale: 1.0
+    alpha: 0.9
+    c_h_N_s_per_m: [1473.6125994561548, 12987.93798338865, 12987.93798338865, 40000.0]
+  scale: 0.5

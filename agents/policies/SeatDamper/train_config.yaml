@@ -1,12 +1,13 @@
 algo: ppo
 env: SeatDamper
 n_envs: 16
-timesteps: 3000000
+timesteps: 2000000
 seed: 0
 env_kwargs:
   full_state: true
   reward_weights: [1.0, 0.0]
-  stroke_penalty_weight: 100.0
+  stroke_penalty_weight: 500.0
+  stroke_penalty_start: 0.8
 normalize:
   norm_obs: true
   norm_reward: true
