@@ -170,6 +170,14 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
         row["vs_passive"] = paired_change(v, passive["per_episode"][target])
         row["vs_best_classical"] = (paired_change(v, best["per_episode"][target])
                                     if best else None)
+    reference = next((r for r in rows if r["kind"] == "reference"), None)
+    best_passive = next((r for r in rows if r["label"] == "passive_best"), None)
+    for row in rows:
+        v = np.asarray(row["per_episode"][target])
+        row["vs_reference"] = (paired_change(v, reference["per_episode"][target])
+                               if reference else None)
+        row["vs_best_passive"] = (paired_change(v, best_passive["per_episode"][target])
+                                  if best_passive else None)
     learned = next((r for r in rows if r["kind"] == "learned"), None)
     verdict = None
     if learned is not None and best is not None:
@@ -197,6 +205,10 @@ def _pct(ch: Mapping[str, float] | None) -> str:
 def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any]) -> str:
     """``benchmark.md``: one table per task and the verdicts."""
     lines = ["# Benchmark: passive versus semi-active damping", "",
+             "Rows: the nominal passive vehicle of the task, the best constant damping "
+             "(passive_best), the tuned classical controllers, the shipped learned policy and, "
+             "for tasks on another vehicle, the thesis's nominal passive vehicle on the same "
+             "roads (its power column is its seat damper's).", "",
              f"Command: `{meta['command']}`; {meta['episodes']} held-out episodes per task "
              f"(seeds {EVAL_SEED_BASE}…, every road × load × speed), 95 % Student-t intervals; "
              "changes are paired by episode. 'Within limits': every damper beyond its usable "
@@ -228,6 +240,16 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
             lines.append(f"The learned policy {word} the best classical controller "
                          f"({v['best_classical']}) on {lab}: {_pct(v['change'])} "
                          "(significant only if the interval excludes zero).")
+            learned = next(r for r in res["rows"] if r["kind"] == "learned")
+            extra = []
+            if learned.get("vs_best_passive"):
+                extra.append(f"against the best constant damping of the same hardware "
+                             f"{_pct(learned['vs_best_passive'])}")
+            if learned.get("vs_reference"):
+                extra.append(f"against the thesis's nominal passive vehicle "
+                             f"{_pct(learned['vs_reference'])}")
+            if extra:
+                lines.append("Learned policy " + "; ".join(extra) + ".")
         lines.append("")
     return "\n".join(lines)
 
