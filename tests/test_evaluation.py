@@ -284,3 +284,28 @@ def test_stroke_penalty_start_against_the_recorded_strokes():
     assert np.all(info["reward_stroke"] < 0)
     with pytest.raises(ValueError, match="stroke_penalty_start"):
         make_task("SeatDamper", stroke_penalty_start=1.5)
+
+
+def test_tune_baselines_script_writes_a_loadable_file(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from agents.tuning import controller_specs, load_tuned
+
+    root = Path(__file__).parents[1]
+    out = tmp_path / "tuned.yaml"
+    subprocess.run([sys.executable, str(root / "scripts" / "tune_baselines.py"), "--tasks",
+                    "SeatDamper", "--families", "passive_best", "--episodes", "2",
+                    "--episode-s", "0.3", "--passes", "1", "--out", str(out)],
+                   check=True, cwd=tmp_path, capture_output=True)
+    tuned = load_tuned(out)
+    entry = tuned["SeatDamper"]
+    assert entry["episodes"] == 2 and entry["seeds"] == [VALIDATION_SEED_BASE,
+                                                         VALIDATION_SEED_BASE + 1]
+    c = entry["controllers"]["passive_best"]["params"]["c_N_s_per_m"][0]
+    assert c in [pytest.approx(v) for v in np.geomspace(200.0, 4000.0, 7)] or c == 1140.0
+    labels = [s.label for s in controller_specs("SeatDamper", tuned)]
+    assert labels[:2] == ["passive", "passive_best"]
+    with pytest.raises(ValueError, match="does not exist"):
+        load_tuned(tmp_path / "missing.yaml")
