@@ -100,8 +100,11 @@ def _bump_trace(task: RideTask, spec: ControllerSpec) -> dict[str, Any]:
 def _spec_key(task: RideTask, spec: ControllerSpec, episodes: int) -> str:
     extra = ""
     path = spec.params.get("path") if spec.kind == "learned" else None
-    if path:
-        extra = hashlib.sha256((Path(path) / "model.zip").read_bytes()).hexdigest()[:16]
+    if path:  # a retrained or re-normalised policy must not hit an old rollout
+        h = hashlib.sha256()
+        for name in ("model.zip", "vecnormalize.pkl", "train_config.yaml"):
+            h.update((Path(path) / name).read_bytes())
+        extra = h.hexdigest()[:16]
     blob = json.dumps([_CACHE_VERSION, task.name, repr(task), spec.label, spec.kind,
                        to_jsonable(dict(spec.params)), spec.vehicle_task, spec.full_state,
                        episodes, BUMP, extra], sort_keys=True, default=str)
