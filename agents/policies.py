@@ -8,7 +8,7 @@ observations (n, obs_dim) to actions (n, n_act) in one forward pass:
 
     a = π_det((clip((o − μ)/√(σ² + ε), ±clip_obs))
 
-(VecNormalize's observation normalisation with the saved statistics, frozen), and for a
+(the saved VecNormalize's own ``normalize_obs``, statistics frozen), and for a
 residual policy (:mod:`agents.residual`) the base action is appended to ``o`` first and
 added to the output. Evaluation is deterministic: the same observations give the same
 actions, bit for bit (CPU torch, one thread).
@@ -27,8 +27,8 @@ from numpy.typing import ArrayLike, NDArray
 from agents.evaluation import ControllerSpec
 from ride_env.envs.core import RideBatch
 
-__all__ = ["LearnedPolicy", "PolicyFiles", "load_policy", "policy_spec", "shipped_policies",
-           "shipped_policy_dir"]
+__all__ = ["LearnedPolicy", "ModelPolicy", "PolicyFiles", "load_policy", "policy_spec",
+           "shipped_policies", "shipped_policy_dir"]
 
 SHIPPED_DIR = Path(__file__).resolve().parent / "policies"
 
@@ -55,13 +55,10 @@ class PolicyFiles:
         self.config: dict[str, Any] = yaml.safe_load((self.path / "train_config.yaml")
                                                      .read_text()) or {}
         with open(self.path / "vecnormalize.pkl", "rb") as fh:
-            vn = pickle.load(fh)  # SB3 pickles VecNormalize without its venv
-        self.norm_obs = bool(getattr(vn, "norm_obs", True))
-        rms = vn.obs_rms
-        self.obs_mean = np.asarray(rms.mean, dtype=np.float64)
-        self.obs_var = np.asarray(rms.var, dtype=np.float64)
-        self.clip_obs = float(vn.clip_obs)
-        self.epsilon = float(vn.epsilon)
+            #: the frozen VecNormalize (SB3 pickles it without its venv); its
+            #: ``normalize_obs`` is pure: it never updates the statistics
+            self.vecnormalize: Any = pickle.load(fh)
+        self.obs_dim = int(np.shape(self.vecnormalize.obs_rms.mean)[0])
         self.algo = str(self.config.get("algo", "ppo")).lower()
         self.env_kwargs: dict[str, Any] = dict(self.config.get("env_kwargs") or {})
         self.residual: Mapping[str, Any] | None = self.config.get("residual")
@@ -82,31 +79,24 @@ class PolicyFiles:
             self._model = algos[self.algo].load(self.path / "model.zip", device="cpu")
         return self._model
 
-    def normalize(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
-        if not self.norm_obs:
-            return obs
-        o = (obs - self.obs_mean) / np.sqrt(self.obs_var + self.epsilon)
-        return np.clip(o, -self.clip_obs, self.clip_obs).astype(np.float32)
 
+class ModelPolicy:
+    """An SB3 model as a batched controller: deterministic actions on observations
+    normalised by frozen VecNormalize statistics, optionally as a residual on a base law
+    (the one action path of the shipped policies and of the validation during training).
 
-class LearnedPolicy:
-    """A loaded policy bound to a :class:`RideBatch` (``__call__(obs) -> actions``)."""
+    Args:
+        model: the SB3 model (anything with ``predict(obs, deterministic=True)``).
+        vecnormalize: the VecNormalize whose ``normalize_obs`` is applied, or None.
+        residual: the bound base law of a residual policy, or None.
+    """
 
     name = "learned"
 
-    def __init__(self, files: PolicyFiles, core: RideBatch) -> None:
-        self.files = files
-        self.core = core
-        self.residual = None
-        if files.residual:
-            from agents.residual import ResidualAction
-
-            self.residual = ResidualAction(core, files.residual)
-        dim = core.obs_dim + (core.n_act if self.residual else 0)
-        if files.obs_mean.shape != (dim,):
-            raise ValueError(f"policy {files.path} expects {files.obs_mean.shape[0]} "
-                             f"observation entries, the env gives {dim}: make the env with "
-                             f"the policy's env_kwargs {files.env_kwargs!r}")
+    def __init__(self, model: Any, vecnormalize: Any = None, residual: Any = None) -> None:
+        self.model = model
+        self.vecnormalize = vecnormalize
+        self.residual = residual
 
     def __call__(self, obs: ArrayLike, config_index: ArrayLike | None = None
                  ) -> NDArray[np.float32]:
@@ -117,7 +107,8 @@ class LearnedPolicy:
         if self.residual is not None:
             base = self.residual.base_action(o, config_index)
             o = self.residual.augment(o, base)
-        act, _ = self.files.model.predict(self.files.normalize(o), deterministic=True)
+        x = self.vecnormalize.normalize_obs(o) if self.vecnormalize is not None else o
+        act, _ = self.model.predict(x, deterministic=True)
         act = np.asarray(act, dtype=np.float32).reshape(o.shape[0], -1)
         if base is not None:
             return self.residual.combine(base, act)
@@ -125,6 +116,25 @@ class LearnedPolicy:
 
     def reset(self, mask: ArrayLike | None = None) -> None:
         """Stateless (nothing to forget)."""
+
+
+class LearnedPolicy(ModelPolicy):
+    """A loaded policy directory bound to a :class:`RideBatch`."""
+
+    def __init__(self, files: PolicyFiles, core: RideBatch) -> None:
+        residual = None
+        if files.residual:
+            from agents.residual import ResidualAction
+
+            residual = ResidualAction(core, files.residual)
+        dim = core.obs_dim + (core.n_act if residual else 0)
+        if files.obs_dim != dim:
+            raise ValueError(f"policy {files.path} expects {files.obs_dim} "
+                             f"observation entries, the env gives {dim}: make the env with "
+                             f"the policy's env_kwargs {files.env_kwargs!r}")
+        self.files = files
+        self.core = core
+        super().__init__(files.model, files.vecnormalize, residual)
 
 
 def load_policy(path: str | Path) -> PolicyFiles:

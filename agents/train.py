@@ -724,53 +724,36 @@ def _sb3_kwargs(cfg: TrainConfig, n_act: int) -> tuple[dict[str, Any], dict[str,
 
 
 def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideTask,
-                           episodes: int, core: RideBatch | None = None,
-                           residual: Mapping[str, Any] | None = None) -> dict[str, float]:
+                           episodes: int, residual: Mapping[str, Any] | None = None
+                           ) -> dict[str, float]:
     """Mean ISO 2631-1 metrics (m/s²) and return of ``episodes`` validation episodes.
 
     The episodes are :func:`~ride_env.envs.validation_scenarios` (seeds from
-    ``VALIDATION_SEED_BASE``), run in one batch with the deterministic policy on
-    observations normalised by ``vecnorm``'s statistics (not updated). Returns
+    ``VALIDATION_SEED_BASE``), run in one batch by :func:`agents.evaluation.rollout` with
+    the deterministic policy (:class:`agents.policies.ModelPolicy`: observations
+    normalised by ``vecnorm``'s statistics, not updated; with ``residual``, a correction
+    of that base law; sensor noise off), so training validates as the benchmark evaluates.
+    Returns
     ``{metric: mean}`` for :data:`METRICS` and ``return`` (mean undiscounted episode return,
     unnormalised), ``target`` (the mean of ``task.target_metric``) and ``exceedance`` (the
-    largest mean fraction of physics samples a damper spends beyond its usable stroke, as
-    in :mod:`agents.evaluation`). With ``residual`` the
-    policy acts as in :class:`agents.residual.ResidualAction` (base action appended to the
-    observation, then added to the output).
+    largest mean fraction of physics samples a damper spends beyond its usable stroke).
     """
-    scen = validation_scenarios(episodes, task)
-    core = core if core is not None else RideBatch(task, episodes)
-    res = None
-    if residual:
-        from agents.residual import ResidualAction
+    from agents.evaluation import ControllerSpec, rollout
+    from agents.policies import ModelPolicy
 
-        res = ResidualAction(core, residual)
-    rngs = [np.random.default_rng(seed) for seed, _ in scen]
-    obs = core.reset(list(range(episodes)), rngs, [opt for _, opt in scen])
-    ret = np.zeros(episodes)
-    info: dict[str, Any] = {}
-    idx = core.sample_index
-    i_stroke = [idx[f"{d.element}_stroke"] for d in task.dampers]
-    limit = np.array([d.stroke_limit_m for d in task.dampers])[None, :, None]
-    over = np.zeros((episodes, len(i_stroke)))
-    for _ in range(task.episode_steps):
-        base = None
-        if res is not None:
-            base = res.base_action(obs, core.config_index)
-            obs = res.augment(obs, base)
-        x = vecnorm.normalize_obs(obs) if vecnorm is not None else obs
-        a = model.predict(x, deterministic=True)[0]
-        if base is not None:
-            a = res.combine(base, a)
-        obs, rew, _, info = core.step(a, rngs)
-        ret += rew
-        y = core.last_samples
-        assert y is not None
-        over += (np.abs(y[:, i_stroke]) > limit).sum(axis=2)
-    out = {k: float(np.mean(info[k])) for k in METRICS}
-    n_samples = task.episode_steps * task.steps_per_action
-    out["exceedance"] = float((over / n_samples).mean(axis=0).max())
-    out["return"] = float(ret.mean())
+    def build(core: RideBatch) -> ModelPolicy:
+        res = None
+        if residual:
+            from agents.residual import ResidualAction
+
+            res = ResidualAction(core, residual)
+        return ModelPolicy(model, vecnorm, res)
+
+    spec = ControllerSpec("validation", build, full_state=task.full_state, kind="learned")
+    r = rollout(task, spec, validation_scenarios(episodes, task))
+    out = {k: float(np.mean(r.metrics[k])) for k in METRICS}
+    out["exceedance"] = max(float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements)
+    out["return"] = float(np.mean(r.metrics["reward"]) * task.episode_steps)
     out["target"] = out[task.target_metric]
     return out
 
@@ -895,15 +878,12 @@ class _Run:
         self.resumed_from: int | None = None
         self.last_eval = -1
         self.last_ckpt = -1
-        self._core: RideBatch | None = None
         self.bar: Any = None
 
     # ---------------------------------------------------------------- validation
     def evaluate(self, model: Any, steps: int) -> dict[str, Any]:
-        if self._core is None:
-            self._core = RideBatch(self.task, self.cfg.eval.episodes)
         vecnorm = model.get_vec_normalize_env()
-        m = evaluate_on_validation(model, vecnorm, self.task, self.cfg.eval.episodes, self._core,
+        m = evaluate_on_validation(model, vecnorm, self.task, self.cfg.eval.episodes,
                                    residual=self.cfg.residual)
         rec = {"steps": int(steps), "wall_clock_s": self.wall_clock_s(), **m}
         self.evaluations.append(rec)
