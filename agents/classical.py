@@ -195,6 +195,8 @@ class ClassicalController:
         self.control_hz = float(task.control_hz)
         self.c_min = np.array(core.c_min, dtype=np.float64)
         self.c_max = np.array(core.c_max, dtype=np.float64)
+        #: the "off" coefficient of the on-off laws (see :meth:`_set_c_off`)
+        self.c_off = self.c_min.copy()
         if self.needs_state:
             rows = [element_points(core.model, e) for e in self.elements]
             # (n_config, n_act, 15)
@@ -250,7 +252,7 @@ class ClassicalController:
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
     def _on_off(self, on: NDArray[np.bool_]) -> FloatArray:
-        return np.where(on, self.c_max, getattr(self, "c_off", self.c_min))
+        return np.where(on, self.c_max, self.c_off)
 
     def _set_c_off(self, c_off_N_s_per_m: ArrayLike | None) -> None:
         """The "off" coefficient of an on-off law (default c_min), inside [c_min, c_max]."""

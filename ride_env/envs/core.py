@@ -213,9 +213,11 @@ class RideBatch:
         self._rms_keys = ("driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
                           "trailer_vertical_acc_wk")
         self._i_obs = np.concatenate([self._i_sensor, self._i_stroke, self._i_rate])
-        self._w_zx = np.array(task.reward_weights, dtype=np.float64)[None, :, None]
-        if not task.full_state and task.sensor_noise == 0.0 and task.reward_weights == (1.0,
-                                                                                        1.0):
+        unit_weights = task.reward_weights == (1.0, 1.0)
+        # None: the default a_v² reward (no per-step weighting on the hot path)
+        self._w_zx = (None if unit_weights else
+                      np.array(task.reward_weights, dtype=np.float64)[None, :, None])
+        if not task.full_state and task.sensor_noise == 0.0 and unit_weights:
             try:
                 from ride_env.envs._fast import post_step
             except ImportError:  # pragma: no cover - numba is a dependency
@@ -402,7 +404,8 @@ class RideBatch:
             return self._step_fast(y, a, clipped)
         t = self.task
         w = y[:, :2]  # Wk-weighted vertical, Wd-weighted longitudinal (n, 2, n_sub)
-        comfort = np.einsum("bij,bij->b", w * self._w_zx, w) * self._comfort_scale
+        ww = w if self._w_zx is None else w * self._w_zx
+        comfort = np.einsum("bij,bij->b", ww, w) * self._comfort_scale
         strokes = y[:, self._i_stroke]  # (n, n_act, n_sub)
         over = np.abs(strokes) * self._inv_limit - 1.0  # beyond the limit, in limits
         np.maximum(over, 0.0, out=over)
