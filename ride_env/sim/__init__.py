@@ -12,7 +12,7 @@ See ``docs/SIMULATOR.md``.
 """
 
 from ride_env.sim.dampers import CONTROLLABLE_ELEMENTS, SemiActiveDamper
-from ride_env.sim.discretize import DiscreteModel, discretize
+from ride_env.sim.discretize import DiscreteModel, discretize, output_matrices
 from ride_env.sim.road_input import DEFAULT_BAND_HZ, RoadInput, RoadReader, random_road
 from ride_env.sim.simulator import DEFAULT_OUTPUTS, ISO_OUTPUTS, Simulator, TimeResponse
 
@@ -28,5 +28,6 @@ __all__ = [
     "Simulator",
     "TimeResponse",
     "discretize",
+    "output_matrices",
     "random_road",
 ]

@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
 
-__all__ = ["DiscreteModel", "discretize", "unique_members"]
+__all__ = ["DiscreteModel", "discretize", "output_matrices", "unique_members"]
 
 FloatArray = NDArray[np.float64]
 N_STATES = 2 * N_DOF
@@ -117,3 +117,36 @@ def unique_members(model: VehicleModel) -> tuple[NDArray[np.intp], NDArray[np.in
     rank = np.empty_like(order)
     rank[order] = np.arange(order.size)
     return first[order], rank[inverse.reshape(-1)]
+
+
+def output_matrices(model: VehicleModel, names: list[str] | tuple[str, ...],
+                    force_g: FloatArray | None = None
+                    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Linear maps of model outputs onto state, road and force inputs.
+
+    ``y = Ox x + Ou u + Ov u̇ + Of f`` for the outputs ``names`` of
+    :meth:`VehicleModel.outputs` (x = [X, Ẋ], u the road heights (m) under the five axles,
+    f the forces (N) along ``force_g`` as in :func:`discretize`), with Ẍ substituted from
+    the equations of motion M Ẍ = −C Ẋ − K X + B_r u + A_r u̇ + Σ g_j f_j.
+
+    Returns Ox (n, ny, 30), Ou (n, ny, 5), Ov (n, ny, 5), Of (n, ny, n_f).
+    """
+    n = model.n_batch
+    ny = len(names)
+    nf = 0 if force_g is None else int(force_g.shape[1])
+    specs = model.outputs(list(names)) if ny else []
+    minv = np.linalg.inv(model.M)
+    ox = np.zeros((n, ny, N_STATES))
+    ou = np.zeros((n, ny, N_AXLES))
+    ov = np.zeros((n, ny, N_AXLES))
+    of = np.zeros((n, ny, nf))
+    for i, s in enumerate(specs):
+        cam = np.einsum("bi,bij->bj", s.ca, minv)  # (n, 15)
+        ox[:, i, :N_DOF] = s.cx - np.einsum("bj,bjk->bk", cam, model.K)
+        ox[:, i, N_DOF:] = s.cv - np.einsum("bj,bjk->bk", cam, model.C)
+        ou[:, i] = s.du + np.einsum("bj,bjn->bn", cam, model.Br)
+        ov[:, i] = s.dv + np.einsum("bj,bjn->bn", cam, model.Ar)
+        if nf:
+            assert force_g is not None
+            of[:, i] = np.einsum("bj,bdj->bd", cam, force_g)
+    return ox, ou, ov, of

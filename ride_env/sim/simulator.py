@@ -61,7 +61,13 @@ from ride_env import iso2631
 from ride_env.analysis import RIDE_OUTPUTS
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
 from ride_env.sim.dampers import SemiActiveDamper
-from ride_env.sim.discretize import N_STATES, DiscreteModel, discretize, unique_members
+from ride_env.sim.discretize import (
+    N_STATES,
+    DiscreteModel,
+    discretize,
+    output_matrices,
+    unique_members,
+)
 from ride_env.sim.road_input import RoadInput, RoadReader
 
 __all__ = ["DEFAULT_OUTPUTS", "ISO_OUTPUTS", "Simulator", "TimeResponse"]
@@ -427,23 +433,7 @@ class Simulator:
                 self._record_plan.append((kind, j))
                 self._units.append(unit)
         # y = Ox x + Ou u + Ov u̇ + Of f   (Ẍ substituted from the equations of motion)
-        ng = umodel.n_batch
-        ny = len(model_out)
-        nd = len(self.dampers)
-        specs = umodel.outputs(model_out) if model_out else []
-        minv = np.linalg.inv(umodel.M)
-        ox = np.zeros((ng, ny, N_STATES))
-        ou = np.zeros((ng, ny, N_AXLES))
-        ov = np.zeros((ng, ny, N_AXLES))
-        of = np.zeros((ng, ny, nd))
-        for i, s in enumerate(specs):
-            cam = np.einsum("bi,bij->bj", s.ca, minv)  # (ng, 15)
-            ox[:, i, :N_DOF] = s.cx - np.einsum("bj,bjk->bk", cam, umodel.K)
-            ox[:, i, N_DOF:] = s.cv - np.einsum("bj,bjk->bk", cam, umodel.C)
-            ou[:, i] = s.du + np.einsum("bj,bjn->bn", cam, umodel.Br)
-            ov[:, i] = s.dv + np.einsum("bj,bjn->bn", cam, umodel.Ar)
-            if nd:
-                of[:, i] = np.einsum("bj,bdj->bd", cam, g)
+        ox, ou, ov, of = output_matrices(umodel, model_out, g)
         self._OxT = np.ascontiguousarray(np.swapaxes(ox, 1, 2))
         self._OuT = np.ascontiguousarray(np.swapaxes(ou, 1, 2))
         self._OvT = np.ascontiguousarray(np.swapaxes(ov, 1, 2))
