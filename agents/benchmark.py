@@ -107,7 +107,9 @@ def _spec_key(task: RideTask, spec: ControllerSpec, episodes: int) -> str:
         extra = h.hexdigest()[:16]
     blob = json.dumps([_CACHE_VERSION, task.name, repr(task), spec.label, spec.kind,
                        to_jsonable(dict(spec.params)), spec.vehicle_task, spec.full_state,
-                       episodes, BUMP, extra], sort_keys=True, default=str)
+                       episodes, BUMP, extra]
+                      + ([spec.observation_version] if spec.observation_version else []),
+                      sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
 

@@ -113,6 +113,8 @@ class ControllerSpec:
         params: parameters, for the record (plain Python types).
         vehicle_task: evaluate on this task's vehicle instead (same roads, speeds, loads and
             episode): the thesis's nominal passive vehicle as a reference row.
+        observation_version: the env's ``observation_version`` the controller reads (1:
+            Markov observations, with the road under each axle and the ISO filter states).
     """
 
     label: str
@@ -121,6 +123,7 @@ class ControllerSpec:
     kind: str = "classical"
     params: Mapping[str, Any] = field(default_factory=dict)
     vehicle_task: str | None = None
+    observation_version: int = 0
 
 
 def training_scenarios(n: int, task: RideTask, seed_base: int = TRAINING_SEED_BASE
@@ -169,8 +172,8 @@ def rollout(task: RideTask | str, spec: ControllerSpec,
 
     Args:
         task: the task (its roads/speeds/loads are replaced by each scenario's options).
-        spec: the controller; its ``full_state`` sets the observation, its
-            ``vehicle_task`` (if any) the vehicle.
+        spec: the controller; its ``full_state`` and ``observation_version`` set the
+            observation, its ``vehicle_task`` (if any) the vehicle.
         scenarios: ``(seed, options)`` per episode.
         record: names of :attr:`RideBatch.sample_index` outputs to keep at the physics
             rate (e.g. ``driver_vertical_acc``).
@@ -183,7 +186,8 @@ def rollout(task: RideTask | str, spec: ControllerSpec,
                          speed_range_m_s=task.speed_range_m_s, episode_s=task.episode_s,
                          warmup_s=task.warmup_s, control_hz=task.control_hz,
                          physics_hz=task.physics_hz, events=task.events)
-    task = make_task(task, full_state=spec.full_state, sensor_noise=0.0)
+    task = make_task(task, full_state=spec.full_state, sensor_noise=0.0,
+                     observation_version=spec.observation_version)
     scen = [(int(s), dict(o)) for s, o in scenarios]
     if not scen:
         raise ValueError("rollout needs at least one scenario")

@@ -17,7 +17,8 @@ SHORT = {"episode_s": 0.1, "warmup_s": 0.5}  # 10 control steps: autoresets come
 
 
 def test_ids_registered_on_import():
-    assert len(ENV_IDS) == 4
+    assert len(ENV_IDS) == 8
+    assert {e.rsplit("-", 1)[1] for e in ENV_IDS} == {"v0", "v1"}
     for env_id in ENV_IDS:
         assert env_id in gym.registry
         assert gym.spec(env_id).vector_entry_point is not None
@@ -33,7 +34,12 @@ def test_gymnasium_and_sb3_checkers_pass_without_warnings(env_id):
         env = gym.make(env_id, episode_s=1.0, warmup_s=0.5)
         check_env(env.unwrapped, skip_render_check=True)
         sb3_check_env(env.unwrapped, warn=True)
-    assert [str(w.message) for w in caught] == []
+    messages = [str(w.message) for w in caught]
+    if env_id.endswith("-v0"):  # Gymnasium's own notice that a newer version exists
+        old = [m for m in messages if "is out of date" in m and "`v1`" in m]
+        assert len(old) == 1
+        messages = [m for m in messages if m not in old]
+    assert messages == []
 
 
 def _rollout(env, seed, n, actions):

@@ -36,18 +36,23 @@ __all__ = [
     "validation_scenarios",
 ]
 
-#: Registered ids, one per task: ``ride_env/<task>-v0``.
-ENV_IDS = tuple(f"ride_env/{name}-v0" for name in TASKS)
+#: Registered ids, two per task: ``ride_env/<task>-v0`` (observation version 0) and
+#: ``ride_env/<task>-v1`` (version 1, Markov observations; same dynamics and reward).
+ENV_IDS = tuple(f"ride_env/{name}-v{v}" for v in (0, 1) for name in TASKS)
 
 
 def register_envs() -> None:
     """Register every task with Gymnasium (idempotent)."""
     import gymnasium as gym
 
-    for name in TASKS:
-        env_id = f"ride_env/{name}-v0"
-        if env_id in gym.registry:
-            continue
-        gym.register(id=env_id, entry_point="ride_env.envs.gym_env:RideEnv",
-                     vector_entry_point="ride_env.envs.gym_env:RideVectorEnv",
-                     kwargs={"task": name}, disable_env_checker=False)
+    for version in (0, 1):
+        for name in TASKS:
+            env_id = f"ride_env/{name}-v{version}"
+            if env_id in gym.registry:
+                continue
+            kwargs: dict[str, object] = {"task": name}
+            if version:
+                kwargs["observation_version"] = version
+            gym.register(id=env_id, entry_point="ride_env.envs.gym_env:RideEnv",
+                         vector_entry_point="ride_env.envs.gym_env:RideVectorEnv",
+                         kwargs=kwargs, disable_env_checker=False)

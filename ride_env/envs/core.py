@@ -29,9 +29,9 @@ from numpy.typing import NDArray
 
 from ride_env.config import load_config
 from ride_env.envs.tasks import RideTask
-from ride_env.model import COORDINATES, N_DOF, build_model
+from ride_env.model import COORDINATES, N_AXLES, N_DOF, build_model
 from ride_env.road import ROAD_NAMES
-from ride_env.sim import RoadInput, SemiActiveDamper, Simulator, random_road
+from ride_env.sim import RoadInput, RoadReader, SemiActiveDamper, Simulator, random_road
 
 __all__ = [
     "EVAL_SEED_BASE",
@@ -64,6 +64,16 @@ _SENSORS: tuple[tuple[str, str, str, float], ...] = (
      "m/s²", 1.0),
     ("zt_acc", "tractor frame vertical acceleration (frame CG)", "m/s²", 1.0),
 )
+#: Sensors added by observation version 1: what trucks carry (axle accelerometers and
+#: suspension height sensors), output name, meaning, unit, scale.
+_AXLE_SENSORS: tuple[tuple[str, str, str, float], ...] = (
+    *((f"z{n}_acc", f"axle {n} vertical acceleration", "m/s²", 10.0)
+      for n in range(1, N_AXLES + 1)),
+    *((f"axle{n}_stroke", f"axle {n} suspension deflection (from static, positive = "
+       "compression)", "m", 0.02) for n in range(1, N_AXLES + 1)),
+)
+#: The driver's ISO filters whose states version 1 full-state observations carry.
+_OBS_FILTERS = (("driver_vertical_acc_wk", "Wk"), ("driver_longitudinal_acc_wd", "Wd"))
 STROKE_SCALE_M = 0.02
 STROKE_RATE_SCALE_M_S = 0.2
 SPEED_SCALE_M_S = 30.0
@@ -82,26 +92,56 @@ class ObservationSpec:
     noisy: bool
 
 
+def _filter_sections(task: RideTask) -> dict[str, int]:
+    """Second-order sections of the driver's ISO filters at the task's physics rate."""
+    from ride_env.iso2631 import discrete_weighting_sos
+
+    return {key: int(discrete_weighting_sos(w, task.physics_hz).shape[0])
+            for key, w in _OBS_FILTERS}
+
+
 def observation_table(task: RideTask) -> tuple[ObservationSpec, ...]:
     """The observation vector of a task, entry by entry (observation = value / scale)."""
     rows: list[ObservationSpec] = []
+    v1 = task.observation_version >= 1
     if task.full_state:
         for c in COORDINATES:
             rows.append(ObservationSpec(f"{c.name}", c.meaning, c.unit, STATE_SCALES[0], False))
         for c in COORDINATES:
             rows.append(ObservationSpec(f"{c.name}_rate", f"{c.meaning}, rate", f"{c.unit}/s",
                                         STATE_SCALES[1], False))
+        if v1:
+            for n in range(1, N_AXLES + 1):
+                rows.append(ObservationSpec(f"road_height{n}", f"road height under axle {n}",
+                                            "m", STATE_SCALES[0], False))
+            for n in range(1, N_AXLES + 1):
+                rows.append(ObservationSpec(
+                    f"road_height{n}_rate", f"road height rate under axle {n} (backward "
+                    "difference over the last physics step)", "m/s", STATE_SCALES[1], False))
+            for key, n_sec in _filter_sections(task).items():
+                for i in range(n_sec):
+                    for j in range(2):
+                        rows.append(ObservationSpec(
+                            f"{key}_z{i}_{j}", f"ISO filter state {j} of section {i} of "
+                            f"{key} (direct form II transposed, as scipy's sosfilt zi)",
+                            "m/s²", 1.0, False))
     else:
         for name, meaning, unit, scale in _SENSORS:
             rows.append(ObservationSpec(name, meaning, unit, scale, True))
+        # every damper's stroke, then every damper's stroke rate (the order of the
+        # observation vector)
         for d in task.dampers:
             rows.append(ObservationSpec(f"{d.element}_stroke",
                                         f"{d.element} damper relative displacement "
                                         "(from static, positive = compression)", "m",
                                         STROKE_SCALE_M, True))
+        for d in task.dampers:
             rows.append(ObservationSpec(f"{d.element}_stroke_rate",
                                         f"{d.element} damper relative velocity", "m/s",
                                         STROKE_RATE_SCALE_M_S, True))
+        if v1:
+            for name, meaning, unit, scale in _AXLE_SENSORS:
+                rows.append(ObservationSpec(name, meaning, unit, scale, True))
     rows.append(ObservationSpec("speed", "forward speed", "m/s", SPEED_SCALE_M_S, False))
     for d in task.dampers:
         rows.append(ObservationSpec(f"{d.element}_previous_action",
@@ -175,14 +215,24 @@ class RideBatch:
         rates = [f"{d.element}_stroke_rate" for d in task.dampers]
         self._sensor_names = [s[0] for s in _SENSORS]
         forces = [f"{d.element}_damper_force" for d in task.dampers]
+        v1 = task.observation_version >= 1
+        # version 1: axle sensors (sensor observations), road heights (full state)
+        self._axle_names = [a[0] for a in _AXLE_SENSORS] if v1 and not task.full_state else []
+        self._road_names = ([f"road_height{n}" for n in range(1, N_AXLES + 1)]
+                            if v1 and task.full_state else [])
+        self._markov = bool(self._road_names)
         outputs = ["driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
-                   *self._sensor_names, *strokes, *rates, *forces]
+                   *self._sensor_names, *strokes, *rates, *forces, *self._axle_names,
+                   *self._road_names]
         self._out = {name: i for i, name in enumerate(outputs)}
         self._i_stroke = np.array([self._out[s] for s in strokes])
         self._i_rate = np.array([self._out[s] for s in rates])
         self._i_sensor = np.array([self._out[s] for s in self._sensor_names])
+        self._i_axle = np.array([self._out[s] for s in self._axle_names], dtype=np.intp)
+        self._i_road = np.array([self._out[s] for s in self._road_names], dtype=np.intp)
+        self._road_last = np.zeros((self.n, N_AXLES))
         self.sim = Simulator(self.model, self.dt_s, dampers=dampers, outputs=outputs)
-        self._warm_outputs = [*self._sensor_names, *strokes, *rates]
+        self._warm_outputs = [*self._sensor_names, *strokes, *rates, *self._axle_names]
         self.warm = Simulator(self.model, self.dt_s, outputs=self._warm_outputs)
         # passive coefficients of the controlled elements, per trailer load
         self.c_passive = np.stack([np.array([self.model.elements[d.element].c_N_s_per_m[i]
@@ -212,7 +262,8 @@ class RideBatch:
         self._fast = None
         self._rms_keys = ("driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
                           "trailer_vertical_acc_wk")
-        self._i_obs = np.concatenate([self._i_sensor, self._i_stroke, self._i_rate])
+        self._i_obs = np.concatenate([self._i_sensor, self._i_stroke, self._i_rate,
+                                      self._i_axle]).astype(np.intp)
         unit_weights = task.reward_weights == (1.0, 1.0)
         # None: the default a_v² reward (no per-step weighting on the hot path)
         self._w_zx = (None if unit_weights else
@@ -345,8 +396,18 @@ class RideBatch:
             y_last = np.zeros((idx.size, len(self._warm_outputs)))
         nd = self.n_act
         ns = len(self._sensor_names)
-        obs = self._observe(y_last[:, :ns], y_last[:, ns:ns + nd], y_last[:, ns + nd:],
-                            x0, np.array([s["speed_m_s"] for s in scen]), pa, rngs)
+        extra = None
+        if self._markov:
+            # road heights at the episode start and one physics step before, read as the
+            # simulator reads them (periodic roads: step -1 is the warm-up's last sample)
+            u = RoadReader(ahead, self.dt_s, 2).heights(np.full(idx.size, -1), 2)
+            self._road_last[idx] = u[:, 1]
+            extra = self._markov_extra(u[:, 1], u[:, 0], fstate)
+        elif self._axle_names:
+            extra = y_last[:, ns + 2 * nd:]
+        obs = self._observe(y_last[:, :ns], y_last[:, ns:ns + nd], y_last[:, ns + nd:ns + 2 * nd],
+                            x0, np.array([s["speed_m_s"] for s in scen]), pa, rngs,
+                            extra=extra)
         self._last_obs = self._last_obs.copy()  # never write into arrays handed out
         self._last_obs[idx] = obs
         return obs
@@ -355,7 +416,8 @@ class RideBatch:
     def _observe(self, sensors: FloatArray, strokes: FloatArray, rates: FloatArray,
                  state: FloatArray, speed: FloatArray, prev: FloatArray,
                  rngs: Sequence[np.random.Generator],
-                 active: NDArray[np.bool_] | None = None) -> NDArray[np.float32]:
+                 active: NDArray[np.bool_] | None = None,
+                 extra: FloatArray | None = None) -> NDArray[np.float32]:
         n = sensors.shape[0]
         obs = np.empty((n, self.obs_dim))
         if self.task.full_state:
@@ -368,6 +430,9 @@ class RideBatch:
             obs[:, ns:ns + nd] = strokes
             obs[:, ns + nd:ns + 2 * nd] = rates
             k = ns + 2 * nd
+        if extra is not None:  # version 1: axle sensors, or road and ISO filter states
+            obs[:, k:k + extra.shape[1]] = extra
+            k += extra.shape[1]
         obs[:, k] = speed
         obs[:, k + 1:] = prev
         obs *= self._inv_scale
@@ -380,6 +445,16 @@ class RideBatch:
         out = np.empty(obs.shape, dtype=np.float32)
         np.clip(obs, -OBS_BOUND, OBS_BOUND, out=out)
         return out
+
+    def _markov_extra(self, u: FloatArray, u_prev: FloatArray,
+                      fstate: Mapping[str, FloatArray]) -> FloatArray:
+        """Version-1 full-state entries: road heights (m), their backward-difference rates
+        (m/s) and the driver's ISO filter states, (n, 10 + filter states), unscaled."""
+        parts = [u, (u - u_prev) / self.dt_s]
+        for key, _ in _OBS_FILTERS:
+            z = fstate[key]  # (n_sections, n, 2)
+            parts.append(np.transpose(z, (1, 0, 2)).reshape(z.shape[1], -1))
+        return np.concatenate(parts, axis=1)
 
     def step(self, action: Any, rngs: Sequence[np.random.Generator],
              active: NDArray[np.bool_] | None = None
@@ -414,9 +489,17 @@ class RideBatch:
         truncated = self.step_count >= t.episode_steps
         speed = self._speed
         last = y[:, :, -1]
+        extra = None
+        if self._markov:
+            u = last[:, self._i_road]
+            u_prev = y[:, self._i_road, -2] if y.shape[2] >= 2 else self._road_last
+            self._road_last = u.copy()
+            extra = self._markov_extra(u, u_prev, self.sim.filter_state)
+        elif self._axle_names:
+            extra = last[:, self._i_axle]
         obs = self._observe(last[:, self._i_sensor], last[:, self._i_stroke],
                             last[:, self._i_rate], self.sim.state if t.full_state else last,
-                            speed, a, rngs, active)
+                            speed, a, rngs, active, extra=extra)
         self._last_obs = obs.copy()
         iso = self.sim.weighted_rms()
         info = {

@@ -31,6 +31,9 @@ _MANUAL = """
     | `ride_env/FifthWheelDamper-v0` | fifth_wheel | fifth-wheel suspension, full cab |
     | `ride_env/AllDampers-v0` | seat, cab_front, cab_rear, fifth_wheel | as FifthWheelDamper |
 
+    Each id also exists as ``-v1`` (Markov observations, see the observation tables and
+    the version history; same dynamics and reward).
+
     Physics: exact discretisation at 1 kHz (``physics_hz``), actions held over each
     control step at 100 Hz (``control_hz``), each damper following its command with a
     first-order lag; damper forces are c·Δ̇ and never push (see ``docs/SIMULATOR.md``).
@@ -63,13 +66,31 @@ _MANUAL = """
     | 3 | tractor frame vertical acceleration | m/s² | 1 |
     | per damper | relative displacement across it (from static, + compression) | m | 0.02 |
     | per damper | relative velocity across it | m/s | 0.2 |
+    | v1 only: 5 | vertical acceleration of axles 1–5 | m/s² | 10 |
+    | v1 only: 5 | suspension deflection at axles 1–5 (from static, + compression) | m | 0.02 |
     | next | forward speed | m/s | 30 |
     | last n_dampers | previous action | 1 | 1 |
 
-    ``sensor_noise=σ`` adds Gaussian noise of standard deviation σ (scaled units) to the
-    sensor entries. ``full_state=True`` replaces the sensors by the model state (15
-    coordinates / 0.01, their rates / 0.1), for LQR and debugging.
-    ``env.unwrapped.observation_table`` lists every entry.
+    (Every damper's stroke comes first, then every damper's stroke rate.) ``sensor_noise=σ``
+    adds Gaussian noise of standard deviation σ (scaled units) to the sensor entries.
+
+    ``full_state=True`` replaces the sensors by the model state, for LQR-type controllers
+    and debugging:
+
+    | entries | meaning | unit | scale |
+    |---|---|---|---|
+    | 15 | the coordinates X (``zs zc thc ze zt tht qt ztlr thtlr qtlr z1 … z5``) | m, rad | 0.01 |
+    | 15 | their rates Ẋ | m/s, rad/s | 0.1 |
+    | v1 only: 5 | road height under axles 1–5 | m | 0.01 |
+    | v1 only: 5 | its rate (backward difference over the last physics step) | m/s | 0.1 |
+    | v1 only: 2 per section | driver's causal Wk, then Wd, filter states (1) | m/s² | 1 |
+    | next | forward speed | m/s | 30 |
+    | last n_dampers | previous action | 1 | 1 |
+
+    (1) section by section, in the layout of scipy's ``sosfilt`` ``zi``. With version 1
+    the full-state observation is the whole state the reward depends on
+    (vehicle, road under the axles, ISO filters; the damper lags aside), so the problem is
+    Markov in it. ``env.unwrapped.observation_table`` lists every entry.
 
     ## Rewards
 
@@ -111,13 +132,20 @@ _MANUAL = """
     ``episode_s``, ``warmup_s``, ``control_hz``, ``physics_hz``, ``roads``,
     ``speed_range_m_s``, ``loads``, ``reward_reference_m_s2``, ``reward_weights``,
     ``stroke_penalty_weight``, ``stroke_penalty_start``, ``sensor_noise``, ``full_state``,
+    ``observation_version``,
     ``dampers``, ``config``, ``overrides``, ``exact_road``, ``events``, ``target_metric``;
     and ``render_mode="rgb_array"`` (a side view of the truck with exaggerated motion and
     the live signals).
 
     ## Version History
 
-    * v0: initial version.
+    * v1: Markov observations (``observation_version=1``): the full state also carries
+      the road under each axle and the driver's ISO filter states; the sensors also the
+      axle accelerations and suspension deflections. Dynamics and reward as v0.
+    * v0: initial version. (Fixed since: with several dampers the observation table and
+      the scales of the sensor observation's stroke and stroke-rate entries were
+      interleaved while the vector holds all strokes, then all rates; full-state
+      observations and single-damper tasks were unaffected.)
 """
 
 

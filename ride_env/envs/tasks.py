@@ -29,7 +29,11 @@ from typing import Any
 
 from ride_env.road import RoadEvent
 
-__all__ = ["DEFAULT_DAMPERS", "TASKS", "DamperSpec", "RideTask", "make_task"]
+__all__ = ["DEFAULT_DAMPERS", "OBSERVATION_VERSIONS", "TASKS", "DamperSpec", "RideTask",
+           "make_task"]
+
+#: Observation versions: 0 (``ride_env/<Task>-v0``), 1 (``-v1``, Markov observations).
+OBSERVATION_VERSIONS = (0, 1)
 
 
 @dataclass(frozen=True)
@@ -65,7 +69,8 @@ class RideTask:
     """One environment preset (every field is a documented default; see the env manual).
 
     Attributes:
-        name: task name (the id is ``ride_env/<name>-v0``).
+        name: task name (the ids are ``ride_env/<name>-v0`` and ``-v1``, the latter with
+            ``observation_version=1``).
         config: shipped vehicle config name or YAML path.
         overrides: config overrides (dotted key -> value) applied on top.
         dampers: the controlled dampers, one action each, in action order.
@@ -85,6 +90,12 @@ class RideTask:
             keeps a margin to the end stops).
         sensor_noise: standard deviation of Gaussian noise on the scaled sensors.
         full_state: observe the full model state instead of the sensors.
+        observation_version: 0 (the ``-v0`` ids) or 1 (the ``-v1`` ids, Markov
+            observations): version 1 adds to the full state the road height and its rate
+            under each axle and the driver's ISO 2631-1 filter states (so that the
+            observation is the whole state the reward depends on), and to the sensors the
+            vertical acceleration and the suspension deflection of each axle (see the env
+            manual's observation tables).
         exact_road: exact per-axle road series (fast; memory 5 floats per physics step
             per env); None: only for batches of at most 64 envs.
         events: bumps, potholes, steps (:class:`ride_env.road.RoadEvent`) added to every
@@ -112,6 +123,7 @@ class RideTask:
     stroke_penalty_start: float = 1.0
     sensor_noise: float = 0.0
     full_state: bool = False
+    observation_version: int = 0
     exact_road: bool | None = None
     events: tuple[RoadEvent, ...] = ()
     target_metric: str = "a_v_m_s2"
@@ -146,6 +158,11 @@ class RideTask:
         if not (wz >= 0 and wx >= 0 and wz + wx > 0):
             raise ValueError(f"reward_weights must be two weights >= 0, not both 0, got "
                              f"{self.reward_weights!r}")
+        if self.observation_version not in OBSERVATION_VERSIONS or isinstance(
+                self.observation_version, bool):
+            raise ValueError(f"observation_version must be one of "
+                             f"{', '.join(map(str, OBSERVATION_VERSIONS))}, got "
+                             f"{self.observation_version!r}")
         if self.sensor_noise < 0:
             raise ValueError(f"sensor_noise must be >= 0, got {self.sensor_noise!r}")
         for ev in self.events:
