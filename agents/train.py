@@ -108,6 +108,8 @@ if TYPE_CHECKING:
     from stable_baselines3.common.base_class import BaseAlgorithm
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from agents.constrained import ConstraintConfig, StrokeConstraint
+
 __all__ = [
     "ACTIVATIONS",
     "ALGOS",
@@ -340,6 +342,12 @@ _NORMALIZE_CHECKS: dict[str, Checker] = {"norm_obs": _bool, "norm_reward": _bool
                                          "clip_obs": _float(0.0, lo_open=True),
                                          "gamma": _GAMMA}
 _EVAL_CHECKS: dict[str, Checker] = {"freq_steps": _int(0), "episodes": _int(1)}
+#: Allowed keys of the ``constraint`` block (:class:`agents.constrained.ConstraintConfig`).
+CONSTRAINT_CHECKS: dict[str, Checker] = {
+    "exceedance_limit": _float(0.0, 1.0, lo_open=True), "lambda_init": _float(0.0),
+    "lambda_lr": _float(0.0, lo_open=True), "lambda_max": _float(0.0),
+    "cost_scale": _float(0.0, lo_open=True), "update_freq_steps": _optional(_int(1)),
+}
 
 
 def task_name(env: str) -> str:
@@ -435,7 +443,7 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
             raise _bad(at(name), raw, f"must be a mapping of {what}")
         _check_keys(raw, checks, at(name))
         return {k: checks[k](x, paths.get(f"{name}.{k}", f"{at(name)}.{k}"))
-                for k, x in raw.items() if not (name == "normalize" and k == "gamma"
+                for k, x in raw.items() if not (name in ("normalize", "constraint")
                                                 and x is None)}
 
     hp = sub("hyperparams", HYPERPARAMS[algo], f"{algo.upper()} arguments")
@@ -450,6 +458,19 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
     norm.setdefault("gamma", gamma)
     out["normalize"] = NormalizeConfig(**norm)
     out["eval"] = EvalConfig(**sub("eval", _EVAL_CHECKS, "validation settings"))
+    out["constraint"] = None
+    if v.get("constraint") is not None:
+        from agents.constrained import OFF_POLICY_UPDATE_STEPS, ConstraintConfig
+
+        con = sub("constraint", CONSTRAINT_CHECKS, "constraint settings (exceedance_limit, "
+                  "lambda_init, lambda_lr, lambda_max, cost_scale, update_freq_steps)")
+        c = ConstraintConfig(**con)
+        if c.lambda_init > c.lambda_max:
+            raise _bad(paths.get("constraint.lambda_init", f"{at('constraint')}.lambda_init"),
+                       c.lambda_init, f"must not exceed lambda_max ({c.lambda_max!r})")
+        if algo in OFF_POLICY and c.update_freq_steps is None:  # no rollouts to follow
+            c = dataclasses.replace(c, update_freq_steps=OFF_POLICY_UPDATE_STEPS)
+        out["constraint"] = c
 
     # cross-field rules
     if out["seed"] + out["n_envs"] > VALIDATION_SEED_BASE:
@@ -493,6 +514,9 @@ class TrainConfig:
         residual: None, or a residual policy on top of a classical controller
             (:mod:`agents.residual`): ``{family, params, scale}``; the agent's action is
             then the correction, and its observation gets the base action appended.
+        constraint: None, or the stroke rule as a constraint
+            (:class:`agents.constrained.ConstraintConfig`; a mapping is accepted): the
+            reward is shaped by a Lagrange multiplier on the exceedance fraction.
         source: the file it was loaded from (informative; not compared).
     """
 
@@ -509,6 +533,7 @@ class TrainConfig:
     policy_kwargs: dict[str, Any] = field(default_factory=dict)
     hyperparams: dict[str, Any] = field(default_factory=dict)
     residual: dict[str, Any] | None = None
+    constraint: ConstraintConfig | None = None
     source: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
@@ -538,6 +563,7 @@ class TrainConfig:
             "policy_kwargs": _plain(self.policy_kwargs),
             "hyperparams": _plain(self.hyperparams),
             **({"residual": _plain(self.residual)} if self.residual else {}),
+            **({"constraint": self.constraint.to_dict()} if self.constraint else {}),
         }
 
     def to_yaml(self) -> str:
@@ -556,12 +582,14 @@ class TrainConfig:
 
 _TOP_KEYS = ("algo", "env", "n_envs", "timesteps", "seed", "env_kwargs", "normalize", "eval",
              "checkpoint_freq_steps", "policy", "policy_kwargs", "hyperparams", "residual",
-             "algos")
+             "constraint", "algos")
 _SECTION_KEYS = tuple(k for k in _TOP_KEYS if k not in ("algo", "env", "algos"))
-_MAPPING_FIELDS = ("env_kwargs", "normalize", "eval", "policy_kwargs", "hyperparams")
+_MAPPING_FIELDS = ("env_kwargs", "normalize", "eval", "policy_kwargs", "hyperparams",
+                   "constraint")
 _DEFAULTS: dict[str, Any] = {"seed": 0, "env_kwargs": {}, "normalize": {}, "eval": {},
                              "checkpoint_freq_steps": 100_000, "policy": "MlpPolicy",
-                             "policy_kwargs": {}, "hyperparams": {}, "residual": None}
+                             "policy_kwargs": {}, "hyperparams": {}, "residual": None,
+                             "constraint": None}
 
 
 def _merge(raw: Mapping[str, Any], algo: str | None) -> tuple[dict[str, Any], dict[str, str]]:
@@ -770,12 +798,19 @@ def _load_vecnormalize(path: Path, venv: Any) -> VecNormalize:
     return vn
 
 
-def _wrap(venv: Any, cfg: TrainConfig) -> Any:
-    """The training env of a config: the batched env, inside the residual wrapper if any."""
+def _wrap(venv: Any, cfg: TrainConfig, constraint: StrokeConstraint | None = None) -> Any:
+    """The training env of a config: the batched env, inside the residual wrapper if any,
+    inside the stroke-cost wrapper if ``constraint`` (training only; VecNormalize goes
+    around the result, so its reward normaliser sees the shaped reward while the cost is
+    computed from the raw physics)."""
     if cfg.residual:
         from agents.residual import ResidualVecEnv
 
-        return ResidualVecEnv(venv, cfg.residual)
+        venv = ResidualVecEnv(venv, cfg.residual)
+    if constraint is not None:
+        from agents.constrained import StrokeCostVecEnv
+
+        venv = StrokeCostVecEnv(venv, constraint)
     return venv
 
 
@@ -879,6 +914,11 @@ class _Run:
         self.last_eval = -1
         self.last_ckpt = -1
         self.bar: Any = None
+        self.constraint: StrokeConstraint | None = None
+        if cfg.constraint is not None:
+            from agents.constrained import StrokeConstraint
+
+            self.constraint = StrokeConstraint(cfg.constraint)
 
     # ---------------------------------------------------------------- validation
     def evaluate(self, model: Any, steps: int) -> dict[str, Any]:
@@ -886,6 +926,8 @@ class _Run:
         m = evaluate_on_validation(model, vecnorm, self.task, self.cfg.eval.episodes,
                                    residual=self.cfg.residual)
         rec = {"steps": int(steps), "wall_clock_s": self.wall_clock_s(), **m}
+        if self.constraint is not None:
+            rec["constraint_lambda"] = self.constraint.value
         self.evaluations.append(rec)
         self.last_eval = steps
         if self.best is None or _rank(m) < _rank(self.best):
@@ -928,7 +970,16 @@ class _Run:
             "metrics": {k: [e.get(k) for e in ev] for k in (*METRICS, "return",
                                                              "exceedance")},
             "best": self.best,
+            **({"constraint": self.constraint_record()} if self.constraint else {}),
         })
+
+    def constraint_record(self) -> dict[str, Any]:
+        """The constraint's settings, λ now and its update history (steps, mean training
+        cost since the previous update, λ after the update)."""
+        assert self.constraint is not None
+        st = self.constraint.state()
+        return {**self.constraint.config.to_dict(), "lambda": st["lambda"],
+                "updates": st["history"]}
 
     # ---------------------------------------------------------------- checkpoints
     def wall_clock_s(self) -> float:
@@ -955,6 +1006,7 @@ class _Run:
             "evaluations": self.evaluations, "best": self.best,
             "wall_clock_s": self.wall_clock_s(), "replay_buffer": self.cfg.algo in OFF_POLICY,
             "ride_env_version": _versions()["ride_env"],
+            **({"constraint": self.constraint.state()} if self.constraint else {}),
         })
 
     def restore(self, ckpt: Path) -> dict[str, Any]:
@@ -974,6 +1026,8 @@ class _Run:
         self.resumed_from = self.start_steps = int(state["num_timesteps"])
         self.last_eval = self.evaluations[-1]["steps"] if self.evaluations else -1
         self.last_ckpt = self.start_steps
+        if self.constraint is not None:  # the config check above guarantees its presence
+            self.constraint.load_state(state["constraint"])
         return state
 
 
@@ -1059,7 +1113,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
     if ckpts:
         ckpt = ckpts[-1]
         env_seed = _resume_seed(cfg.seed, cfg.n_envs, run.start_steps)
-        venv = _wrap(RideSB3VecEnv(cfg.n_envs, run.task, seed=env_seed), cfg)
+        venv = _wrap(RideSB3VecEnv(cfg.n_envs, run.task, seed=env_seed), cfg, run.constraint)
         vecnorm = _load_vecnormalize(ckpt / "vecnormalize.pkl", venv)
         _, _, device = _sb3_kwargs(cfg, venv.action_space.shape[0])
         model = cls.load(ckpt / "model.zip", env=vecnorm, device=device, tensorboard_log=tb,
@@ -1073,7 +1127,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
                 print(f"warning: {buf} is missing; continuing with an empty replay buffer",
                       file=sys.stderr)
     else:
-        venv = _wrap(RideSB3VecEnv(cfg.n_envs, run.task, seed=cfg.seed), cfg)
+        venv = _wrap(RideSB3VecEnv(cfg.n_envs, run.task, seed=cfg.seed), cfg, run.constraint)
         n = cfg.normalize
         vecnorm = VecNormalize(venv, training=True, norm_obs=n.norm_obs,
                                norm_reward=n.norm_reward, clip_obs=n.clip_obs, gamma=n.gamma)
@@ -1089,7 +1143,12 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
     try:
         if remaining > 0:
             # a fresh run logs to tensorboard/<ALGO>_1; a resumed one continues its latest
-            model.learn(remaining, callback=_callback(run), reset_num_timesteps=not ckpts,
+            callbacks = [_callback(run)]
+            if run.constraint is not None:
+                from agents.constrained import lagrange_callback
+
+                callbacks.append(lagrange_callback(run.constraint))
+            model.learn(remaining, callback=callbacks, reset_num_timesteps=not ckpts,
                         tb_log_name=cfg.algo.upper())
     except KeyboardInterrupt:
         run.bar.close()
@@ -1106,8 +1165,11 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
         run.evaluate(model, steps)
     if run.last_ckpt != steps:
         run.checkpoint(model, steps, reason="final")
-    elif evaluated:  # the checkpoint at this step predates the final validation
+    elif evaluated or run.constraint is not None:
+        # the checkpoint at this step predates the final validation or multiplier update
         run.write_state(out / "checkpoints" / f"step_{steps:012d}", steps, "final")
+    if run.constraint is not None and not evaluated:
+        run.write_evaluations()  # with the multiplier updates after the last validation
     final = next(e for e in reversed(run.evaluations) if e["steps"] == steps)
 
     atomic_write_bytes(out / "last_model.zip", _model_bytes(model))
@@ -1130,6 +1192,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
                          "last_model.zip, last_vecnormalize.pkl",
         "validation": {"episodes": cfg.eval.episodes,
                        "final": final, "best": run.best},
+        **({"constraint": run.constraint_record()} if run.constraint else {}),
     })
     return out
 
