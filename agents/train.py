@@ -31,6 +31,19 @@ to 0); TD3's ``action_noise_std`` becomes a ``NormalActionNoise``. ``normalize.g
 defaults to ``hyperparams.gamma``. A resolved config (``train_config.yaml`` of a run) is
 the same format without ``algos``.
 
+An optional ``constraint`` block (:class:`agents.constrained.ConstraintConfig`) poses the
+benchmark's stroke rule as a constraint::
+
+    constraint: {exceedance_limit: 0.004, lambda_init: 0.0, lambda_lr: 0.05,
+                 lambda_max: 10.0, cost_scale: 100.0, update_freq_steps: null}
+
+The reward becomes r − λ·cost_scale·c (c: the step's largest fraction over the dampers of
+physics samples beyond the usable stroke; the wrapper sits inside ``VecNormalize``), and
+λ follows dual ascent on the mean cost after every PPO rollout (SAC/TD3: every
+``update_freq_steps``, null resolving to 16384). λ is logged (``constraint/lambda``,
+``constraint/cost``), recorded with every validation and in ``evaluations.json`` and
+``meta.json`` (``constraint.updates``), and kept in every checkpoint's ``state.json``.
+
 Training
 --------
 :func:`train` trains on the batched :class:`~ride_env.envs.sb3.RideSB3VecEnv` (training
@@ -64,8 +77,9 @@ Resuming
 An interrupted run (Ctrl-C writes a checkpoint first; a killed one has its latest
 complete checkpoint) continues with ``resume=True`` (``ride-env train ... --resume``): the
 model, the VecNormalize statistics, the replay buffer (SAC/TD3), the validation history
-and the best model are restored, and training continues to the target ``timesteps``
-(which may be raised to extend a finished run; the final state is always checkpointed).
+and the best model (and the constraint's λ) are restored, and training continues to the
+target ``timesteps`` (which may be raised to extend a finished run; the final state is
+always checkpointed).
 The config must be the one of the checkpoint except ``timesteps``,
 ``checkpoint_freq_steps`` and ``eval.freq_steps``. Without a checkpoint a resumed run
 starts afresh.
@@ -1209,6 +1223,8 @@ def _py(v: Any) -> str:
 
 
 def _zoo_entry(cfg: TrainConfig) -> dict[str, Any]:
+    # ``residual`` and ``constraint`` have no rl-zoo3 form (they wrap the training env):
+    # skipped, the entry trains the plain, unconstrained policy
     hp = dict(cfg.hyperparams)
     hp.pop("device", None)
     n = cfg.normalize
@@ -1254,6 +1270,8 @@ def rl_zoo3_yaml(algo: str, configs: Iterable[str | Path] | None = None) -> str:
             f"--gym-packages ride_env \\\n#       --conf-file configs/rl_zoo3/{algo}.yml\n"
             "# A 'residual' setting of configs/train (a correction on top of a classical\n"
             "# controller, agents/residual.py) has no rl-zoo3 form: these entries train the\n"
-            "# plain policy with the same hyperparameters.\n")
+            "# plain policy with the same hyperparameters. A 'constraint' setting (the\n"
+            "# Lagrangian stroke constraint, agents/constrained.py) has none either: these\n"
+            "# entries train without it.\n")
     body = _dump_yaml(rl_zoo3_hyperparams(algo, configs))
     return head + body

@@ -5,7 +5,9 @@
 #       --conf-file configs/rl_zoo3/ppo.yml
 # A 'residual' setting of configs/train (a correction on top of a classical
 # controller, agents/residual.py) has no rl-zoo3 form: these entries train the
-# plain policy with the same hyperparameters.
+# plain policy with the same hyperparameters. A 'constraint' setting (the
+# Lagrangian stroke constraint, agents/constrained.py) has none either: these
+# entries train without it.
 ride_env/SeatDamper-v0:
   n_envs: 16
   n_timesteps: 2000000
