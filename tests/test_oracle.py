@@ -1,0 +1,166 @@
+"""The clairvoyant oracle (agents/oracle.py): its differentiable simulation against the real
+simulator, its gradient against finite differences, the optimisation against passive and a
+tuned classical controller, the cache and the input checks. Short episodes: seconds."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from agents.evaluation import STROKE_EXCEEDANCE_LIMIT, rollout
+from agents.oracle import (
+    ORACLE_KIND,
+    ORACLE_LABEL,
+    OracleProblem,
+    ReplayController,
+    cache_key,
+    load_oracle,
+    optimize_episodes,
+    oracle_spec,
+    record_actions,
+    replay_spec,
+    save_oracle,
+)
+from agents.tuning import load_tuned, make_spec
+from ride_env.envs import RideBatch, make_task
+
+SCEN = [(11, {"road": "iso_c", "trailer_load": "loaded", "speed_m_s": 27.0}),
+        (12, {"road": "iso_b", "trailer_load": "unloaded", "speed_m_s": 18.0})]
+
+
+def _task(name: str = "SeatDamper", **kw):
+    return make_task(name, episode_s=0.3, warmup_s=0.2, **kw)
+
+
+@pytest.fixture(scope="module")
+def seat() -> OracleProblem:
+    return OracleProblem(_task(), SCEN)
+
+
+@pytest.fixture(scope="module")
+def alld() -> OracleProblem:
+    return OracleProblem(_task("AllDampers"), SCEN)
+
+
+@pytest.mark.parametrize("which", ["seat", "alld"])
+def test_forward_matches_simulator(which, request):
+    pb: OracleProblem = request.getfixturevalue(which)
+    a = np.random.default_rng(1).uniform(-1.0, 1.0, pb.shape)
+    mine = pb.simulate(a)
+    names = ["driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
+             *[f"{d.element}_stroke" for d in pb.task.dampers]]
+    ref = rollout(pb.task, replay_spec(a), SCEN, record=names).recordings
+    for n in names:
+        assert ref[n].shape == mine[n].shape == (2, pb.n_samples)
+        err = np.abs(mine[n] - ref[n]).max() / np.abs(ref[n]).max()
+        assert err < 1e-8, (n, err)
+
+
+@pytest.mark.parametrize("which,margin", [("seat", 0.9), ("seat", 0.05), ("alld", 0.1)])
+def test_gradient_matches_finite_differences(which, margin, request):
+    base: OracleProblem = request.getfixturevalue(which)
+    pb = base.subset([0, 1])
+    pb.margin = margin  # margin 0.05 / 0.1: the stroke penalty is active
+    pb._last_key = None
+    a = np.random.default_rng(2).uniform(-0.9, 0.9, pb.shape)
+    if margin < 0.5:
+        assert pb.run(a)[:, 2:].sum() > 0.0
+    _, g = pb.objective_and_gradient(a)
+    h = 1e-3
+    for b, k, j in [(0, 0, 0), (0, 7, -1), (1, 15, 0), (1, 29, -1), (0, 29, 0)]:
+        ap, am = a.copy(), a.copy()
+        ap[b, k, j] += h
+        am[b, k, j] -= h
+        fd = (pb.episode_objectives(ap).sum() - pb.episode_objectives(am).sum()) / (2 * h)
+        assert fd == pytest.approx(g[b, k, j], rel=1e-5, abs=1e-9 * np.abs(g).max())
+
+
+def test_optimised_actions_beat_passive_and_tuned_lqr():
+    task = _task()
+    params = load_tuned().get("SeatDamper", {}).get("controllers", {}).get(
+        "clipped_lqr", {}).get("params")
+    spec = make_spec("clipped_lqr", params)
+    a0, r0 = record_actions(task, spec, SCEN)
+    assert a0.shape == (2, task.episode_steps, 1)
+    # the recording replays the controller's run exactly
+    again = rollout(task, replay_spec(a0), SCEN).metrics["a_wz_m_s2"]
+    np.testing.assert_allclose(again, r0.metrics["a_wz_m_s2"], rtol=1e-12)
+    passive = rollout(task, make_spec("passive"), SCEN).metrics["a_wz_m_s2"]
+    acts, rep = optimize_episodes(task, SCEN, a0, maxiter=40)
+    assert acts.dtype == np.float32 and acts.shape == a0.shape
+    assert np.all(rep.objective_after < rep.objective_before)
+    assert rep.iterations > 0
+    r = rollout(task, replay_spec(acts), SCEN)
+    m = r.metrics["a_wz_m_s2"]
+    assert m.mean() < 0.95 * r0.metrics["a_wz_m_s2"].mean()
+    assert m.mean() < passive.mean()
+    assert np.all(r.metrics["exceedance"] <= STROKE_EXCEEDANCE_LIMIT)
+    # the replayed metric is the problem's own comfort ratio (float32 actions as stored)
+    pb = OracleProblem(task, SCEN)
+    np.testing.assert_allclose(pb.comfort_ratio(acts.astype(np.float64)),
+                               (m / passive) ** 2, rtol=1e-6)
+
+
+def test_cache_round_trip_and_misses(tmp_path):
+    task = _task()
+    acts = np.random.default_rng(3).uniform(-1, 1, (2, task.episode_steps, 1)).astype(
+        np.float32)
+    assert oracle_spec(task, SCEN, tmp_path) is None  # nothing cached
+    npz, meta = save_oracle(task, SCEN, acts, {"objective": 1.0}, tmp_path)
+    assert npz.name == "SeatDamper.npz" and meta.name == "SeatDamper.json"
+    info = json.loads(meta.read_text())
+    assert info["key"] == cache_key(task, SCEN) and info["seeds"] == [11, 12]
+    np.testing.assert_array_equal(load_oracle(task, SCEN, tmp_path), acts)
+    spec = oracle_spec(task, SCEN, tmp_path)
+    assert spec is not None
+    assert (spec.kind, spec.label, spec.full_state) == (ORACLE_KIND, ORACLE_LABEL, True)
+    a = rollout(task, spec, SCEN).metrics["a_wz_m_s2"]
+    b = rollout(task, replay_spec(acts), SCEN).metrics["a_wz_m_s2"]
+    np.testing.assert_array_equal(a, b)
+    # observation-only fields do not change the key
+    assert oracle_spec(make_task(task, sensor_noise=0.1, full_state=True,
+                                 reward_weights=(1.0, 0.0)), SCEN, tmp_path) is not None
+    # another scenario, another order, other physics: misses
+    assert oracle_spec(task, [SCEN[0], (13, SCEN[1][1])], tmp_path) is None
+    assert oracle_spec(task, SCEN[::-1], tmp_path) is None
+    assert oracle_spec(make_task(task, warmup_s=0.25), SCEN, tmp_path) is None
+    stiff = make_task(task, overrides=(("options.cab_suspension", "full"),))
+    assert cache_key(stiff, SCEN) != cache_key(task, SCEN)
+    assert oracle_spec(stiff, SCEN, tmp_path) is None
+
+
+def test_bad_input_raises(seat):
+    with pytest.raises(ValueError, match="shape"):
+        seat.check_actions(np.zeros((2, 5, 1)))
+    bad = seat.passive_actions.copy()
+    bad[1, 4, 0] = np.nan
+    with pytest.raises(ValueError, match="not a finite number"):
+        seat.run(bad)
+    with pytest.raises(ValueError, match="not a finite number"):
+        optimize_episodes(_task(), SCEN, bad, maxiter=1, problem=seat)
+    bad[1, 4, 0] = 1.5
+    with pytest.raises(ValueError, match=r"outside \[-1, 1\]"):
+        seat.objective_and_gradient(bad)
+    with pytest.raises(ValueError, match="shape"):
+        optimize_episodes(_task(), SCEN, np.zeros((3, 30, 1)), maxiter=1, problem=seat)
+    with pytest.raises(ValueError, match="margin"):
+        OracleProblem(_task(), SCEN, margin=0.0)
+    with pytest.raises(ValueError, match="shape"):
+        ReplayController(np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="finite"):
+        replay_spec(np.full((2, 3, 1), np.nan))
+    with pytest.raises(ValueError, match="shape"):
+        save_oracle(_task(), SCEN, np.zeros((2, 3, 1)), cache_dir="/nonexistent-not-written")
+    # replay beyond its length, and on a batch of the wrong size
+    ctrl = ReplayController(np.zeros((2, 2, 1)))
+    obs = np.zeros((2, 4))
+    ctrl(obs)
+    ctrl(obs)
+    with pytest.raises(ValueError, match="longer"):
+        ctrl(obs)
+    ctrl.reset(np.array([True, False]))
+    assert ctrl.steps.tolist() == [0, 2]
+    with pytest.raises(ValueError, match="episodes"):
+        replay_spec(np.zeros((3, 30, 1))).build(RideBatch(_task(), 2))
