@@ -10,9 +10,13 @@ held, for ``passes`` passes, stopping early when a pass changes nothing.
 Objective (lower is better): the paired mean of ``m_i / m_passive,i`` over the tuning
 episodes, ``m`` the task's ``target_metric`` (driver a_wz for the seat, a_v otherwise)
 and ``m_passive`` the nominal passive vehicle on the same episode; a candidate whose mean
-exceedance fraction of any damper is above
-:data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT` scores ``1 + ratio + excess/limit``,
-so any feasible candidate beats every infeasible one.
+exceedance fraction of any damper is above the tuning limit
+(:data:`TUNING_EXCEEDANCE_LIMIT`, 0.4 % of the time: a margin below the benchmark's 0.5 %
+rule, :data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT`, so that a controller tuned to
+the edge does not drop out of the rule on another road set) scores
+``1 + ratio + excess/limit``, so any feasible candidate beats every infeasible one.
+(Families tuned before the margin was introduced record ``exceedance_limit`` 0.005 in
+``tuned.yaml``, or none.)
 
 Episodes: :func:`ride_env.envs.validation_scenarios` (never the held-out benchmark
 roads), by default 30 episodes of 20 s (every road × load × speed of the task once, as
@@ -33,22 +37,24 @@ import numpy as np
 
 from agents.classical import CONTROLLERS, ClassicalController
 from agents.evaluation import (
-    STROKE_EXCEEDANCE_LIMIT,
     ControllerSpec,
     rollout,
 )
+from agents.iso_lqr import ClippedISOLQR
 from agents.lqr import ClippedLQR
 from ride_env.envs.core import RideBatch, validation_scenarios
 from ride_env.envs.tasks import TASKS, RideTask, make_task
 
-__all__ = ["FAMILIES", "SEARCH_SPACES", "Candidate", "controller_specs", "default_tuned_path",
-           "load_tuned", "make_spec", "tune_controller", "tune_task"]
+__all__ = ["FAMILIES", "SEARCH_SPACES", "TUNING_EXCEEDANCE_LIMIT", "Candidate",
+           "controller_specs", "default_tuned_path", "load_tuned", "make_spec",
+           "tune_controller", "tune_task"]
 
 #: Controller families the benchmark evaluates, in table order.
 FAMILIES = ("passive_best", "skyhook_on_off", "skyhook_continuous", "groundhook", "hybrid",
-            "add", "mixed_sh_add", "clipped_lqr")
+            "add", "mixed_sh_add", "clipped_lqr", "clipped_iso_lqr")
 
-_CLASS = {**CONTROLLERS, "passive_best": CONTROLLERS["passive"], "clipped_lqr": ClippedLQR}
+_CLASS = {**CONTROLLERS, "passive_best": CONTROLLERS["passive"], "clipped_lqr": ClippedLQR,
+          "clipped_iso_lqr": ClippedISOLQR}
 
 _FULL_STATE = {"passive_best": False}
 
@@ -73,7 +79,26 @@ SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
     "clipped_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-2, 1e2, 9)]),
                     "q_stroke": ("scalar", [0.0, 0.03, 0.1, 0.3, 1.0, 3.0]),
                     "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0])},
+    "clipped_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 7)]),
+                        "q_stroke": ("per_damper", lambda task, j: [0.0, 0.01, 0.03, 0.1, 0.3,
+                                                                    1.0]),
+                        "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
+                        "road_pole_hz": ("scalar", [0.02, 0.1, 0.5]),
+                        "q_stroke_gain": ("scalar", [0.0, 0.1, 0.3, 1.0])},
 }
+
+#: Starting points that differ from the grid's middle: family -> parameter -> value (a
+#: per-damper value is repeated for every damper).
+_START: dict[str, dict[str, float]] = {
+    "clipped_iso_lqr": {"rho": 0.01, "q_stroke": 0.1, "w_x": 1.0, "road_pole_hz": 0.1,
+                        "q_stroke_gain": 0.0},
+}
+
+#: Tuning keeps this margin below the benchmark's stroke rule
+#: (:data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT`, 0.5 % of the time): a candidate is
+#: feasible when every damper is beyond its usable stroke at most 0.4 % of the time on
+#: the validation roads, so that the verdict does not flip on another road set.
+TUNING_EXCEEDANCE_LIMIT = 0.004
 
 
 def _defaults(family: str, task: RideTask, core_c_passive: np.ndarray) -> dict[str, Any]:
@@ -81,8 +106,11 @@ def _defaults(family: str, task: RideTask, core_c_passive: np.ndarray) -> dict[s
     if family == "passive_best":
         return {"c_N_s_per_m": [float(v) for v in core_c_passive]}
     d: dict[str, Any] = {}
+    start = _START.get(family, {})
     for name, (kind, grid) in SEARCH_SPACES[family].items():
-        if name == "c_off_N_s_per_m":  # the on-off laws start from their textbook form
+        if name in start:
+            d[name] = [start[name]] * n if kind == "per_damper" else start[name]
+        elif name == "c_off_N_s_per_m":  # the on-off laws start from their textbook form
             d[name] = [float(task.dampers[j].c_min_N_s_per_m) for j in range(n)]
         elif kind == "per_damper":
             d[name] = [float(np.sqrt(task.dampers[j].c_min_N_s_per_m
@@ -107,7 +135,7 @@ def make_spec(family: str, params: Mapping[str, Any] | None = None,
     full = _FULL_STATE.get(family, cls.needs_state)
     return ControllerSpec(label or family, build, full_state=full,
                           kind="passive" if family.startswith("passive") else "classical",
-                          params=p)
+                          params=p, observation_version=getattr(cls, "observation_version", 0))
 
 
 @dataclasses.dataclass
@@ -121,21 +149,24 @@ class Candidate:
 
 
 def _score(task: RideTask, spec: ControllerSpec, scenarios: Sequence[tuple[int, dict]],
-           reference: np.ndarray) -> Candidate:
+           reference: np.ndarray, limit: float = TUNING_EXCEEDANCE_LIMIT) -> Candidate:
     r = rollout(task, spec, scenarios)
     ratio = float(np.mean(r.metrics[task.target_metric] / reference))
     exc = max(float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements)
     score = ratio
-    if exc > STROKE_EXCEEDANCE_LIMIT:
-        score = 1.0 + ratio + (exc - STROKE_EXCEEDANCE_LIMIT) / STROKE_EXCEEDANCE_LIMIT
+    if exc > limit:
+        score = 1.0 + ratio + (exc - limit) / limit
     return Candidate(dict(spec.params), score, ratio, exc)
 
 
 def tune_controller(task: RideTask, family: str, scenarios: Sequence[tuple[int, dict]],
                     reference: np.ndarray, *, passes: int = 2,
+                    exceedance_limit: float = TUNING_EXCEEDANCE_LIMIT,
                     progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Coordinate descent of one family (module docstring); returns the best parameters,
     their objective and every evaluated candidate."""
+    if not 0.0 < exceedance_limit <= 1.0:
+        raise ValueError(f"exceedance_limit must lie in (0, 1], got {exceedance_limit!r}")
     core_c = RideBatch(make_task(task, exact_road=False), 1).c_passive[0]
     params = _defaults(family, task, core_c)
     cache: dict[str, Candidate] = {}
@@ -144,7 +175,8 @@ def tune_controller(task: RideTask, family: str, scenarios: Sequence[tuple[int, 
         key = repr(sorted(p.items()))
         if key not in cache:
             try:
-                cache[key] = _score(task, make_spec(family, p), scenarios, reference)
+                cache[key] = _score(task, make_spec(family, p), scenarios, reference,
+                                    exceedance_limit)
             except ValueError as exc:  # e.g. an LQR design without a stabilising solution
                 cache[key] = Candidate(dict(p), float("inf"), float("nan"), float("nan"))
                 if progress:
@@ -177,11 +209,13 @@ def tune_controller(task: RideTask, family: str, scenarios: Sequence[tuple[int, 
         if not changed:
             break
     return {"params": best.params, "objective": best.score, "ratio_to_passive": best.ratio,
-            "exceedance": best.exceedance, "evaluations": len(cache)}
+            "exceedance": best.exceedance, "exceedance_limit": exceedance_limit,
+            "evaluations": len(cache)}
 
 
 def tune_task(task: RideTask | str, families: Sequence[str] = FAMILIES, *,
               n_episodes: int = 30, episode_s: float = 20.0, passes: int = 2,
+              exceedance_limit: float = TUNING_EXCEEDANCE_LIMIT,
               progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Tune every family for a task on validation episodes; returns a YAML-ready dict."""
     task = make_task(task) if isinstance(task, str) else task
@@ -197,6 +231,7 @@ def tune_task(task: RideTask | str, families: Sequence[str] = FAMILIES, *,
                            "passive_target_mean": float(np.mean(ref)), "controllers": {}}
     for fam in families:
         out["controllers"][fam] = tune_controller(t, fam, scen, ref, passes=passes,
+                                                  exceedance_limit=exceedance_limit,
                                                   progress=progress)
     return out
 

@@ -19,7 +19,13 @@ from pathlib import Path
 import yaml
 from tqdm import tqdm
 
-from agents.tuning import FAMILIES, default_tuned_path, load_tuned, tune_task
+from agents.tuning import (
+    FAMILIES,
+    TUNING_EXCEEDANCE_LIMIT,
+    default_tuned_path,
+    load_tuned,
+    tune_task,
+)
 from ride_env._io import atomic_write_text, to_jsonable
 from ride_env.envs.tasks import TASKS
 
@@ -31,8 +37,21 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--episodes", type=int, default=30, help="validation episodes (default 30)")
     p.add_argument("--episode-s", type=float, default=20.0, help="episode length (s)")
     p.add_argument("--passes", type=int, default=2, help="coordinate-descent passes")
+    p.add_argument("--exceedance-limit", type=float, default=TUNING_EXCEEDANCE_LIMIT,
+                   help="fraction of the time a damper may spend beyond its usable stroke "
+                        f"(default {TUNING_EXCEEDANCE_LIMIT}: a margin below the "
+                        "benchmark's 0.005)")
     p.add_argument("--out", type=Path, default=default_tuned_path())
     args = p.parse_args(argv)
+    if not 0.0 < args.exceedance_limit <= 1.0:
+        p.error(f"--exceedance-limit must lie in (0, 1], got {args.exceedance_limit}")
+    if args.episodes < 2 or args.episode_s <= 0 or args.passes < 1:
+        p.error("--episodes must be >= 2, --episode-s > 0 and --passes >= 1")
+    previous = []
+    if args.out.exists():
+        raw = yaml.safe_load(args.out.read_text()) or {}
+        prev = raw.get("generated_by", [])
+        previous = list(prev) if isinstance(prev, list) else [prev]
     existing = load_tuned(args.out) if args.out.exists() else {}
     tasks = dict(existing)
     bar = tqdm(desc="tuning", unit="eval", file=sys.stderr)
@@ -44,7 +63,8 @@ def main(argv: list[str] | None = None) -> int:
     for name in args.tasks:
         t0 = time.perf_counter()
         res = tune_task(name, args.families, n_episodes=args.episodes,
-                        episode_s=args.episode_s, passes=args.passes, progress=progress)
+                        episode_s=args.episode_s, passes=args.passes,
+                        exceedance_limit=args.exceedance_limit, progress=progress)
         res["wall_clock_s"] = round(time.perf_counter() - t0, 1)
         if name in existing and set(args.families) != set(FAMILIES):
             old = dict(existing[name].get("controllers", {}))
@@ -54,8 +74,10 @@ def main(argv: list[str] | None = None) -> int:
         best = min(res["controllers"].items(), key=lambda kv: kv[1]["objective"])
         tqdm.write(f"{name}: best {best[0]} ratio {best[1]['ratio_to_passive']:.3f} "
                    f"({res['wall_clock_s']} s)", file=sys.stderr)
-        doc = {"generated_by": "python scripts/tune_baselines.py " + " ".join(argv or
-                                                                            sys.argv[1:]),
+        this = ("python scripts/tune_baselines.py " + " ".join(argv or sys.argv[1:])
+                + f" ({datetime.date.today().isoformat()})")
+        # a run of some families or tasks keeps the others: record every run
+        doc = {"generated_by": [*previous, this] if previous else this,
                "date": datetime.date.today().isoformat(),
                "method": "coordinate descent on validation roads (agents/tuning.py); "
                          "objective = mean ratio of the task's target metric to passive",

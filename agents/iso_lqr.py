@@ -1,0 +1,369 @@
+"""Clipped-optimal LQR on the ISO-weighted cost, designed in discrete time at the action rate.
+
+:class:`ClippedISOLQR` differs from :class:`agents.lqr.ClippedLQR` (continuous design on
+unweighted accelerations, vehicle state only) in what it optimises and what it knows:
+
+* **the reward's own cost**: the driver's ISO 2631-1 Wk (vertical) and Wd (longitudinal)
+  weighted accelerations, sample by sample at the physics rate, exactly as the env's
+  comfort reward sums them over a control step (the discrete Wk/Wd filters of the
+  simulator are part of the design model, their states part of its state);
+* **the road under each axle**: the road heights are states of the design model
+  (first-order Gauss–Markov, u̇ = −2π f_r u + w, a white road velocity for f_r → 0, which is
+  the ISO 8608 displacement PSD ∝ n⁻²), so the law has feedforward from the road;
+* **discrete time at the action rate**: the force is held over the control step (10
+  physics steps), the design model is the simulator's own exact discretisation
+  (:func:`ride_env.sim.discretize`) lifted over the step, and the cost is the sum over the
+  step's physics samples (the "lifted" LQR of a sampled-data system).
+
+Design model per trailer load, at the physics step dt (one step i → i + 1)::
+
+    s = [x (30), u (5), z_Wk, z_Wd]          x = [X, Ẋ], u road heights, z filter states
+    u_{i+1} = a u_i,                          a = exp(−2π f_r dt)
+    x_{i+1} = Φ x_i + B0 u_i + B1 u_{i+1} + Γ_f v
+    â_{i+1} = O_x x_{i+1} + O_u u_{i+1} + O_v u̇_{i+1} + O_f v   (driver accelerations)
+    y_{i+1} = Wk/Wd cascade (direct form II transposed, the simulator's SOS) of â_{i+1}
+
+with v the **extra** damper force along each controlled element (v = −(c − c_nom)·Δ̇, so
+v = 0 is the passive vehicle, exactly as the simulator's semi-active force), held over the
+control step. Lifting the ``n_sub`` physics steps of a control step gives s⁺ = A s + B v
+and the stage cost
+
+    Σ_{i=1..n_sub} [y_z,i² + w_x y_x,i² + q_s Σ_j (Δ_j,i/Δmax_j)²] / n_sub + ρ Σ_j (v_j/f_ref_j)²
+
+(f_ref_j = c_max_j · 0.1 m/s), quadratic in (s, v) with a cross term; the gain is the
+discrete algebraic Riccati solution (``scipy.linalg.solve_discrete_are``). The commanded
+coefficient is what produces the optimal extra force at the current stroke rate,
+
+    c_j = clip(c_nom,j − v_j Δ̇_j / max(Δ̇_j², ε²), c_min,j, c_max,j),
+
+so a desired force that would need pushing is clipped to c_min (semi-active). The damper
+lag is not in the design model (its coefficient follows the command within ~τ).
+
+Optional **road-severity adaptation** (``q_stroke_gain`` > 0): the stroke weight is
+scheduled on a causal estimate of the road severity, the running RMS of the road height
+rate under axle 1 (an exponential mean over ``severity_tau_s``), q_s = q_stroke ·
+(1 + q_stroke_gain · (σ_u̇ / 0.1 m/s)²); gains are precomputed on a grid of q_s and
+taken nearest on a log grid of factors 1 … 1000. This controller is then stateful (it keeps σ_u̇).
+
+The controller reads the version-1 full-state observation (``observation_version=1``,
+``full_state=True``): the vehicle state, the road under each axle and the driver's ISO
+filter states.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import linalg
+
+from agents.classical import _EPS_V, ClassicalController
+from ride_env.envs.core import STATE_SCALES, RideBatch
+from ride_env.iso2631 import discrete_weighting_sos
+from ride_env.model import N_AXLES, N_DOF, VehicleModel
+from ride_env.sim.discretize import N_STATES, discretize, output_matrices
+
+__all__ = ["ClippedISOLQR", "dare_doubling", "iso_lqr_design", "sos_state_space"]
+
+FloatArray = NDArray[np.float64]
+
+F_REF_VELOCITY_M_S = 0.1  # f_ref = c_max · 0.1 m/s
+_FILTERS = (("driver_vertical_acc", "driver_vertical_acc_wk", "Wk"),
+            ("driver_longitudinal_acc", "driver_longitudinal_acc_wd", "Wd"))
+_SEVERITY_REF_M_S = 0.1
+
+
+def sos_state_space(sos: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """State space (A, B, C, D) of a cascade of direct-form-II-transposed sections, with
+    the state in the layout of ``scipy.signal.sosfilt``'s ``zi`` flattened (section by
+    section, two entries each): z⁺ = A z + B w, y = C z + D w."""
+    sos = np.asarray(sos, dtype=float)
+    n_sec = sos.shape[0]
+    n = 2 * n_sec
+    A = np.zeros((n, n))
+    B = np.zeros(n)
+    # input of section q as a linear map of (z, w): w_q = cz z + dz w
+    cz, dz = np.zeros(n), 1.0
+    for q in range(n_sec):
+        b0, b1, b2, _, a1, a2 = sos[q] / sos[q, 3]
+        i0, i1 = 2 * q, 2 * q + 1
+        # y_q = b0 w_q + z0
+        cy = b0 * cz
+        cy[i0] += 1.0
+        dy = b0 * dz
+        # z0' = b1 w_q − a1 y_q + z1 ; z1' = b2 w_q − a2 y_q
+        A[i0] = b1 * cz - a1 * cy
+        A[i0, i1] += 1.0
+        B[i0] = b1 * dz - a1 * dy
+        A[i1] = b2 * cz - a2 * cy
+        B[i1] = b2 * dz - a2 * dy
+        cz, dz = cy, dy
+    return A, B, cz, float(dz)
+
+
+def dare_doubling(A: FloatArray, B: FloatArray, Q: FloatArray, R: FloatArray,
+                  N: FloatArray | None = None, *, tol: float = 1e-12, max_iter: int = 100
+                  ) -> FloatArray:
+    """Stabilising solution P of the discrete algebraic Riccati equation
+    AᵀPA − P − (AᵀPB + N)(R + BᵀPB)⁻¹(BᵀPA + Nᵀ) + Q = 0 by the structured doubling
+    algorithm (Chu, Fan, Lin 2005), after removing the cross term N. Raises ValueError if
+    it does not converge."""
+    n = A.shape[0]
+    N = np.zeros((n, B.shape[1])) if N is None else N
+    Ri = np.linalg.inv(R)
+    Ak = A - B @ Ri @ N.T
+    Gk = B @ Ri @ B.T
+    Hk = Q - N @ Ri @ N.T
+    Hk = 0.5 * (Hk + Hk.T)
+    eye = np.eye(n)
+    for _ in range(max_iter):
+        W = np.linalg.solve((eye + Gk @ Hk).T, eye).T  # (I + G H)⁻¹
+        AW = Ak @ W
+        H_new = Hk + Ak.T @ Hk @ W @ Ak
+        Gk = Gk + AW @ Gk @ Ak.T
+        Ak = AW @ Ak
+        Gk = 0.5 * (Gk + Gk.T)
+        H_new = 0.5 * (H_new + H_new.T)
+        done = np.linalg.norm(H_new - Hk) <= tol * max(1.0, np.linalg.norm(H_new))
+        Hk = H_new
+        if done:
+            return Hk
+    raise ValueError("the Riccati doubling iteration did not converge")
+
+
+def iso_lqr_design(model: VehicleModel, elements: tuple[str, ...], c_max_N_s_per_m: FloatArray,
+                   stroke_limit_m: FloatArray, *, dt_s: float, n_sub: int, rho: float,
+                   w_x: float = 1.0, q_stroke: ArrayLike = 0.0,
+                   stroke_factors: ArrayLike | None = None,
+                   road_pole_hz: float = 0.05) -> FloatArray:
+    """Gains K (n_config, [n_f,] n_act, n_s) of the lifted ISO-weighted LQR (module docstring):
+    v = −K s with s = [x, u, z_Wk, z_Wd] and v the extra damper forces (N).
+
+    ``q_stroke`` is one stroke weight for every damper or one per damper;
+    ``stroke_factors`` (n_f,), if given, multiplies them: one gain per factor (axis 1).
+    Raises ValueError for bad weights or when the Riccati equation has no stabilising
+    solution.
+    """
+    if not (np.isfinite(rho) and rho > 0):
+        raise ValueError(f"rho must be finite and > 0, got {rho!r}")
+    m = len(elements)
+    qv = np.array(q_stroke, dtype=float).reshape(-1)
+    if qv.size == 1:
+        qv = np.full(m, qv[0])
+    if qv.size != m:
+        raise ValueError(f"q_stroke must be a scalar or have one value per damper ({m}), "
+                         f"got {qv.size}")
+    factors = np.ones(1) if stroke_factors is None else np.asarray(stroke_factors, float)
+    if not (np.isfinite(w_x) and w_x >= 0 and np.all(np.isfinite(qv)) and np.all(qv >= 0)
+            and np.all(np.isfinite(factors)) and np.all(factors >= 0)):
+        raise ValueError(f"w_x, q_stroke and stroke_factors must be finite and >= 0, got "
+                         f"{w_x!r}, {q_stroke!r}, {stroke_factors!r}")
+    if not (np.isfinite(road_pole_hz) and road_pole_hz > 0):
+        raise ValueError(f"road_pole_hz must be finite and > 0 Hz, got {road_pole_hz!r}")
+    if int(n_sub) < 1:
+        raise ValueError(f"n_sub must be >= 1, got {n_sub!r}")
+    n_sub = int(n_sub)
+    g = np.stack([np.asarray(model.elements[e].g, dtype=float) for e in elements], axis=1)
+    dm = discretize(model, dt_s, g)
+    ox, ou, ov, of = output_matrices(model, [f[0] for f in _FILTERS], g)
+    fs_hz = 1.0 / dt_s
+    filt = [sos_state_space(discrete_weighting_sos(w, fs_hz)) for *_, w in _FILTERS]
+    nz = [f[0].shape[0] for f in filt]
+    n_s = N_STATES + N_AXLES + sum(nz)
+    a_road = float(np.exp(-2.0 * np.pi * road_pole_hz * dt_s))
+    ud_gain = (a_road - 1.0 / a_road) / (2.0 * dt_s)  # central difference of the AR road
+    f_ref = np.asarray(c_max_N_s_per_m, dtype=float) * F_REF_VELOCITY_M_S
+    lim = np.asarray(stroke_limit_m, dtype=float)
+    ix = slice(0, N_STATES)
+    iu = slice(N_STATES, N_STATES + N_AXLES)
+    iz = [slice(N_STATES + N_AXLES, N_STATES + N_AXLES + nz[0]),
+          slice(N_STATES + N_AXLES + nz[0], n_s)]
+    gains = []
+    for b in range(model.n_batch):
+        # one physics step as a map of [s; v] (n_s + m columns)
+        F = np.zeros((n_s, n_s))
+        G = np.zeros((n_s, m))
+        F[iu, iu] = a_road * np.eye(N_AXLES)
+        F[ix, ix] = dm.phi[b]
+        F[ix, iu] = dm.b0[b] + a_road * dm.b1[b]
+        G[ix] = dm.gamma_f[b] * f_ref[None, :]  # scaled control ṽ = v / f_ref
+        # the accelerations at the new sample, as maps of the old [s; ṽ]
+        acc_s = np.zeros((2, n_s))
+        acc_v = np.zeros((2, m))
+        for k in range(2):
+            acc_s[k] = ox[b, k] @ F[ix] + (ou[b, k] + ud_gain * ov[b, k]) @ F[iu]
+            acc_v[k] = ox[b, k] @ G[ix] + of[b, k] * f_ref
+        y_s = np.zeros((2, n_s))
+        y_v = np.zeros((2, m))
+        for k, (Af, Bf, Cf, Df) in enumerate(filt):
+            F[iz[k], iz[k]] = Af
+            F[iz[k]] += np.outer(Bf, acc_s[k])
+            G[iz[k]] += np.outer(Bf, acc_v[k])
+            y_s[k] = Df * acc_s[k]
+            y_s[k, iz[k]] += Cf
+            y_v[k] = Df * acc_v[k]
+        # deflections Δ_j = g_j·X at the new sample, per usable stroke
+        d_s = (g[b] @ F[:N_DOF]) / lim[:, None]
+        d_v = (g[b] @ G[:N_DOF]) / lim[:, None]
+        # lift over the control step: the state before physics step i is S_i [s; ṽ]
+        Ss, Sv = np.eye(n_s), np.zeros((n_s, m))
+        w = np.array([1.0, w_x])
+        Qy = np.zeros((n_s, n_s))
+        Ny = np.zeros((n_s, m))
+        Ry = np.zeros((m, m))
+        Qd = np.zeros((n_s, n_s))
+        Nd = np.zeros((n_s, m))
+        Rd = np.zeros((m, m))
+        for _ in range(n_sub):
+            ys, yv = y_s @ Ss, y_s @ Sv + y_v
+            ds, dv = d_s @ Ss, d_s @ Sv + d_v
+            Qy += ys.T @ (w[:, None] * ys)
+            Ny += ys.T @ (w[:, None] * yv)
+            Ry += yv.T @ (w[:, None] * yv)
+            Qd += ds.T @ (qv[:, None] * ds)
+            Nd += ds.T @ (qv[:, None] * dv)
+            Rd += dv.T @ (qv[:, None] * dv)
+            Ss, Sv = F @ Ss, F @ Sv + G
+        # balance the Riccati problem: states in the observation's scales (s = T s̃)
+        T = np.concatenate([np.full(N_DOF, STATE_SCALES[0]), np.full(N_DOF, STATE_SCALES[1]),
+                            np.full(N_AXLES, STATE_SCALES[0]), np.ones(sum(nz))])
+        A = Ss * (T[None, :] / T[:, None])
+        Bm = Sv / T[:, None]
+        per_q = []
+        for q in factors:
+            Q = ((Qy + q * Qd) / n_sub) * np.outer(T, T)
+            N = ((Ny + q * Nd) / n_sub) * T[:, None]
+            R = (Ry + q * Rd) / n_sub + rho * np.eye(m)
+            Q = 0.5 * (Q + Q.T)
+            try:
+                P = linalg.solve_discrete_are(A, Bm, Q, R, s=N)
+            except (np.linalg.LinAlgError, ValueError):
+                P = None
+            if P is None or not np.all(np.isfinite(P)):
+                try:  # ordqz can fail on this stiff problem; the doubling algorithm does not
+                    P = dare_doubling(A, Bm, Q, R, N)
+                except (np.linalg.LinAlgError, ValueError) as exc:
+                    raise ValueError(f"no stabilising ISO-LQR solution for rho={rho!r}, "
+                                     f"q_stroke={(q * qv).tolist()!r}: {exc}") from exc
+            K = np.linalg.solve(R + Bm.T @ P @ Bm, Bm.T @ P @ A + N.T)
+            rad = np.abs(np.linalg.eigvals(A - Bm @ K)).max()
+            if not (np.all(np.isfinite(K)) and rad < 1.0):
+                raise ValueError(f"the ISO-LQR design for rho={rho!r}, q_stroke="
+                                 f"{(q * qv).tolist()!r} is not stabilising (spectral radius "
+                                 f"{rad:.6f})")
+            per_q.append(K * f_ref[:, None] / T[None, :])  # v = f_ref ṽ (N), s = T s̃
+        gains.append(np.stack(per_q))
+    out = np.stack(gains)  # (n_config, n_f, m, n_s)
+    return out if stroke_factors is not None else out[:, 0]
+
+
+class ClippedISOLQR(ClassicalController):
+    """Clipped-optimal LQR on the ISO-weighted cost with road states (module docstring).
+
+    Args:
+        rho: control weight ρ (> 0; the extra force is scaled by c_max·0.1 m/s).
+        w_x: weight of the driver's Wd-weighted longitudinal acceleration (>= 0).
+        q_stroke: weight of the strokes scaled by their usable stroke (>= 0), one for
+            every damper or one per damper.
+        road_pole_hz: pole of the road-height model (Hz, > 0; small: integrated white
+            road velocity).
+        q_stroke_gain: road-severity adaptation of the stroke weight (>= 0; 0: off).
+        severity_tau_s: time constant of the road-severity estimate (s, > 0).
+    """
+
+    name: ClassVar[str] = "clipped_iso_lqr"
+    observation_version: ClassVar[int] = 1
+    _Q_GRID = 13  # stroke-weight factors of the adaptive schedule (log grid 1 … 1000)
+
+    def __init__(self, core: RideBatch, rho: float = 0.1, w_x: float = 1.0,
+                 q_stroke: ArrayLike = 0.1, road_pole_hz: float = 0.05,
+                 q_stroke_gain: float = 0.0, severity_tau_s: float = 2.0) -> None:
+        task = core.task
+        if task.observation_version < 1 or not task.full_state:
+            raise ValueError(f"{type(self).__name__} reads the version-1 full-state "
+                             f"observation: make the env with full_state=True and "
+                             f"observation_version=1 (task {task.name!r} has "
+                             f"full_state={task.full_state}, observation_version="
+                             f"{task.observation_version})")
+        super().__init__(core)
+        self.rho, self.w_x = float(rho), float(w_x)
+        q = np.array(q_stroke, dtype=float).reshape(-1)
+        self.q_stroke = np.full(self.n_act, q[0]) if q.size == 1 else q
+        self.road_pole_hz = float(road_pole_hz)
+        self.q_stroke_gain = float(q_stroke_gain)
+        self.severity_tau_s = float(severity_tau_s)
+        if not (np.isfinite(self.q_stroke_gain) and self.q_stroke_gain >= 0):
+            raise ValueError(f"q_stroke_gain must be finite and >= 0, got {q_stroke_gain!r}")
+        if not (np.isfinite(self.severity_tau_s) and self.severity_tau_s > 0):
+            raise ValueError(f"severity_tau_s must be finite and > 0 s, got {severity_tau_s!r}")
+        limit = np.array([d.stroke_limit_m for d in task.dampers])
+        self.adaptive = self.q_stroke_gain > 0
+        self._factors = np.geomspace(1.0, 1e3, self._Q_GRID) if self.adaptive else None
+        self.gain = iso_lqr_design(core.model, self.elements, self.c_max, limit,
+                                   dt_s=core.dt_s, n_sub=task.steps_per_action, rho=self.rho,
+                                   w_x=self.w_x, q_stroke=self.q_stroke,
+                                   stroke_factors=self._factors,
+                                   road_pole_hz=self.road_pole_hz)
+        names = [r.name for r in core.obs_table]
+        scales = np.array([r.scale for r in core.obs_table])
+        sel = list(range(2 * N_DOF))
+        sel += [names.index(f"road_height{n}") for n in range(1, N_AXLES + 1)]
+        for _, key, _ in _FILTERS:
+            sel += [i for i, nm in enumerate(names) if nm.startswith(f"{key}_z")]
+        self._sel = np.array(sel)
+        self._scale = scales[self._sel]
+        self._i_rate1 = names.index("road_height1_rate")
+        self._rate_scale = scales[self._i_rate1]
+        self._g = np.stack([np.asarray(core.model.elements[e].g, dtype=float)
+                            for e in self.elements], axis=1)  # (n_config, m, 15)
+        self.c_nom = np.asarray(core.c_passive, dtype=float)  # (n_config, m)
+        self._decay = float(np.exp(-1.0 / (self.control_hz * self.severity_tau_s)))
+        self._var: FloatArray | None = None
+
+    def reset(self, mask: ArrayLike | None = None) -> None:
+        if self._var is None or mask is None:
+            self._var = None
+            return
+        self._var[np.asarray(mask, dtype=bool)] = np.nan
+
+    def _gain_index(self, obs: FloatArray) -> NDArray[np.intp]:
+        """Per member, the gain of the scheduled stroke-weight factor (adaptive mode):
+        1 + q_stroke_gain · (σ_u̇ / 0.1 m/s)², nearest on the log grid of factors."""
+        assert self._factors is not None
+        n = obs.shape[0]
+        r2 = (obs[:, self._i_rate1] * self._rate_scale) ** 2
+        if self._var is None or self._var.shape[0] != n:
+            self._var = np.full(n, np.nan)
+        fresh = np.isnan(self._var)
+        self._var = np.where(fresh, r2, self._decay * self._var + (1.0 - self._decay) * r2)
+        f = 1.0 + self.q_stroke_gain * self._var / _SEVERITY_REF_M_S**2
+        step = np.log(self._factors[1] / self._factors[0])
+        k = np.rint(np.log(f / self._factors[0]) / step)
+        return np.clip(k, 0, self._factors.size - 1).astype(np.intp)
+
+    def desired_force(self, obs: ArrayLike, config_index: ArrayLike | None = None
+                      ) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:
+        """(extra force v = −K s (N), stroke rate Δ̇ (m/s), config index), each per member."""
+        o = self._check_obs(obs)
+        n = o.shape[0]
+        s = o[:, self._sel] * self._scale
+        if config_index is None:
+            config_index = self.core.config_index if self.core.n == n else np.zeros(n, int)
+        ci = np.asarray(config_index, dtype=np.intp).reshape(n)
+        K = self.gain[ci] if not self.adaptive else self.gain[ci, self._gain_index(o)]
+        v = -np.einsum("naj,nj->na", K, s)
+        d_rate = np.einsum("naj,nj->na", self._g[ci], s[:, N_DOF:2 * N_DOF])
+        return v, d_rate, ci
+
+    def coefficients(self, obs: ArrayLike, config_index: ArrayLike | None = None) -> FloatArray:
+        v, d_rate, ci = self.desired_force(obs, config_index)
+        return self.c_nom[ci] - v * d_rate / np.maximum(d_rate * d_rate, _EPS_V * _EPS_V)
+
+    def params(self) -> dict[str, Any]:
+        p: dict[str, Any] = {"rho": self.rho, "w_x": self.w_x,
+                             "q_stroke": self.q_stroke.tolist(),
+                             "road_pole_hz": self.road_pole_hz}
+        if self.adaptive:
+            p.update(q_stroke_gain=self.q_stroke_gain, severity_tau_s=self.severity_tau_s)
+        return p
