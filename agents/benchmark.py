@@ -17,7 +17,13 @@ Per task (:func:`run_task`):
   constant damping that stay within the stroke limits);
 * recordings: the driver's vertical and longitudinal accelerations (one-third-octave band
   RMS from Welch PSDs averaged over the episodes, plotted against the ISO 2631 (1974)
-  reduced-comfort boundaries) and a bump crossing (time traces).
+  reduced-comfort boundaries) and a bump crossing (time traces);
+* the **clairvoyant ceiling** (:mod:`agents.oracle`, kind ``oracle``): damper commands
+  optimised per held-out episode with the whole road known, replayed in the simulator. It
+  is a reference, not a controller (nothing is tuned on it); it is read from the cache in
+  the repository (``scripts/compute_oracle.py``) and shown only when that cache holds
+  exactly these episodes. Every row reports the **share of the headroom** it captures,
+  (passive − x)/(passive − oracle) of the target metric's means.
 
 Rollouts are cached in ``<out>/cache`` (one JSON per task, controller and settings; written
 atomically), so an interrupted benchmark resumes where it stopped; ``fresh=True`` ignores
@@ -105,6 +111,8 @@ def _spec_key(task: RideTask, spec: ControllerSpec, episodes: int) -> str:
         for name in ("model.zip", "vecnormalize.pkl", "train_config.yaml"):
             h.update((Path(path) / name).read_bytes())
         extra = h.hexdigest()[:16]
+    if spec.kind == "oracle" and spec.params.get("cache"):  # recomputed commands: a new key
+        extra = hashlib.sha256(Path(spec.params["cache"]).read_bytes()).hexdigest()[:16]
     blob = json.dumps([_CACHE_VERSION, task.name, repr(task), spec.label, spec.kind,
                        to_jsonable(dict(spec.params)), spec.vehicle_task, spec.full_state,
                        episodes, BUMP, extra]
@@ -123,9 +131,11 @@ def _evaluate(task: RideTask, spec: ControllerSpec, scen: list, cache: Path | No
     r = rollout(task, spec, scen, record=_RECORD)
     res = {"label": spec.label, "kind": spec.kind, "params": to_jsonable(dict(spec.params)),
            "vehicle_task": spec.vehicle_task, "full_state": spec.full_state,
+           "observation_version": spec.observation_version,
            "per_episode": {k: v.tolist() for k, v in r.metrics.items()},
            "spectra": _band_spectra(r.recordings, 1.0 / r.dt_s),
-           "bump": _bump_trace(task, spec),
+           # the oracle's commands exist for the held-out episodes only, not for the bump
+           "bump": None if spec.kind == "oracle" else _bump_trace(task, spec),
            "elements": list(r.elements), "wall_clock_s": time.perf_counter() - t0}
     if path is not None:
         atomic_write_json(path, res)
@@ -154,7 +164,13 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
     policies = shipped_policies() if policies is None else policies
     scen = evaluation_scenarios(episodes, task)
     rows: list[dict[str, Any]] = []
-    for spec in _specs(task_name, tuned, policies):
+    specs = _specs(task_name, tuned, policies)
+    from agents.oracle import oracle_spec
+
+    oracle = oracle_spec(task, scen)
+    if oracle is not None:
+        specs.append(oracle)
+    for spec in specs:
         if progress:
             progress(f"{task_name}: {spec.label}")
         rows.append(_evaluate(task, spec, scen, cache, fresh))
@@ -183,6 +199,14 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
                                if reference else None)
         row["vs_best_passive"] = (paired_change(v, best_passive["per_episode"][target])
                                   if best_passive else None)
+    oracle_row = next((r for r in rows if r["kind"] == "oracle"), None)
+    p_mean = passive["summary"][target]["mean"]
+    for row in rows:
+        row["headroom_share"] = None
+        if oracle_row is not None and row["vehicle_task"] is None:
+            gap = p_mean - oracle_row["summary"][target]["mean"]
+            row["headroom_share"] = ((p_mean - row["summary"][target]["mean"]) / gap
+                                     if gap > 0 else None)
     learned = next((r for r in rows if r["kind"] == "learned"), None)
     verdict = None
     if learned is not None and best is not None:
@@ -194,6 +218,7 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
             "episodes": episodes, "seeds": [s for s, _ in scen],
             "scenarios": [o for _, o in scen], "rows": rows,
             "best_classical": best["label"] if best else None, "verdict": verdict,
+            "oracle": oracle_row["label"] if oracle_row else None,
             "stroke_exceedance_limit": STROKE_EXCEEDANCE_LIMIT}
 
 
@@ -211,9 +236,12 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
     """``benchmark.md``: one table per task and the verdicts."""
     lines = ["# Benchmark: passive versus semi-active damping", "",
              "Rows: the nominal passive vehicle of the task, the best constant damping "
-             "(passive_best), the tuned classical controllers, the shipped learned policy and, "
-             "for tasks on another vehicle, the thesis's nominal passive vehicle on the same "
-             "roads (its power column is its seat damper's).", "",
+             "(passive_best), the tuned classical controllers, the shipped learned policy, "
+             "the clairvoyant ceiling (oracle: commands optimised per episode with the whole "
+             "road known; a reference, not a controller) and, for tasks on another vehicle, "
+             "the thesis's nominal passive vehicle on the same roads (its power column is its "
+             "seat damper's). 'Headroom': the share of the passive-to-oracle gap of the "
+             "target metric a row closes.", "",
              f"Command: `{meta['command']}`; {meta['episodes']} held-out episodes per task "
              f"(seeds {EVAL_SEED_BASE}…, every road × load × speed), 95 % Student-t intervals; "
              "changes are paired by episode. 'Within limits': every damper beyond its usable "
@@ -222,15 +250,17 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
         tgt = res["target_metric"]
         lab = BASE_METRICS[tgt][0]
         lines += [f"## {res['task']} (target: {lab})", "",
-                  f"| controller | {lab} (m/s²) | vs passive | vs best classical | "
+                  f"| controller | {lab} (m/s²) | vs passive | vs best classical | headroom | "
                   "a_wz | a_wx | a_v | trailer a_wz | VDV (m/s^1.75) | stroke peak/limit | "
                   "beyond stroke (%) | power (W) | within limits |",
-                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for row in res["rows"]:
             s = row["summary"]
             cells = [row["label"] + (" (best classical)" if row["label"] ==
                                      res["best_classical"] else ""),
                      _fmt(s[tgt]), _pct(row["vs_passive"]), _pct(row["vs_best_classical"]),
+                     ("–" if row.get("headroom_share") is None
+                      else f"{100 * row['headroom_share']:.0f} %"),
                      *(f"{s[k]['mean']:.3f}" for k in TABLE_METRICS[:5]),
                      f"{s['stroke_peak_ratio']['mean']:.2f}",
                      f"{100 * s['exceedance']['mean']:.2f}", f"{row['power_W']:.0f}",
@@ -238,6 +268,9 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
             lines.append("| " + " | ".join(cells) + " |")
         v = res["verdict"]
         lines.append("")
+        if res.get("oracle") is None:
+            lines.append("No clairvoyant ceiling is cached for these episodes "
+                         "(`python scripts/compute_oracle.py`).")
         if v is None:
             lines.append("No learned policy was evaluated for this task.")
         else:

@@ -36,7 +36,8 @@ def plot_bars(res: Mapping[str, Any], path: str | Path) -> Path:
     axes = axes.ravel()
     metrics = [*_BAR_METRICS, "power"]
     y = np.arange(len(rows))
-    colours = ["tab:red" if r["kind"] == "learned" else "tab:green" if r["label"] ==
+    colours = ["tab:red" if r["kind"] == "learned" else "tab:purple" if r["kind"] == "oracle"
+               else "tab:green" if r["label"] ==
                res.get("best_classical") else "tab:gray" if r["kind"] in ("passive",
                                                                          "reference")
                else "tab:blue" for r in rows]
@@ -56,7 +57,7 @@ def plot_bars(res: Mapping[str, Any], path: str | Path) -> Path:
         ax.grid(True, axis="x", alpha=0.3)
     axes[-1].axis("off")
     fig.suptitle(f"{res['task']}: {res['episodes']} held-out episodes, mean ± 95 % CI "
-                 "(red: learned, green: best classical)")
+                 "(red: learned, green: best classical, purple: clairvoyant ceiling)")
     return save_figure(fig, path)
 
 

@@ -146,7 +146,9 @@ def policy_spec(path: str | Path, label: str | None = None) -> ControllerSpec:
     """A :class:`ControllerSpec` of a policy directory for the evaluation protocol."""
     files = load_policy(path)
     full = bool(files.env_kwargs.get("full_state", False))
-    extra = set(files.env_kwargs) - set(TRAINING_ONLY_FIELDS) - {"full_state"}
+    version = int(files.env_kwargs.get("observation_version", 0))
+    extra = (set(files.env_kwargs) - set(TRAINING_ONLY_FIELDS)
+             - {"full_state", "observation_version"})
     if extra:
         raise ValueError(f"policy {path}: env_kwargs {sorted(extra)} change the vehicle, the "
                          "dampers or the observation; the benchmark evaluates policies on the "
@@ -160,7 +162,8 @@ def policy_spec(path: str | Path, label: str | None = None) -> ControllerSpec:
     if files.residual:
         params["residual"] = dict(files.residual)
     return ControllerSpec(label or ("learned residual" if files.residual else "learned"),
-                          build, full_state=full, kind="learned", params=params)
+                          build, full_state=full, kind="learned", params=params,
+                          observation_version=version)
 
 
 def shipped_policy_dir(task: str) -> Path:

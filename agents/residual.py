@@ -9,7 +9,8 @@ policy that outputs zero reproduces the base controller exactly (residual reinfo
 learning, Johannink et al. 2019; Silver et al. 2018). The base must be stateless (its
 action a function of the current observation and trailer load only), so that the
 terminal observation of an episode can be completed exactly: the clipped LQR
-(:class:`agents.lqr.ClippedLQR`), skyhook, groundhook, hybrid or passive.
+(:class:`agents.lqr.ClippedLQR`), the clipped ISO LQR without road-severity adaptation
+(:class:`agents.iso_lqr.ClippedISOLQR`), skyhook, groundhook, hybrid or passive.
 
 :class:`ResidualVecEnv` is the training-time wrapper (an SB3 ``VecEnvWrapper`` around
 :class:`ride_env.envs.sb3.RideSB3VecEnv`); :class:`ResidualAction` is the same arithmetic
@@ -30,7 +31,7 @@ __all__ = ["STATELESS_FAMILIES", "ResidualAction", "ResidualVecEnv", "check_resi
 
 #: Base controller families a residual may use (stateless laws).
 STATELESS_FAMILIES = ("passive", "passive_best", "skyhook_on_off", "skyhook_continuous",
-                      "groundhook", "hybrid", "clipped_lqr")
+                      "groundhook", "hybrid", "clipped_lqr", "clipped_iso_lqr")
 
 
 def check_residual(spec: Mapping[str, Any]) -> dict[str, Any]:
@@ -46,6 +47,10 @@ def check_residual(spec: Mapping[str, Any]) -> dict[str, Any]:
     params = spec.get("params") or {}
     if not isinstance(params, Mapping):
         raise ValueError(f"residual.params must be a mapping, got {params!r}")
+    if fam == "clipped_iso_lqr" and float(params.get("q_stroke_gain", 0.0) or 0.0) != 0.0:
+        raise ValueError("residual.params.q_stroke_gain must be 0: the road-severity "
+                         "adaptation keeps a running estimate, and a residual's base must be "
+                         "stateless")
     scale = spec.get("scale", 1.0)
     if not (isinstance(scale, int | float) and np.isfinite(scale) and 0 < scale <= 2):
         raise ValueError(f"residual.scale={scale!r} is not allowed; must be in (0, 2]")

@@ -116,7 +116,7 @@ import yaml
 from ride_env._io import atomic_write_bytes, atomic_write_json, atomic_write_text
 from ride_env.config import ConfigError, config_dir
 from ride_env.envs.core import VALIDATION_SEED_BASE, RideBatch, validation_scenarios
-from ride_env.envs.tasks import TASKS, RideTask, make_task
+from ride_env.envs.tasks import OBSERVATION_VERSIONS, TASKS, RideTask, make_task
 
 if TYPE_CHECKING:
     from stable_baselines3.common.base_class import BaseAlgorithm
@@ -367,10 +367,10 @@ CONSTRAINT_CHECKS: dict[str, Checker] = {
 def task_name(env: str) -> str:
     """The task name of a task name or env id (``ride_env/SeatDamper-v0`` -> ``SeatDamper``)."""
     name = env
-    if isinstance(env, str) and env.startswith("ride_env/") and env.endswith("-v0"):
-        name = env[len("ride_env/"):-len("-v0")]
+    if isinstance(env, str) and env.startswith("ride_env/") and env[-3:] in ("-v0", "-v1"):
+        name = env[len("ride_env/"):-3]
     if name not in TASKS:
-        allowed = [*TASKS, *(f"ride_env/{t}-v0" for t in TASKS)]
+        allowed = [*TASKS, *(f"ride_env/{t}-v{v}" for v in (0, 1) for t in TASKS)]
         raise ConfigError(f"env: {env!r} is not allowed; allowed: {', '.join(allowed)}."
                           + _hint(str(env), allowed))
     return name
@@ -394,7 +394,9 @@ def _check_env_kwargs(env: str, kw: Any, path: str) -> dict[str, Any]:
     for key, value in kw.items():
         p = f"{path}.{key}"
         default = getattr(base, key)
-        if isinstance(default, bool) or key == "exact_road":
+        if key == "observation_version":
+            out[key] = _int(0, max(OBSERVATION_VERSIONS))(value, p)
+        elif isinstance(default, bool) or key == "exact_road":
             out[key] = value if (value is None and key == "exact_road") else _bool(value, p)
         elif isinstance(default, int | float):
             out[key] = _float()(value, p)
@@ -432,14 +434,18 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
         out["env"] = task_name(v["env"])
     except ConfigError:
         raise _bad(at("env"), v["env"], "allowed: " + ", ".join(TASKS) + " (or their ids "
-                   "ride_env/<task>-v0)." + _hint(str(v["env"]), TASKS)) from None
+                   "ride_env/<task>-v0, -v1)." + _hint(str(v["env"]), TASKS)) from None
     out["n_envs"] = _int(1)(v["n_envs"], at("n_envs"))
     out["timesteps"] = _int(1)(v["timesteps"], at("timesteps"))
     out["seed"] = _int(0)(v["seed"], at("seed"))
     out["checkpoint_freq_steps"] = _int(0)(v["checkpoint_freq_steps"],
                                            at("checkpoint_freq_steps"))
     out["policy"] = _choice(*POLICIES)(v["policy"], at("policy"))
-    out["env_kwargs"] = _check_env_kwargs(out["env"], v["env_kwargs"], at("env_kwargs"))
+    kw = v["env_kwargs"]
+    if (isinstance(v["env"], str) and v["env"].endswith("-v1") and isinstance(kw, Mapping)
+            and "observation_version" not in kw):  # the -v1 id: Markov observations
+        kw = {**kw, "observation_version": 1}
+    out["env_kwargs"] = _check_env_kwargs(out["env"], kw, at("env_kwargs"))
     out["residual"] = None
     if v.get("residual") is not None:
         from agents.residual import check_residual
@@ -558,8 +564,8 @@ class TrainConfig:
 
     @property
     def env_id(self) -> str:
-        """The Gymnasium id of the task."""
-        return f"ride_env/{self.env}-v0"
+        """The Gymnasium id of the task (``-v1`` with ``observation_version: 1``)."""
+        return f"ride_env/{self.env}-v{int(self.env_kwargs.get('observation_version', 0))}"
 
     def make_task(self) -> RideTask:
         """The task with ``env_kwargs`` applied."""
