@@ -157,17 +157,18 @@ def _specs(task: str, tuned: Mapping[str, Any], policies: Mapping[str, Path]
 def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | None = None,
              policies: Mapping[str, Path] | None = None, cache: Path | None = None,
              fresh: bool = False, task_changes: Mapping[str, Any] | None = None,
+             held_out_set: int = 1, oracle_dir: str | Path | None = None,
              progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Evaluate every controller of one task (module docstring); a JSON-ready dict."""
     task = make_task(task_name, **dict(task_changes or {}))
     tuned = load_tuned() if tuned is None else tuned
     policies = shipped_policies() if policies is None else policies
-    scen = evaluation_scenarios(episodes, task)
+    scen = evaluation_scenarios(episodes, task, held_out_set)
     rows: list[dict[str, Any]] = []
     specs = _specs(task_name, tuned, policies)
     from agents.oracle import oracle_spec
 
-    oracle = oracle_spec(task, scen)
+    oracle = oracle_spec(task, scen, oracle_dir)
     if oracle is not None:
         specs.append(oracle)
     for spec in specs:
@@ -215,7 +216,7 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
                                                          and learned["within_stroke_limits"]),
                    "change": ch, "best_classical": best["label"]}
     return {"task": task_name, "target_metric": target, "elements": elements,
-            "episodes": episodes, "seeds": [s for s, _ in scen],
+            "episodes": episodes, "held_out_set": held_out_set, "seeds": [s for s, _ in scen],
             "scenarios": [o for _, o in scen], "rows": rows,
             "best_classical": best["label"] if best else None, "verdict": verdict,
             "oracle": oracle_row["label"] if oracle_row else None,
@@ -243,7 +244,9 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
              "seat damper's). 'Headroom': the share of the passive-to-oracle gap of the "
              "target metric a row closes.", "",
              f"Command: `{meta['command']}`; {meta['episodes']} held-out episodes per task "
-             f"(seeds {EVAL_SEED_BASE}…, every road × load × speed), 95 % Student-t intervals; "
+             f"(held-out set {meta.get('held_out_set', 1)}, seeds "
+             f"{results[0]['seeds'][0] if results else EVAL_SEED_BASE}…, every road × load × "
+             "speed), 95 % Student-t intervals; "
              "changes are paired by episode. 'Within limits': every damper beyond its usable "
              f"stroke in at most {100 * STROKE_EXCEEDANCE_LIMIT:.1f} % of the samples.", ""]
     for res in results:
@@ -307,7 +310,8 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
               out_dir: str | Path = "results/benchmark", tuned_path: str | Path | None = None,
               policies: Mapping[str, Path] | None = None, plots: bool = True,
               fresh: bool = False, task_changes: Mapping[str, Any] | None = None,
-              command: str = "", progress: bool = True) -> dict[str, Any]:
+              held_out_set: int = 1, command: str = "", progress: bool = True
+              ) -> dict[str, Any]:
     """Run the benchmark and write ``benchmark.json``, ``benchmark.md`` and the plots."""
     from tqdm import tqdm
 
@@ -325,10 +329,12 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
     for name in tasks:
         results.append(run_task(name, episodes=int(episodes), tuned=tuned, policies=policies,
                                 cache=out / "cache", fresh=fresh, task_changes=task_changes,
+                                held_out_set=held_out_set,
                                 progress=lambda m: bar.set_postfix_str(m[:60])))
         bar.update(1)
     bar.close()
     meta = {"command": command or "ride-env benchmark", "episodes": int(episodes),
+            "held_out_set": int(held_out_set),
             "wall_clock_s": round(time.perf_counter() - t0, 1),
             "tuned_parameters": str(tuned_path or "configs/baselines/tuned.yaml"),
             "policies": {k: str(v) for k, v in policies.items()}}

@@ -167,3 +167,38 @@ def test_shipped_policies_load_evaluate_deterministically_and_match_their_config
         for k in a:
             np.testing.assert_array_equal(a[k], b[k])
         assert (path / "README.md").read_text().count("ride-env train") == 1
+
+
+def test_oracle_row_and_headroom_share(tmp_path):
+    """A cached oracle for exactly these episodes is a row of kind oracle, and every row's
+    headroom share is (passive − x)/(passive − oracle) of the target means."""
+    from agents.oracle import record_actions, save_oracle
+
+    task = make_task("SeatDamper", **TINY)
+    from ride_env.envs import evaluation_scenarios
+
+    scen = evaluation_scenarios(2, task)
+    # any fixed command sequence serves as the cached ceiling here: the LQR's own actions
+    acts, _ = record_actions(task, make_spec("clipped_lqr", {"rho": 3.16, "q_stroke": 0.1}),
+                             scen)
+    save_oracle(task, scen, acts, cache_dir=tmp_path)
+    res = run_task("SeatDamper", episodes=2, policies={}, task_changes=TINY,
+                   oracle_dir=tmp_path)
+    rows = {r["label"]: r for r in res["rows"]}
+    assert res["oracle"] == "oracle (clairvoyant)"
+    o = rows["oracle (clairvoyant)"]
+    assert o["kind"] == "oracle" and o["bump"] is None
+    tgt = res["target_metric"]
+    p = rows["passive"]["summary"][tgt]["mean"]
+    gap = p - o["summary"][tgt]["mean"]
+    assert gap > 0
+    assert rows["passive"]["headroom_share"] == 0.0
+    assert o["headroom_share"] == pytest.approx(1.0)
+    for r in res["rows"]:
+        assert r["headroom_share"] == pytest.approx((p - r["summary"][tgt]["mean"]) / gap)
+    # the oracle is never the best classical controller
+    assert res["best_classical"] != o["label"]
+    # another episode set: no cached ceiling, no row
+    res2 = run_task("SeatDamper", episodes=2, policies={}, task_changes=TINY,
+                    oracle_dir=tmp_path, held_out_set=2)
+    assert res2["oracle"] is None and res2["seeds"] != res["seeds"]

@@ -30,6 +30,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "agents/policies)")
     p.add_argument("--episode-s", type=float, default=None,
                    help="episode length (s) instead of the task's (for quick looks)")
+    p.add_argument("--held-out-set", type=int, default=1, metavar="K",
+                   help="which held-out road set (default 1; 2, 3, …: other seeds and speeds, "
+                        "to check that the conclusions hold)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNGs")
     p.add_argument("--fresh", action="store_true", help="ignore cached rollouts in OUT/cache")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -51,11 +54,19 @@ def run(args: argparse.Namespace) -> int:
         if not root.is_dir():
             raise ValueError(f"--policies {args.policies!r} is not a directory")
         policies = {p.name: p for p in root.iterdir() if (p / "model.zip").exists()}
+    if args.held_out_set < 1:
+        raise ValueError(f"--held-out-set must be >= 1, got {args.held_out_set}")
+    if args.episodes < 2:
+        raise ValueError(f"--episodes must be >= 2 (for confidence intervals), got "
+                         f"{args.episodes}")
+    if args.episode_s is not None and not args.episode_s > 0:
+        raise ValueError(f"--episode-s must be > 0 s, got {args.episode_s}")
     changes = {"episode_s": args.episode_s} if args.episode_s else None
     cmd = "ride-env " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else ""
     doc = benchmark(args.tasks, episodes=args.episodes, out_dir=args.out,
                     tuned_path=args.tuned, policies=policies, plots=not args.no_plots,
-                    fresh=args.fresh, task_changes=changes, command=cmd or
+                    fresh=args.fresh, task_changes=changes,
+                    held_out_set=args.held_out_set, command=cmd or
                     "ride-env benchmark", progress=not args.no_progress)
     print(markdown_report(doc["tasks"], doc["meta"]))
     print(f"wrote {args.out}/benchmark.md, benchmark.json"

@@ -35,6 +35,7 @@ from ride_env.sim import RoadInput, RoadReader, SemiActiveDamper, Simulator, ran
 
 __all__ = [
     "EVAL_SEED_BASE",
+    "HELD_OUT_SET_STRIDE",
     "RESET_OPTIONS",
     "VALIDATION_SEED_BASE",
     "ObservationSpec",
@@ -150,13 +151,18 @@ def observation_table(task: RideTask) -> tuple[ObservationSpec, ...]:
     return tuple(rows)
 
 
-def _scenarios(n: int, task: RideTask | None, seed_base: int
+#: Seed offset of each further held-out set (set k starts at EVAL_SEED_BASE + (k−1)·this).
+HELD_OUT_SET_STRIDE = 100_000
+
+
+def _scenarios(n: int, task: RideTask | None, seed_base: int, speed_shift: float = 0.0
                ) -> list[tuple[int, dict[str, Any]]]:
     from ride_env.envs.tasks import TASKS
 
     task = task or TASKS["SeatDamper"]
     lo, hi = task.speed_range_m_s
-    speeds = np.linspace(lo, hi, 5)
+    speeds = (np.linspace(lo, hi, 5) if speed_shift == 0.0 else
+              lo + (np.arange(5) + speed_shift) * (hi - lo) / 5.0)
     out = []
     for i in range(int(n)):
         road = task.roads[i % len(task.roads)]
@@ -166,14 +172,25 @@ def _scenarios(n: int, task: RideTask | None, seed_base: int
     return out
 
 
-def evaluation_scenarios(n: int, task: RideTask | None = None) -> list[tuple[int, dict[str, Any]]]:
+def evaluation_scenarios(n: int, task: RideTask | None = None, held_out_set: int = 1
+                         ) -> list[tuple[int, dict[str, Any]]]:
     """A fixed, held-out set of ``n`` evaluation episodes: ``(seed, options)`` pairs.
 
     Seeds are ``EVAL_SEED_BASE + i`` (never used in training, tuning or model selection);
     the options cycle through the task's roads × loads and through five speeds spread
-    over its speed range (30 episodes cover every combination once).
+    over its speed range, its ends included (30 episodes cover every combination once).
+
+    ``held_out_set=2, 3, …`` gives further held-out sets with other seeds
+    (``EVAL_SEED_BASE + (k − 1)·HELD_OUT_SET_STRIDE + i``) and other speeds (the midpoints
+    of five equal parts of the range), to check that a conclusion does not depend on the
+    particular roads.
     """
-    return _scenarios(n, task, EVAL_SEED_BASE)
+    k = int(held_out_set)
+    if k != held_out_set or k < 1:
+        raise ValueError(f"held_out_set must be a whole number >= 1, got {held_out_set!r}")
+    if k == 1:
+        return _scenarios(n, task, EVAL_SEED_BASE)
+    return _scenarios(n, task, EVAL_SEED_BASE + (k - 1) * HELD_OUT_SET_STRIDE, 0.5)
 
 
 def validation_scenarios(n: int, task: RideTask | None = None
