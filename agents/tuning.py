@@ -79,9 +79,11 @@ SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
     "clipped_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-2, 1e2, 9)]),
                     "q_stroke": ("scalar", [0.0, 0.03, 0.1, 0.3, 1.0, 3.0]),
                     "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0])},
-    "clipped_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 7)]),
-                        "q_stroke": ("per_damper", lambda task, j: [0.0, 0.01, 0.03, 0.1, 0.3,
-                                                                    1.0]),
+    # finer grids: the best designs sit on the stroke rule's edge, where a coarse step
+    # jumps from feasible to infeasible
+    "clipped_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 13)]),
+                        "q_stroke": ("per_damper", lambda task, j: [
+                            0.0, 0.01, 0.03, 0.05, 0.07, 0.1, 0.14, 0.2, 0.3, 0.5, 1.0]),
                         "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
                         "road_pole_hz": ("scalar", [0.02, 0.1, 0.5]),
                         "q_stroke_gain": ("scalar", [0.0, 0.1, 0.3, 1.0])},
