@@ -64,7 +64,8 @@ from ride_env.iso2631 import discrete_weighting_sos
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
 from ride_env.sim.discretize import N_STATES, discretize, output_matrices
 
-__all__ = ["ClippedISOLQR", "dare_doubling", "iso_lqr_design", "sos_state_space"]
+__all__ = ["AdaptiveISOLQR", "ClippedISOLQR", "dare_doubling", "iso_lqr_design",
+           "sos_state_space"]
 
 FloatArray = NDArray[np.float64]
 
@@ -367,3 +368,20 @@ class ClippedISOLQR(ClassicalController):
         if self.adaptive:
             p.update(q_stroke_gain=self.q_stroke_gain, severity_tau_s=self.severity_tau_s)
         return p
+
+
+class AdaptiveISOLQR(ClippedISOLQR):
+    """:class:`ClippedISOLQR` with the road-severity adaptation of its stroke weight on
+    (``q_stroke_gain`` > 0; module docstring). Stateful: it keeps the running estimate of
+    the road severity per environment (:meth:`reset` clears it)."""
+
+    name: ClassVar[str] = "adaptive_iso_lqr"
+
+    def __init__(self, core: RideBatch, rho: float = 0.03, w_x: float = 1.0,
+                 q_stroke: ArrayLike = 0.05, road_pole_hz: float = 0.1,
+                 q_stroke_gain: float = 0.3, severity_tau_s: float = 2.0) -> None:
+        if not (np.isfinite(q_stroke_gain) and q_stroke_gain > 0):
+            raise ValueError(f"q_stroke_gain must be finite and > 0 for the adaptive law "
+                             f"(0 is clipped_iso_lqr), got {q_stroke_gain!r}")
+        super().__init__(core, rho=rho, w_x=w_x, q_stroke=q_stroke, road_pole_hz=road_pole_hz,
+                         q_stroke_gain=q_stroke_gain, severity_tau_s=severity_tau_s)

@@ -42,6 +42,7 @@ KNOBS: dict[str, tuple[str, str]] = {
     "mixed_sh_add": ("c_off_N_s_per_m", "off coefficient × factor"),
     "clipped_lqr": ("q_stroke", "stroke weight × factor"),
     "clipped_iso_lqr": ("q_stroke", "stroke weight × factor"),
+    "adaptive_iso_lqr": ("q_stroke", "stroke weight × factor"),
 }
 
 #: Default factors of the sweep (1 = the tuned controller).
@@ -113,7 +114,7 @@ def pareto_task(task: RideTask | str, scenarios: Sequence[tuple[int, Mapping[str
                            "seeds": [s for s, _ in scen], "families": {}}
     for fam in families:
         params = entry.get(fam, {}).get("params") or {}
-        if not params and fam != "clipped_iso_lqr":
+        if not params and fam not in ("clipped_iso_lqr", "adaptive_iso_lqr"):
             from agents.tuning import _defaults  # untuned: the search's starting point
             from ride_env.envs.core import RideBatch
 

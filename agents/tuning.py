@@ -3,7 +3,8 @@
 Each controller family has a search space (:data:`SEARCH_SPACES`): per-damper
 coefficients on geometric grids between the damper's c_min and c_max, switching
 frequencies and blend factors on fixed grids, the LQR weights on log grids. The search is
-a deterministic coordinate descent: starting from the defaults, each parameter (each
+a deterministic coordinate descent: starting from the defaults (or, for families with a
+coarse joint start grid, :data:`_GRID_START`, from its best point), each parameter (each
 damper's entry separately) is set in turn to the best value of its grid with the others
 held, for ``passes`` passes, stopping early when a pass changes nothing.
 
@@ -40,7 +41,7 @@ from agents.evaluation import (
     ControllerSpec,
     rollout,
 )
-from agents.iso_lqr import ClippedISOLQR
+from agents.iso_lqr import AdaptiveISOLQR, ClippedISOLQR
 from agents.lqr import ClippedLQR
 from ride_env.envs.core import RideBatch, validation_scenarios
 from ride_env.envs.tasks import TASKS, RideTask, make_task
@@ -51,10 +52,10 @@ __all__ = ["FAMILIES", "SEARCH_SPACES", "TUNING_EXCEEDANCE_LIMIT", "Candidate",
 
 #: Controller families the benchmark evaluates, in table order.
 FAMILIES = ("passive_best", "skyhook_on_off", "skyhook_continuous", "groundhook", "hybrid",
-            "add", "mixed_sh_add", "clipped_lqr", "clipped_iso_lqr")
+            "add", "mixed_sh_add", "clipped_lqr", "clipped_iso_lqr", "adaptive_iso_lqr")
 
 _CLASS = {**CONTROLLERS, "passive_best": CONTROLLERS["passive"], "clipped_lqr": ClippedLQR,
-          "clipped_iso_lqr": ClippedISOLQR}
+          "clipped_iso_lqr": ClippedISOLQR, "adaptive_iso_lqr": AdaptiveISOLQR}
 
 _FULL_STATE = {"passive_best": False}
 
@@ -62,6 +63,10 @@ _FULL_STATE = {"passive_best": False}
 def _c_grid(task: RideTask, j: int, n: int = 7) -> list[float]:
     d = task.dampers[j]
     return [float(v) for v in np.geomspace(d.c_min_N_s_per_m, d.c_max_N_s_per_m, n)]
+
+
+def _q_grid(task: RideTask, j: int) -> list[float]:
+    return [0.0, 0.01, 0.03, 0.05, 0.07, 0.1, 0.14, 0.2, 0.3, 0.5, 1.0]
 
 
 #: Per family: parameter name -> ("per_damper", grid function) or ("scalar", values).
@@ -82,18 +87,33 @@ SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
     # finer grids: the best designs sit on the stroke rule's edge, where a coarse step
     # jumps from feasible to infeasible
     "clipped_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 13)]),
-                        "q_stroke": ("per_damper", lambda task, j: [
-                            0.0, 0.01, 0.03, 0.05, 0.07, 0.1, 0.14, 0.2, 0.3, 0.5, 1.0]),
+                        "q_stroke": ("per_damper", _q_grid),
                         "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
-                        "road_pole_hz": ("scalar", [0.02, 0.1, 0.5]),
-                        "q_stroke_gain": ("scalar", [0.0, 0.1, 0.3, 1.0])},
+                        "road_pole_hz": ("scalar", [0.02, 0.1, 0.5])},
+    "adaptive_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 13)]),
+                         "q_stroke": ("per_damper", _q_grid),
+                         "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
+                         "road_pole_hz": ("scalar", [0.02, 0.1, 0.5]),
+                         "q_stroke_gain": ("scalar", [0.1, 0.2, 0.3, 0.5, 1.0])},
 }
 
 #: Starting points that differ from the grid's middle: family -> parameter -> value (a
 #: per-damper value is repeated for every damper).
 _START: dict[str, dict[str, float]] = {
-    "clipped_iso_lqr": {"rho": 0.01, "q_stroke": 0.1, "w_x": 1.0, "road_pole_hz": 0.1,
-                        "q_stroke_gain": 0.0},
+    "clipped_iso_lqr": {"rho": 0.01, "q_stroke": 0.1, "w_x": 1.0, "road_pole_hz": 0.1},
+    "adaptive_iso_lqr": {"rho": 0.01, "q_stroke": 0.05, "w_x": 1.0, "road_pole_hz": 0.1,
+                         "q_stroke_gain": 0.3},
+}
+
+#: A coarse joint grid evaluated before the coordinate descent, whose best point is the
+#: descent's start: family -> parameter -> values (per-damper values repeated for every
+#: damper). Where the stroke rule cuts the space diagonally (a cheaper force needs a
+#: larger stroke weight), one coordinate at a time cannot cross from one feasible design
+#: to a better one.
+_GRID_START: dict[str, dict[str, list[float]]] = {
+    "clipped_iso_lqr": {"rho": [0.01, 0.03, 0.1, 0.3], "q_stroke": [0.03, 0.05, 0.1, 0.2]},
+    "adaptive_iso_lqr": {"rho": [0.01, 0.03, 0.1], "q_stroke": [0.02, 0.05, 0.1],
+                         "q_stroke_gain": [0.2, 0.5]},
 }
 
 #: Tuning keeps this margin below the benchmark's stroke rule
@@ -189,6 +209,19 @@ def tune_controller(task: RideTask, family: str, scenarios: Sequence[tuple[int, 
 
     best = evaluate(params)
     space = SEARCH_SPACES[family]
+    grid = _GRID_START.get(family, {})
+    if grid:
+        import itertools
+
+        n = len(task.dampers)
+        names = list(grid)
+        for combo in itertools.product(*(grid[k] for k in names)):
+            p = dict(params)
+            for k, v in zip(names, combo, strict=True):
+                p[k] = [v] * n if space[k][0] == "per_damper" else v
+            cand = evaluate(p)
+            if cand.score < best.score - 1e-9:
+                best = cand
     coords: list[tuple[str, int | None, list[Any]]] = []
     for name, (kind, grid) in space.items():
         if kind == "per_damper":
