@@ -346,16 +346,21 @@ class NormalizeConfig:
 @dataclass(frozen=True)
 class EvalConfig:
     """Validation during training: every ``freq_steps`` timesteps (0: only at the end),
-    ``episodes`` validation episodes (30 cover every road × load × speed once)."""
+    ``episodes`` validation episodes (30 cover every road × load × speed once); the kept
+    model is the best one whose largest damper is beyond its usable stroke at most
+    ``exceedance_limit`` of the time (default the benchmark's 0.005; 0.004 keeps the
+    tuning's margin)."""
 
     freq_steps: int = 100_000
     episodes: int = 30
+    exceedance_limit: float = 0.005
 
 
 _NORMALIZE_CHECKS: dict[str, Checker] = {"norm_obs": _bool, "norm_reward": _bool,
                                          "clip_obs": _float(0.0, lo_open=True),
                                          "gamma": _GAMMA}
-_EVAL_CHECKS: dict[str, Checker] = {"freq_steps": _int(0), "episodes": _int(1)}
+_EVAL_CHECKS: dict[str, Checker] = {"freq_steps": _int(0), "episodes": _int(1),
+                                    "exceedance_limit": _float(0.0, 1.0, lo_open=True)}
 #: Allowed keys of the ``constraint`` block (:class:`agents.constrained.ConstraintConfig`).
 CONSTRAINT_CHECKS: dict[str, Checker] = {
     "exceedance_limit": _float(0.0, 1.0, lo_open=True), "lambda_init": _float(0.0),
@@ -912,11 +917,13 @@ def _git_commit() -> str | None:
     return (r.stdout.strip() or None) if r.returncode == 0 else None
 
 
-def _rank(m: Mapping[str, Any]) -> tuple[bool, float]:
-    """Model selection: within the stroke rule first (agents.evaluation), then the target."""
+def _rank(m: Mapping[str, Any], limit: float | None = None) -> tuple[bool, float]:
+    """Model selection: within the stroke rule first (``limit``, default the benchmark's
+    :data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT`), then the target."""
     from agents.evaluation import STROKE_EXCEEDANCE_LIMIT
 
-    return (m.get("exceedance", 0.0) > STROKE_EXCEEDANCE_LIMIT, m["target"])
+    lim = STROKE_EXCEEDANCE_LIMIT if limit is None else limit
+    return (m.get("exceedance", 0.0) > lim, m["target"])
 
 
 class _Run:
@@ -950,7 +957,8 @@ class _Run:
             rec["constraint_lambda"] = self.constraint.value
         self.evaluations.append(rec)
         self.last_eval = steps
-        if self.best is None or _rank(m) < _rank(self.best):
+        lim = self.cfg.eval.exceedance_limit
+        if self.best is None or _rank(m, lim) < _rank(self.best, lim):
             self.best = dict(rec)
             self._save_best(model, vecnorm, rec)
         logger = getattr(model, "_logger", None)  # set by learn()
