@@ -164,3 +164,17 @@ def test_bad_input_raises(seat):
     assert ctrl.steps.tolist() == [0, 2]
     with pytest.raises(ValueError, match="episodes"):
         replay_spec(np.zeros((3, 30, 1))).build(RideBatch(_task(), 2))
+
+
+def test_compute_oracle_end_to_end():
+    from agents.oracle import compute_oracle
+
+    task = _task("AllDampers")
+    res = compute_oracle(task, SCEN, init=("passive", "hybrid"), maxiter=15)
+    assert res["actions"].shape == (2, task.episode_steps, 4)
+    assert set(res["init_family"]) <= {"passive", "hybrid"}
+    assert np.all(res["objective_final"] < res["objective_init"])
+    assert res["oracle"].mean() < min(res["passive"].mean(), res["init"].mean())
+    assert np.all(res["exceedance"] <= STROKE_EXCEEDANCE_LIMIT)
+    replay = rollout(task, replay_spec(res["actions"]), SCEN).metrics["a_v_m_s2"]
+    np.testing.assert_array_equal(replay, res["oracle"])
