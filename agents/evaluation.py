@@ -114,7 +114,8 @@ class ControllerSpec:
         vehicle_task: evaluate on this task's vehicle instead (same roads, speeds, loads and
             episode): the thesis's nominal passive vehicle as a reference row.
         observation_version: the env's ``observation_version`` the controller reads (1:
-            Markov observations, with the road under each axle and the ISO filter states).
+            Markov observations, with the road under each axle and the ISO filter states);
+            None: the task's own (for controllers that read either).
     """
 
     label: str
@@ -123,7 +124,7 @@ class ControllerSpec:
     kind: str = "classical"
     params: Mapping[str, Any] = field(default_factory=dict)
     vehicle_task: str | None = None
-    observation_version: int = 0
+    observation_version: int | None = None
 
 
 def training_scenarios(n: int, task: RideTask, seed_base: int = TRAINING_SEED_BASE
@@ -186,8 +187,9 @@ def rollout(task: RideTask | str, spec: ControllerSpec,
                          speed_range_m_s=task.speed_range_m_s, episode_s=task.episode_s,
                          warmup_s=task.warmup_s, control_hz=task.control_hz,
                          physics_hz=task.physics_hz, events=task.events)
-    task = make_task(task, full_state=spec.full_state, sensor_noise=0.0,
-                     observation_version=spec.observation_version)
+    task = make_task(task, full_state=spec.full_state, sensor_noise=0.0)
+    if spec.observation_version is not None:
+        task = make_task(task, observation_version=spec.observation_version)
     scen = [(int(s), dict(o)) for s, o in scenarios]
     if not scen:
         raise ValueError("rollout needs at least one scenario")

@@ -802,7 +802,8 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
             res = ResidualAction(core, residual)
         return ModelPolicy(model, vecnorm, res)
 
-    spec = ControllerSpec("validation", build, full_state=task.full_state, kind="learned")
+    spec = ControllerSpec("validation", build, full_state=task.full_state, kind="learned",
+                          observation_version=task.observation_version)
     r = rollout(task, spec, validation_scenarios(episodes, task))
     out = {k: float(np.mean(r.metrics[k])) for k in METRICS}
     out["exceedance"] = max(float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements)

@@ -157,7 +157,7 @@ def make_spec(family: str, params: Mapping[str, Any] | None = None,
     full = _FULL_STATE.get(family, cls.needs_state)
     return ControllerSpec(label or family, build, full_state=full,
                           kind="passive" if family.startswith("passive") else "classical",
-                          params=p, observation_version=getattr(cls, "observation_version", 0))
+                          params=p, observation_version=getattr(cls, "observation_version", None))
 
 
 @dataclasses.dataclass
