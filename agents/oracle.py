@@ -872,6 +872,9 @@ def cache_key(task: RideTask | str, scenarios: Scenarios) -> str:
         "target_metric": task.target_metric,
         "scenarios": [[s, sorted(o.items())] for s, o in _scenario_list(scenarios)],
     }
+    if any(set(o) != {"road", "speed_m_s", "trailer_load"} for _, o in _scenario_list(scenarios)):
+        # some episode draws its road, speed or load from the task's ranges
+        fields["draws"] = [list(task.roads), list(task.speed_range_m_s), list(task.loads)]
     h = hashlib.sha256(json.dumps(to_jsonable(fields), sort_keys=True, default=repr)
                        .encode("utf-8"))
     model = _model_of(task)
