@@ -124,6 +124,21 @@ def test_benchmark_tiny(tmp_path):
     # the table's numbers are the JSON's
     md = (out / "benchmark.md").read_text()
     assert f"{rows['passive']['summary'][tgt]['mean']:.3f}" in md
+    # the committed report: a summary without the per-episode values, the md and the plots
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location(
+        "publish_benchmark", Path(__file__).parents[1] / "scripts" / "publish_benchmark.py")
+    pub = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pub)
+    dest = tmp_path / "report"
+    assert pub.main([str(out), str(dest)]) == 0
+    summ = json.loads((dest / "summary.json").read_text())
+    assert "per_episode" not in summ["tasks"][0]["rows"][0]
+    assert summ["tasks"][0]["rows"][0]["summary"] == doc["tasks"][0]["rows"][0]["summary"]
+    assert (dest / "benchmark.md").read_text() == md
+    assert (dest / "bars_SeatDamper.png").read_bytes() == (out / "bars_SeatDamper.png").read_bytes()
     # the cache: a second run reads the rollouts back and gives the same numbers
     assert main([*argv, "--no-plots"]) == 0
     doc2 = json.loads((out / "benchmark.json").read_text())
