@@ -1,7 +1,10 @@
-generated_by: 'python scripts/tune_baselines.py (run in three parts on a shared machine: --families clipped_lqr
-  for every task, then the other families for SeatDamper, CabDampers, FifthWheelDamper, then for AllDampers;
+generated_by:
+- 'python scripts/tune_baselines.py (run in three parts on a shared machine: --families clipped_lqr for
+  every task, then the other families for SeatDamper, CabDampers, FifthWheelDamper, then for AllDampers;
   the same result as one run)'
-date: '2026-12-12'
+- python scripts/tune_baselines.py --families clipped_iso_lqr adaptive_iso_lqr --tasks SeatDamper AllDampers
+  --passes 2 (2026-12-15; written to a copy of this file while other runs shared the machine)
+date: '2026-12-15'
 method: coordinate descent on validation roads (agents/tuning.py); objective = mean ratio of the task's
   target metric to passive
 tasks:
@@ -109,7 +112,32 @@ tasks:
         ratio_to_passive: 0.6633200426207105
         exceedance: 0.004951666666666666
         evaluations: 25
-    wall_clock_s: 243.2
+      clipped_iso_lqr:
+        params:
+          rho: 0.3
+          q_stroke:
+          - 0.1
+          w_x: 1.0
+          road_pole_hz: 0.02
+        objective: 0.6034442056868958
+        ratio_to_passive: 0.6034442056868958
+        exceedance: 0.0037583333333333336
+        exceedance_limit: 0.004
+        evaluations: 65
+      adaptive_iso_lqr:
+        params:
+          rho: 0.001
+          q_stroke:
+          - 0.05
+          w_x: 1.0
+          road_pole_hz: 0.02
+          q_stroke_gain: 0.3
+        objective: 0.5817610862659313
+        ratio_to_passive: 0.5817610862659313
+        exceedance: 0.003781666666666667
+        exceedance_limit: 0.004
+        evaluations: 75
+    wall_clock_s: 625.4
   CabDampers:
     target_metric: a_v_m_s2
     episodes: 30
@@ -452,4 +480,35 @@ tasks:
         ratio_to_passive: 0.7905681723280169
         exceedance: 0.004938333333333334
         evaluations: 33
-    wall_clock_s: 1987.2
+      clipped_iso_lqr:
+        params:
+          rho: 0.5623413251903491
+          q_stroke:
+          - 0.2
+          - 1.0
+          - 0.3
+          - 1.0
+          w_x: 2.0
+          road_pole_hz: 0.1
+        objective: 0.6719577829997977
+        ratio_to_passive: 0.6719577829997977
+        exceedance: 0.003778333333333333
+        exceedance_limit: 0.004
+        evaluations: 129
+      adaptive_iso_lqr:
+        params:
+          rho: 0.0017782794100389228
+          q_stroke:
+          - 0.1
+          - 0.05
+          - 0.1
+          - 0.0
+          w_x: 2.0
+          road_pole_hz: 0.1
+          q_stroke_gain: 0.5
+        objective: 0.6303973926355473
+        ratio_to_passive: 0.6303973926355473
+        exceedance: 0.003913333333333334
+        exceedance_limit: 0.004
+        evaluations: 131
+    wall_clock_s: 1247.0
