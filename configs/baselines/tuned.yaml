@@ -4,6 +4,8 @@ generated_by:
   the same result as one run)'
 - python scripts/tune_baselines.py --families clipped_iso_lqr adaptive_iso_lqr --tasks SeatDamper AllDampers
   --passes 2 (2026-12-15; written to a copy of this file while other runs shared the machine)
+- python scripts/tune_baselines.py --families clipped_iso_lqr adaptive_iso_lqr --tasks CabDampers FifthWheelDamper
+  --passes 1 (2026-12-15; written to a copy of this file while other runs shared the machine, then merged)
 date: '2026-12-15'
 method: coordinate descent on validation roads (agents/tuning.py); objective = mean ratio of the task's
   target metric to passive
@@ -249,6 +251,33 @@ tasks:
         ratio_to_passive: 0.8553675281462191
         exceedance: 0.0
         evaluations: 33
+      clipped_iso_lqr:
+        params:
+          rho: 0.1778279410038923
+          q_stroke:
+          - 0.0
+          - 0.0
+          w_x: 2.0
+          road_pole_hz: 0.5
+        objective: 0.8219969514706683
+        ratio_to_passive: 0.8219969514706683
+        exceedance: 5.1666666666666664e-05
+        exceedance_limit: 0.004
+        evaluations: 52
+      adaptive_iso_lqr:
+        params:
+          rho: 0.1778279410038923
+          q_stroke:
+          - 0.0
+          - 0.0
+          w_x: 2.0
+          road_pole_hz: 0.5
+          q_stroke_gain: 0.2
+        objective: 0.8219969514706683
+        ratio_to_passive: 0.8219969514706683
+        exceedance: 5.1666666666666664e-05
+        exceedance_limit: 0.004
+        evaluations: 61
     wall_clock_s: 799.3
   FifthWheelDamper:
     target_metric: a_v_m_s2
@@ -354,6 +383,31 @@ tasks:
         ratio_to_passive: 0.9929913346858974
         exceedance: 0.0
         evaluations: 32
+      clipped_iso_lqr:
+        params:
+          rho: 0.01
+          q_stroke:
+          - 0.0
+          w_x: 1.0
+          road_pole_hz: 0.1
+        objective: 0.9879104359603464
+        ratio_to_passive: 0.9879104359603464
+        exceedance: 0.0
+        exceedance_limit: 0.004
+        evaluations: 39
+      adaptive_iso_lqr:
+        params:
+          rho: 0.01
+          q_stroke:
+          - 0.0
+          w_x: 1.0
+          road_pole_hz: 0.1
+          q_stroke_gain: 0.2
+        objective: 0.9879104359603464
+        ratio_to_passive: 0.9879104359603464
+        exceedance: 0.0
+        exceedance_limit: 0.004
+        evaluations: 48
     wall_clock_s: 391.0
   AllDampers:
     target_metric: a_v_m_s2
