@@ -60,12 +60,11 @@ from scipy import linalg
 
 from agents.classical import _EPS_V, ClassicalController
 from ride_env.envs.core import STATE_SCALES, RideBatch
-from ride_env.iso2631 import discrete_weighting_sos
+from ride_env.iso2631 import discrete_weighting_sos, sos_state_space
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
 from ride_env.sim.discretize import N_STATES, discretize, output_matrices
 
-__all__ = ["AdaptiveISOLQR", "ClippedISOLQR", "dare_doubling", "iso_lqr_design",
-           "sos_state_space"]
+__all__ = ["AdaptiveISOLQR", "ClippedISOLQR", "dare_doubling", "iso_lqr_design"]
 
 FloatArray = NDArray[np.float64]
 
@@ -73,34 +72,6 @@ F_REF_VELOCITY_M_S = 0.1  # f_ref = c_max · 0.1 m/s
 _FILTERS = (("driver_vertical_acc", "driver_vertical_acc_wk", "Wk"),
             ("driver_longitudinal_acc", "driver_longitudinal_acc_wd", "Wd"))
 _SEVERITY_REF_M_S = 0.1
-
-
-def sos_state_space(sos: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """State space (A, B, C, D) of a cascade of direct-form-II-transposed sections, with
-    the state in the layout of ``scipy.signal.sosfilt``'s ``zi`` flattened (section by
-    section, two entries each): z⁺ = A z + B w, y = C z + D w."""
-    sos = np.asarray(sos, dtype=float)
-    n_sec = sos.shape[0]
-    n = 2 * n_sec
-    A = np.zeros((n, n))
-    B = np.zeros(n)
-    # input of section q as a linear map of (z, w): w_q = cz z + dz w
-    cz, dz = np.zeros(n), 1.0
-    for q in range(n_sec):
-        b0, b1, b2, _, a1, a2 = sos[q] / sos[q, 3]
-        i0, i1 = 2 * q, 2 * q + 1
-        # y_q = b0 w_q + z0
-        cy = b0 * cz
-        cy[i0] += 1.0
-        dy = b0 * dz
-        # z0' = b1 w_q − a1 y_q + z1 ; z1' = b2 w_q − a2 y_q
-        A[i0] = b1 * cz - a1 * cy
-        A[i0, i1] += 1.0
-        B[i0] = b1 * dz - a1 * dy
-        A[i1] = b2 * cz - a2 * cy
-        B[i1] = b2 * dz - a2 * dy
-        cz, dz = cy, dy
-    return A, B, cz, float(dz)
 
 
 def dare_doubling(A: FloatArray, B: FloatArray, Q: FloatArray, R: FloatArray,

@@ -70,7 +70,7 @@ from agents.evaluation import STROKE_EXCEEDANCE_LIMIT, ControllerSpec, Rollout, 
 from ride_env._io import atomic_write_json, to_jsonable
 from ride_env.envs.core import RideBatch
 from ride_env.envs.tasks import RideTask, make_task
-from ride_env.iso2631 import discrete_weighting_sos
+from ride_env.iso2631 import discrete_weighting_sos, sos_state_space
 from ride_env.model import N_DOF
 from ride_env.sim.discretize import output_matrices, unique_members
 from ride_env.sim.road_input import RoadReader
@@ -386,30 +386,6 @@ def _backward(acts, n_sub, grp, Phi, G, Gam, S, Ox, Of, cnom, alpha, beta, cmin,
 
 
 # ---------------------------------------------------------------------- the problem
-def _sos_state_space(sos: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float]:
-    """The DF2T cascade of ``sos`` as z' = A z + B x, w = C z + D x (state = sosfilt's zi,
-    sections in order, two entries each)."""
-    ns = sos.shape[0]
-    n = 2 * ns
-    A = np.zeros((n, n))
-    B = np.zeros(n)
-    c = np.zeros(n)
-    d = 1.0
-    for s, (b0, b1, b2, _, a1, a2) in enumerate(sos):
-        i0, i1 = 2 * s, 2 * s + 1
-        A[i0] = (b1 - a1 * b0) * c
-        A[i0, i0] += -a1
-        A[i0, i1] += 1.0
-        B[i0] = (b1 - a1 * b0) * d
-        A[i1] = (b2 - a2 * b0) * c
-        A[i1, i0] += -a2
-        B[i1] = (b2 - a2 * b0) * d
-        c = b0 * c
-        c[i0] += 1.0
-        d = b0 * d
-    return A, B, c, float(d)
-
-
 def _scenario_list(scenarios: Scenarios) -> list[tuple[int, dict[str, Any]]]:
     scen = [(int(s), dict(o)) for s, o in scenarios]
     if not scen:
@@ -508,8 +484,8 @@ class OracleProblem:
         self._zx0 = np.ascontiguousarray(
             np.transpose(fs["driver_longitudinal_acc_wd"], (1, 0, 2)).reshape(n, -1))
         fs_hz = 1.0 / dt
-        self._wk = _sos_state_space(discrete_weighting_sos("Wk", fs_hz))
-        self._wd = _sos_state_space(discrete_weighting_sos("Wd", fs_hz))
+        self._wk = sos_state_space(discrete_weighting_sos("Wk", fs_hz))
+        self._wd = sos_state_space(discrete_weighting_sos("Wd", fs_hz))
         # road terms (independent of the commands)
         U = RoadReader(sim.road, dt, n_phys + 2).heights(np.zeros(n, dtype=np.int64),
                                                          n_phys + 2)  # (n, N+2, 5)

@@ -62,6 +62,7 @@ __all__ = [
     "exposure_limit",
     "fdp_boundary",
     "reduced_comfort_boundary",
+    "sos_state_space",
     "table3_factor",
     "third_octave_bands",
     "weighted_bands_thesis",
@@ -799,6 +800,34 @@ def discrete_weighting_error(
     _, hd = signal.sosfreqz(sos, worN=f, fs=float(fs_hz))
     ha = weighting_magnitude(name, f)
     return float(np.max(np.abs(np.abs(hd) / ha - 1.0)))
+
+
+def sos_state_space(sos: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """State space (A, B, C, D) of a cascade of direct-form-II-transposed sections, with
+    the state in the layout of ``scipy.signal.sosfilt``'s ``zi`` flattened (section by
+    section, two entries each): z⁺ = A z + B w, y = C z + D w."""
+    sos = np.asarray(sos, dtype=float)
+    n_sec = sos.shape[0]
+    n = 2 * n_sec
+    A = np.zeros((n, n))
+    B = np.zeros(n)
+    # input of section q as a linear map of (z, w): w_q = cz z + dz w
+    cz, dz = np.zeros(n), 1.0
+    for q in range(n_sec):
+        b0, b1, b2, _, a1, a2 = sos[q] / sos[q, 3]
+        i0, i1 = 2 * q, 2 * q + 1
+        # y_q = b0 w_q + z0
+        cy = b0 * cz
+        cy[i0] += 1.0
+        dy = b0 * dz
+        # z0' = b1 w_q − a1 y_q + z1 ; z1' = b2 w_q − a2 y_q
+        A[i0] = b1 * cz - a1 * cy
+        A[i0, i1] += 1.0
+        B[i0] = b1 * dz - a1 * dy
+        A[i1] = b2 * cz - a2 * cy
+        B[i1] = b2 * dz - a2 * dy
+        cz, dz = cy, dy
+    return A, B, cz, float(dz)
 
 
 class WeightingFilter:

@@ -9,10 +9,10 @@ import pytest
 from scipy import linalg, signal
 
 from agents.evaluation import rollout
-from agents.iso_lqr import ClippedISOLQR, dare_doubling, iso_lqr_design, sos_state_space
+from agents.iso_lqr import ClippedISOLQR, dare_doubling, iso_lqr_design
 from agents.tuning import make_spec
 from ride_env.envs import RideBatch, make_task, validation_scenarios
-from ride_env.iso2631 import discrete_weighting_sos
+from ride_env.iso2631 import discrete_weighting_sos, sos_state_space
 
 
 @pytest.mark.parametrize("weighting", ["Wk", "Wd"])

@@ -211,23 +211,7 @@ class _ShortBlockFilter:
 
     def __init__(self, sos: FloatArray) -> None:
         ns = sos.shape[0]
-        n = 2 * ns
-        A = np.zeros((n, n))
-        B = np.zeros(n)
-        c = np.zeros(n)  # section input = c·z + d·x
-        d = 1.0
-        for s_, (b0, b1, b2, _, a1, a2) in enumerate(sos):
-            i0, i1 = 2 * s_, 2 * s_ + 1
-            A[i0] = (b1 - a1 * b0) * c
-            A[i0, i0] += -a1
-            A[i0, i1] += 1.0
-            B[i0] = (b1 - a1 * b0) * d
-            A[i1] = (b2 - a2 * b0) * c
-            A[i1, i0] += -a2
-            B[i1] = (b2 - a2 * b0) * d
-            c = b0 * c
-            c[i0] += 1.0
-            d = b0 * d
+        A, B, c, d = iso2631.sos_state_space(sos)
         self.n_sections = ns
         self.A, self.B, self.C, self.D = A, B, c, d
         self._cache: dict[int, tuple[FloatArray, ...]] = {}
