@@ -148,20 +148,29 @@ def plot_fronts(res: Mapping[str, Any], path: Any) -> Any:
     from ride_env.plots import new_figure, save_figure
 
     fig, ax = new_figure(1, 1, figsize=(8, 5.5))
+    floor = 0.005  # % : points that never leave the stroke are drawn at this floor
+    shown = []
     for fam, d in res["families"].items():
         if not d["points"]:
             continue
-        x = [100 * p["exceedance"] for p in d["points"]]
+        x = [max(100 * p["exceedance"], floor) for p in d["points"]]
         y = [p["ratio"] for p in d["points"]]
-        line = ax.plot([100 * p["exceedance"] for p in d["front"]],
+        if min(y) > 1.1:  # e.g. groundhook on the seat: worse than passive everywhere
+            continue
+        shown += y
+        line = ax.plot([max(100 * p["exceedance"], floor) for p in d["front"]],
                        [p["ratio"] for p in d["front"]], "-", lw=1.5, label=fam)[0]
         ax.plot(x, y, "o", ms=3.5, color=line.get_color(), alpha=0.7)
     ax.axvline(0.5, color="k", ls="--", lw=1, label="stroke rule (0.5 %)")
     ax.axvline(0.4, color="k", ls=":", lw=1, label="tuning margin (0.4 %)")
-    ax.set_xscale("symlog", linthresh=0.05)
-    ax.set_xlabel("time beyond the usable stroke, largest damper (%)")
+    ax.set_xscale("log")
+    ax.set_xlim(floor * 0.8, 10.0)
+    if shown:
+        ax.set_ylim(min(shown) - 0.03, min(max(shown), 1.1) + 0.03)
+    ax.set_xlabel(f"time beyond the usable stroke, largest damper (%; {floor} % = never)")
     ax.set_ylabel(f"{res['target_metric']} / passive (paired mean)")
-    ax.set_title(f"{res['task']}: comfort against stroke exceedance, per controller family")
-    ax.grid(True, alpha=0.3)
+    ax.set_title(f"{res['task']}: comfort against stroke exceedance, per controller family "
+                 "(lines: fronts)", fontsize=10)
+    ax.grid(True, alpha=0.3, which="both")
     ax.legend(fontsize=7, ncol=2)
     return save_figure(fig, path)
