@@ -64,7 +64,8 @@ from ride_env.iso2631 import discrete_weighting_sos, sos_state_space
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
 from ride_env.sim.discretize import N_STATES, discretize, output_matrices
 
-__all__ = ["AdaptiveISOLQR", "ClippedISOLQR", "dare_doubling", "iso_lqr_design"]
+__all__ = ["AdaptiveISOLQR", "ClippedISOLQR", "PreviewISOLQR", "dare_doubling",
+           "iso_lqr_design"]
 
 FloatArray = NDArray[np.float64]
 
@@ -108,10 +109,13 @@ def iso_lqr_design(model: VehicleModel, elements: tuple[str, ...], c_max_N_s_per
                    stroke_limit_m: FloatArray, *, dt_s: float, n_sub: int, rho: float,
                    w_x: float = 1.0, q_stroke: ArrayLike = 0.0,
                    stroke_factors: ArrayLike | None = None,
-                   road_pole_hz: float = 0.05) -> FloatArray:
+                   road_pole_hz: float = 0.05, preview_steps: int = 0) -> FloatArray:
     """Gains K (n_config, [n_f,] n_act, n_s) of the lifted ISO-weighted LQR (module docstring):
     v = −K s with s = [x, u, z_Wk, z_Wd] and v the extra damper forces (N).
 
+    With ``preview_steps`` = n > 0 the state also holds the road under axle 1 at 1 … n
+    control steps ahead (a preview sensor), which moves on by one point per control step;
+    between points the road is linear in time, beyond the last one Gauss–Markov.
     ``q_stroke`` is one stroke weight for every damper or one per damper;
     ``stroke_factors`` (n_f,), if given, multiplies them: one gain per factor (axis 1).
     Raises ValueError for bad weights or when the Riccati equation has no stabilising
@@ -144,42 +148,47 @@ def iso_lqr_design(model: VehicleModel, elements: tuple[str, ...], c_max_N_s_per
     nz = [f[0].shape[0] for f in filt]
     n_s = N_STATES + N_AXLES + sum(nz)
     a_road = float(np.exp(-2.0 * np.pi * road_pole_hz * dt_s))
-    ud_gain = (a_road - 1.0 / a_road) / (2.0 * dt_s)  # central difference of the AR road
     f_ref = np.asarray(c_max_N_s_per_m, dtype=float) * F_REF_VELOCITY_M_S
     lim = np.asarray(stroke_limit_m, dtype=float)
     ix = slice(0, N_STATES)
     iu = slice(N_STATES, N_STATES + N_AXLES)
     iz = [slice(N_STATES + N_AXLES, N_STATES + N_AXLES + nz[0]),
           slice(N_STATES + N_AXLES + nz[0], n_s)]
+    n_p = int(preview_steps)
+    ip0 = N_STATES + N_AXLES + sum(nz)  # first preview state
+    n_s += n_p
+
+    def road_map(i: int) -> FloatArray:
+        """Road heights under the axles at physics sample i of the control step, as a map
+        of s (5, n_s): the Gauss–Markov road (a^i u), or for axle 1 with preview the line
+        through u1 (now) and the preview points (one control step apart)."""
+        U = np.zeros((N_AXLES, n_s))
+        for j in range(N_AXLES):
+            if j == 0 and n_p:
+                tau = i / n_sub
+                seg = min(int(np.floor(tau)), n_p - 1)
+                w = tau - seg
+                lo = N_STATES if seg == 0 else ip0 + seg - 1
+                U[0, lo] += 1.0 - w
+                U[0, ip0 + seg] += w
+            else:
+                U[j, N_STATES + j] = a_road ** i
+        return U
+
+    umaps = [road_map(i) for i in range(n_sub + 2)]
+    eye_x = np.zeros((N_STATES, n_s))
+    eye_x[:, ix] = np.eye(N_STATES)
     gains = []
     for b in range(model.n_batch):
-        # one physics step as a map of [s; v] (n_s + m columns)
-        F = np.zeros((n_s, n_s))
-        G = np.zeros((n_s, m))
-        F[iu, iu] = a_road * np.eye(N_AXLES)
-        F[ix, ix] = dm.phi[b]
-        F[ix, iu] = dm.b0[b] + a_road * dm.b1[b]
-        G[ix] = dm.gamma_f[b] * f_ref[None, :]  # scaled control ṽ = v / f_ref
-        # the accelerations at the new sample, as maps of the old [s; ṽ]
-        acc_s = np.zeros((2, n_s))
-        acc_v = np.zeros((2, m))
+        Gf = dm.gamma_f[b] * f_ref[None, :]  # scaled control ṽ = v / f_ref
+        # the state x and filter states z before physics step i, as maps of [s; ṽ]
+        Xs, Xv = eye_x.copy(), np.zeros((N_STATES, m))
+        Zs = []
         for k in range(2):
-            acc_s[k] = ox[b, k] @ F[ix] + (ou[b, k] + ud_gain * ov[b, k]) @ F[iu]
-            acc_v[k] = ox[b, k] @ G[ix] + of[b, k] * f_ref
-        y_s = np.zeros((2, n_s))
-        y_v = np.zeros((2, m))
-        for k, (Af, Bf, Cf, Df) in enumerate(filt):
-            F[iz[k], iz[k]] = Af
-            F[iz[k]] += np.outer(Bf, acc_s[k])
-            G[iz[k]] += np.outer(Bf, acc_v[k])
-            y_s[k] = Df * acc_s[k]
-            y_s[k, iz[k]] += Cf
-            y_v[k] = Df * acc_v[k]
-        # deflections Δ_j = g_j·X at the new sample, per usable stroke
-        d_s = (g[b] @ F[:N_DOF]) / lim[:, None]
-        d_v = (g[b] @ G[:N_DOF]) / lim[:, None]
-        # lift over the control step: the state before physics step i is S_i [s; ṽ]
-        Ss, Sv = np.eye(n_s), np.zeros((n_s, m))
+            z0 = np.zeros((nz[k], n_s))
+            z0[:, iz[k]] = np.eye(nz[k])
+            Zs.append(z0)
+        Zv = [np.zeros((nz[k], m)) for k in range(2)]
         w = np.array([1.0, w_x])
         Qy = np.zeros((n_s, n_s))
         Ny = np.zeros((n_s, m))
@@ -187,19 +196,44 @@ def iso_lqr_design(model: VehicleModel, elements: tuple[str, ...], c_max_N_s_per
         Qd = np.zeros((n_s, n_s))
         Nd = np.zeros((n_s, m))
         Rd = np.zeros((m, m))
-        for _ in range(n_sub):
-            ys, yv = y_s @ Ss, y_s @ Sv + y_v
-            ds, dv = d_s @ Ss, d_s @ Sv + d_v
+        for i in range(n_sub):
+            Xs = dm.phi[b] @ Xs + dm.b0[b] @ umaps[i] + dm.b1[b] @ umaps[i + 1]
+            Xv = dm.phi[b] @ Xv + Gf
+            ud = (umaps[i + 2] - umaps[i]) / (2.0 * dt_s)  # the simulator's u̇ at a sample
+            ys = np.zeros((2, n_s))
+            yv = np.zeros((2, m))
+            for k, (Af, Bf, Cf, Df) in enumerate(filt):
+                acc_s = ox[b, k] @ Xs + ou[b, k] @ umaps[i + 1] + ov[b, k] @ ud
+                acc_v = ox[b, k] @ Xv + of[b, k] * f_ref
+                ys[k] = Cf @ Zs[k] + Df * acc_s
+                yv[k] = Cf @ Zv[k] + Df * acc_v
+                Zs[k] = Af @ Zs[k] + np.outer(Bf, acc_s)
+                Zv[k] = Af @ Zv[k] + np.outer(Bf, acc_v)
+            # deflections Δ_j = g_j·X at the new sample, per usable stroke
+            ds = (g[b] @ Xs[:N_DOF]) / lim[:, None]
+            dv = (g[b] @ Xv[:N_DOF]) / lim[:, None]
             Qy += ys.T @ (w[:, None] * ys)
             Ny += ys.T @ (w[:, None] * yv)
             Ry += yv.T @ (w[:, None] * yv)
             Qd += ds.T @ (qv[:, None] * ds)
             Nd += ds.T @ (qv[:, None] * dv)
             Rd += dv.T @ (qv[:, None] * dv)
-            Ss, Sv = F @ Ss, F @ Sv + G
+        # the state after the control step
+        Ss = np.zeros((n_s, n_s))
+        Sv = np.zeros((n_s, m))
+        Ss[ix], Sv[ix] = Xs, Xv
+        Ss[iu] = umaps[n_sub]
+        for k in range(2):
+            Ss[iz[k]], Sv[iz[k]] = Zs[k], Zv[k]
+        for k in range(n_p):  # the preview window moves on by one point
+            if k + 1 < n_p:
+                Ss[ip0 + k, ip0 + k + 1] = 1.0
+            else:
+                Ss[ip0 + k, ip0 + k] = a_road ** n_sub
         # balance the Riccati problem: states in the observation's scales (s = T s̃)
         T = np.concatenate([np.full(N_DOF, STATE_SCALES[0]), np.full(N_DOF, STATE_SCALES[1]),
-                            np.full(N_AXLES, STATE_SCALES[0]), np.ones(sum(nz))])
+                            np.full(N_AXLES, STATE_SCALES[0]), np.ones(sum(nz)),
+                            np.full(n_p, STATE_SCALES[0])])
         A = Ss * (T[None, :] / T[:, None])
         Bm = Sv / T[:, None]
         per_q = []
@@ -272,17 +306,19 @@ class ClippedISOLQR(ClassicalController):
         limit = np.array([d.stroke_limit_m for d in task.dampers])
         self.adaptive = self.q_stroke_gain > 0
         self._factors = np.geomspace(1.0, 1e3, self._Q_GRID) if self.adaptive else None
+        n_p = self._preview_steps(task)
         self.gain = iso_lqr_design(core.model, self.elements, self.c_max, limit,
                                    dt_s=core.dt_s, n_sub=task.steps_per_action, rho=self.rho,
                                    w_x=self.w_x, q_stroke=self.q_stroke,
                                    stroke_factors=self._factors,
-                                   road_pole_hz=self.road_pole_hz)
+                                   road_pole_hz=self.road_pole_hz, preview_steps=n_p)
         names = [r.name for r in core.obs_table]
         scales = np.array([r.scale for r in core.obs_table])
         sel = list(range(2 * N_DOF))
         sel += [names.index(f"road_height{n}") for n in range(1, N_AXLES + 1)]
         for _, key, _ in _FILTERS:
             sel += [i for i, nm in enumerate(names) if nm.startswith(f"{key}_z")]
+        sel += [names.index(f"preview{k}") for k in range(1, n_p + 1)]
         self._sel = np.array(sel)
         self._scale = scales[self._sel]
         self._i_rate1 = names.index("road_height1_rate")
@@ -292,6 +328,10 @@ class ClippedISOLQR(ClassicalController):
         self.c_nom = np.asarray(core.c_passive, dtype=float)  # (n_config, m)
         self._decay = float(np.exp(-1.0 / (self.control_hz * self.severity_tau_s)))
         self._var: FloatArray | None = None
+
+    def _preview_steps(self, task: Any) -> int:
+        """Preview points the design uses (none: the preview is not read)."""
+        return 0
 
     def reset(self, mask: ArrayLike | None = None) -> None:
         if self._var is None or mask is None:
@@ -356,3 +396,23 @@ class AdaptiveISOLQR(ClippedISOLQR):
                              f"(0 is clipped_iso_lqr), got {q_stroke_gain!r}")
         super().__init__(core, rho=rho, w_x=w_x, q_stroke=q_stroke, road_pole_hz=road_pole_hz,
                          q_stroke_gain=q_stroke_gain, severity_tau_s=severity_tau_s)
+
+
+class PreviewISOLQR(ClippedISOLQR):
+    """:class:`ClippedISOLQR` that also reads the road preview sensor (``preview_s`` > 0,
+    points one control step apart): the preview points are states of its design model
+    (:func:`iso_lqr_design` with ``preview_steps``), so the law has feedforward from the
+    road ahead of axle 1. The clipped preview-LQR baseline of the preview tasks."""
+
+    name: ClassVar[str] = "preview_iso_lqr"
+
+    def _preview_steps(self, task: Any) -> int:
+        n = task.preview_points
+        if n < 1:
+            raise ValueError(f"{type(self).__name__} needs the road preview sensor: make the env "
+                             f"with preview_s > 0 (task {task.name!r} has none)")
+        if abs(task.preview_step_s * task.control_hz - 1.0) > 1e-9:
+            raise ValueError(f"{type(self).__name__} needs preview points one control step "
+                             f"apart: preview_step_s = {1.0 / task.control_hz!r} s (task "
+                             f"{task.name!r} has {task.preview_step_s!r} s)")
+        return n

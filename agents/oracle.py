@@ -84,6 +84,7 @@ __all__ = [
     "cache_key",
     "compute_oracle",
     "default_cache_dir",
+    "find_oracle",
     "load_oracle",
     "optimize_episodes",
     "oracle_spec",
@@ -899,21 +900,35 @@ def save_oracle(task: RideTask | str, scenarios: Scenarios, actions: ArrayLike,
 def load_oracle(task: RideTask | str, scenarios: Scenarios,
                 cache_dir: str | Path | None = None) -> NDArray[np.float32] | None:
     """The cached actions for exactly these task physics and scenarios, else None."""
+    found = find_oracle(task, scenarios, cache_dir)
+    return None if found is None else found[0]
+
+
+def find_oracle(task: RideTask | str, scenarios: Scenarios,
+                cache_dir: str | Path | None = None
+                ) -> tuple[NDArray[np.float32], Path] | None:
+    """The cached actions and their file for exactly these task physics and scenarios
+    (the task's own file, else any in the folder with the same key), else None."""
     task = _as_task(task)
-    npz, _ = _paths(task.name, cache_dir)
-    if not npz.exists():
-        return None
-    with np.load(npz, allow_pickle=False) as data:
-        if "key" not in data or "actions" not in data:
-            return None
-        stored = str(data["key"])
-        actions = np.array(data["actions"], dtype=np.float32)
     scen = _scenario_list(scenarios)
-    if stored != cache_key(task, scen):
-        return None
-    if actions.shape != (len(scen), task.episode_steps, len(task.dampers)):
-        return None
-    return actions
+    npz, _ = _paths(task.name, cache_dir)
+    # the task's own file first, then any other: the key holds the physics, not the name
+    # (a preview task shares the ceiling of the task with the same vehicle and episodes)
+    others = sorted(p for p in npz.parent.glob("*.npz") if p != npz) if npz.parent.is_dir() \
+        else []
+    key = None
+    for path in ([npz] if npz.exists() else []) + others:
+        with np.load(path, allow_pickle=False) as data:
+            if "key" not in data or "actions" not in data:
+                continue
+            stored = str(data["key"])
+            key = cache_key(task, scen) if key is None else key
+            if stored != key:
+                continue
+            actions = np.array(data["actions"], dtype=np.float32)
+        if actions.shape == (len(scen), task.episode_steps, len(task.dampers)):
+            return actions, path
+    return None
 
 
 def oracle_spec(task_name: RideTask | str, scenarios: Scenarios,
@@ -923,10 +938,10 @@ def oracle_spec(task_name: RideTask | str, scenarios: Scenarios,
     when no cache exists for exactly this task's physics and these scenarios (in order:
     batch member b replays episode b)."""
     task = _as_task(task_name)
-    actions = load_oracle(task, scenarios, cache_dir)
-    if actions is None:
+    found = find_oracle(task, scenarios, cache_dir)
+    if found is None:
         return None
-    npz, _ = _paths(task.name, cache_dir)
+    actions, npz = found
     return replay_spec(actions, ORACLE_LABEL, ORACLE_KIND, {"cache": str(npz)})
 
 

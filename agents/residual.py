@@ -31,7 +31,8 @@ __all__ = ["STATELESS_FAMILIES", "ResidualAction", "ResidualVecEnv", "check_resi
 
 #: Base controller families a residual may use (stateless laws).
 STATELESS_FAMILIES = ("passive", "passive_best", "skyhook_on_off", "skyhook_continuous",
-                      "groundhook", "hybrid", "clipped_lqr", "clipped_iso_lqr")
+                      "groundhook", "hybrid", "clipped_lqr", "clipped_iso_lqr",
+                      "preview_iso_lqr")
 
 
 def check_residual(spec: Mapping[str, Any]) -> dict[str, Any]:

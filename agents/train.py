@@ -375,7 +375,9 @@ def task_name(env: str) -> str:
     if isinstance(env, str) and env.startswith("ride_env/") and env[-3:] in ("-v0", "-v1"):
         name = env[len("ride_env/"):-3]
     if name not in TASKS:
-        allowed = [*TASKS, *(f"ride_env/{t}-v{v}" for v in (0, 1) for t in TASKS)]
+        from ride_env.envs import ENV_IDS
+
+        allowed = [*TASKS, *ENV_IDS]
         raise ConfigError(f"env: {env!r} is not allowed; allowed: {', '.join(allowed)}."
                           + _hint(str(env), allowed))
     return name
@@ -569,8 +571,11 @@ class TrainConfig:
 
     @property
     def env_id(self) -> str:
-        """The Gymnasium id of the task (``-v1`` with ``observation_version: 1``)."""
-        return f"ride_env/{self.env}-v{int(self.env_kwargs.get('observation_version', 0))}"
+        """The Gymnasium id of the task (``-v1`` with ``observation_version: 1`` on a task
+        whose preset has version 0; the preview tasks have version 1 at ``-v0``)."""
+        preset = TASKS[self.env].observation_version
+        v1 = int(self.env_kwargs.get("observation_version", preset)) == 1 and preset == 0
+        return f"ride_env/{self.env}-v{int(v1)}"
 
     def make_task(self) -> RideTask:
         """The task with ``env_kwargs`` applied."""

@@ -41,21 +41,25 @@ from agents.evaluation import (
     ControllerSpec,
     rollout,
 )
-from agents.iso_lqr import AdaptiveISOLQR, ClippedISOLQR
+from agents.iso_lqr import AdaptiveISOLQR, ClippedISOLQR, PreviewISOLQR
 from agents.lqr import ClippedLQR
 from ride_env.envs.core import RideBatch, validation_scenarios
 from ride_env.envs.tasks import TASKS, RideTask, make_task
 
-__all__ = ["FAMILIES", "SEARCH_SPACES", "TUNING_EXCEEDANCE_LIMIT", "Candidate",
-           "controller_specs", "default_tuned_path", "load_tuned", "make_spec",
+__all__ = ["FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "TUNING_EXCEEDANCE_LIMIT", "Candidate",
+           "controller_specs", "default_tuned_path", "load_tuned", "make_spec", "physics_twin",
            "tune_controller", "tune_task"]
 
 #: Controller families the benchmark evaluates, in table order.
 FAMILIES = ("passive_best", "skyhook_on_off", "skyhook_continuous", "groundhook", "hybrid",
-            "add", "mixed_sh_add", "clipped_lqr", "clipped_iso_lqr", "adaptive_iso_lqr")
+            "add", "mixed_sh_add", "clipped_lqr", "clipped_iso_lqr", "adaptive_iso_lqr",
+            "preview_iso_lqr")
+#: Families that need the road preview sensor (only the preview tasks have them).
+PREVIEW_FAMILIES = ("preview_iso_lqr",)
 
 _CLASS = {**CONTROLLERS, "passive_best": CONTROLLERS["passive"], "clipped_lqr": ClippedLQR,
-          "clipped_iso_lqr": ClippedISOLQR, "adaptive_iso_lqr": AdaptiveISOLQR}
+          "clipped_iso_lqr": ClippedISOLQR, "adaptive_iso_lqr": AdaptiveISOLQR,
+          "preview_iso_lqr": PreviewISOLQR}
 
 _FULL_STATE = {"passive_best": False}
 
@@ -90,6 +94,10 @@ SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
                         "q_stroke": ("per_damper", _q_grid),
                         "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
                         "road_pole_hz": ("scalar", [0.02, 0.1, 0.5])},
+    "preview_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 13)]),
+                        "q_stroke": ("per_damper", _q_grid),
+                        "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
+                        "road_pole_hz": ("scalar", [0.02, 0.1, 0.5])},
     "adaptive_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 13)]),
                          "q_stroke": ("per_damper", _q_grid),
                          "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
@@ -101,6 +109,7 @@ SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
 #: per-damper value is repeated for every damper).
 _START: dict[str, dict[str, float]] = {
     "clipped_iso_lqr": {"rho": 0.01, "q_stroke": 0.1, "w_x": 1.0, "road_pole_hz": 0.1},
+    "preview_iso_lqr": {"rho": 0.01, "q_stroke": 0.1, "w_x": 1.0, "road_pole_hz": 0.1},
     "adaptive_iso_lqr": {"rho": 0.01, "q_stroke": 0.05, "w_x": 1.0, "road_pole_hz": 0.1,
                          "q_stroke_gain": 0.3},
 }
@@ -112,6 +121,7 @@ _START: dict[str, dict[str, float]] = {
 #: to a better one.
 _GRID_START: dict[str, dict[str, list[float]]] = {
     "clipped_iso_lqr": {"rho": [0.01, 0.03, 0.1, 0.3], "q_stroke": [0.03, 0.05, 0.1, 0.2]},
+    "preview_iso_lqr": {"rho": [0.01, 0.03, 0.1, 0.3], "q_stroke": [0.03, 0.05, 0.1, 0.2]},
     "adaptive_iso_lqr": {"rho": [0.01, 0.03, 0.1], "q_stroke": [0.02, 0.05, 0.1],
                          "q_stroke_gain": [0.2, 0.5]},
 }
@@ -258,6 +268,8 @@ def tune_task(task: RideTask | str, families: Sequence[str] = FAMILIES, *,
     if bad:
         raise ValueError(f"unknown controller family {bad[0]!r}; allowed: "
                          f"{', '.join(FAMILIES)}")
+    if not task.preview_s:  # the preview laws need the preview sensor
+        families = [f for f in families if f not in PREVIEW_FAMILIES]
     t = make_task(task, episode_s=episode_s)
     scen = validation_scenarios(n_episodes, t)
     ref = rollout(t, make_spec("passive"), scen).metrics[t.target_metric]
@@ -296,16 +308,40 @@ def load_tuned(path: str | Path | None = None) -> dict[str, Any]:
     return tasks
 
 
+def physics_twin(task: str) -> str:
+    """The task with the same vehicle, dampers and episodes but no preview sensor (a
+    preview task's classical laws without preview are tuned there); the task itself
+    otherwise."""
+    t = TASKS.get(task)
+    if t is None or not t.preview_s:
+        return task
+    for name, other in TASKS.items():
+        if other.preview_s:
+            continue
+        same = dataclasses.replace(t, name=name, preview_s=0.0,
+                                   observation_version=other.observation_version,
+                                   preview_step_s=other.preview_step_s,
+                                   preview_noise_m=other.preview_noise_m)
+        if same == other:
+            return name
+    return task
+
+
 def controller_specs(task: str, tuned: Mapping[str, Any] | None = None,
                      families: Sequence[str] = FAMILIES) -> list[ControllerSpec]:
     """Passive (nominal) plus every family with its tuned parameters (defaults when the
-    task was not tuned), in table order."""
+    task was not tuned), in table order. A preview task takes the parameters of its
+    :func:`physics_twin` for the families it was not tuned for itself."""
     tuned = load_tuned() if tuned is None else tuned
-    entry = tuned.get(task, {}).get("controllers", {})
+    entry = dict(tuned.get(physics_twin(task), {}).get("controllers", {}))
+    entry.update(tuned.get(task, {}).get("controllers", {}))
     specs = [make_spec("passive", label="passive")]
+    has_preview = task in TASKS and TASKS[task].preview_s > 0
     for fam in families:
         params = entry.get(fam, {}).get("params")
         if fam == "passive_best" and params is None:
             continue  # without tuning there is no "best" constant damping
+        if fam in PREVIEW_FAMILIES and not has_preview:
+            continue  # these read a preview sensor the task does not have
         specs.append(make_spec(fam, params))
     return specs

@@ -165,7 +165,8 @@ def test_shipped_policies_load_evaluate_deterministically_and_match_their_config
     from ride_env.envs import TASKS
 
     shipped = shipped_policies()
-    assert set(shipped) == set(TASKS), "every task ships a policy"
+    assert set(shipped) == {t for t, v in TASKS.items() if not v.preview_s}, \
+        "every task but the preview tasks ships a policy"
     tuned = load_tuned()
     for task, path in shipped.items():
         cfg = load_train_config(path / "train_config.yaml")

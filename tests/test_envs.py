@@ -17,7 +17,7 @@ SHORT = {"episode_s": 0.1, "warmup_s": 0.5}  # 10 control steps: autoresets come
 
 
 def test_ids_registered_on_import():
-    assert len(ENV_IDS) == 8
+    assert len(ENV_IDS) == 10  # -v0 and -v1 of four tasks, -v0 of the two preview tasks
     assert {e.rsplit("-", 1)[1] for e in ENV_IDS} == {"v0", "v1"}
     for env_id in ENV_IDS:
         assert env_id in gym.registry
@@ -35,7 +35,8 @@ def test_gymnasium_and_sb3_checkers_pass_without_warnings(env_id):
         check_env(env.unwrapped, skip_render_check=True)
         sb3_check_env(env.unwrapped, warn=True)
     messages = [str(w.message) for w in caught]
-    if env_id.endswith("-v0"):  # Gymnasium's own notice that a newer version exists
+    if env_id.replace("-v0", "-v1") in ENV_IDS and env_id.endswith("-v0"):
+        # Gymnasium's own notice that a newer version exists
         old = [m for m in messages if "is out of date" in m and "`v1`" in m]
         assert len(old) == 1
         messages = [m for m in messages if m not in old]

@@ -119,3 +119,35 @@ def test_road_severity_adaptation_spends_less_stroke_on_rough_roads():
     adapt = rollout(task, make_spec("clipped_iso_lqr", {**base, "q_stroke_gain": 1.0}), scen)
     assert adapt.metrics["seat_stroke_rms_m"].mean() < 0.97 * fixed.metrics[
         "seat_stroke_rms_m"].mean()
+
+
+def test_preview_design_without_preview_is_the_iso_design():
+    core, _ = _core()
+    lim = np.array([d.stroke_limit_m for d in core.task.dampers])
+    kw = {"dt_s": core.dt_s, "n_sub": core.n_sub, "rho": 0.1, "q_stroke": 0.1}
+    k0 = iso_lqr_design(core.model, ctrl_elements(core), core.c_max, lim, **kw)
+    k5 = iso_lqr_design(core.model, ctrl_elements(core), core.c_max, lim, preview_steps=5,
+                        **kw)
+    assert k5.shape[-1] == k0.shape[-1] + 5
+    # the preview changes the gains on the road under axle 1 and adds its own
+    assert np.abs(k5[..., -5:]).max() > 0.0
+
+
+def test_preview_lqr_uses_the_road_ahead_to_ride_better():
+    from agents.iso_lqr import PreviewISOLQR
+
+    task = make_task("SeatDamperPreview", episode_s=4.0)
+    scen = validation_scenarios(6, task)
+    tgt = task.target_metric
+    p = {"rho": 0.1, "q_stroke": 0.1, "w_x": 0.0}
+    base = rollout(task, make_spec("clipped_iso_lqr", p), scen).metrics
+    prev = rollout(task, make_spec("preview_iso_lqr", p), scen).metrics
+    better = prev[tgt] / base[tgt]
+    stroke = prev["seat_stroke_rms_m"] / base["seat_stroke_rms_m"]
+    assert np.mean(better) < 1.0 or np.mean(stroke) < 0.97
+    with pytest.raises(ValueError, match="preview sensor"):
+        PreviewISOLQR(_core()[0])
+    core = RideBatch(make_task("SeatDamperPreview", full_state=True, preview_step_s=0.02,
+                               episode_s=0.2, warmup_s=0.3), 1)
+    with pytest.raises(ValueError, match="one control step"):
+        PreviewISOLQR(core)

@@ -154,3 +154,37 @@ def test_bad_observation_version_is_refused():
         make_task("SeatDamper", observation_version=2)
     with pytest.raises(ValueError, match="observation_version"):
         make_task("SeatDamper", observation_version=True)
+
+
+def test_preview_sensor_reads_the_road_ahead_of_axle_1():
+    """preview k = the road under axle 1 k·preview_step_s later (profile read directly)."""
+    task = make_task("SeatDamperPreview", full_state=True, episode_s=0.2, warmup_s=0.3,
+                     exact_road=False)
+    assert task.preview_points == 50
+    core, obs, _ = _run(task, 3)
+    pv, names = _entries(task, obs, "preview")
+    assert names[0] == "preview1" and len(names) == 50
+    road, dt, n_sub = core.sim.road, core.dt_s, task.steps_per_action
+    per = round(task.preview_step_s / dt)
+    for step in range(obs.shape[0]):
+        k = step * n_sub
+        ahead = road.heights(np.array([k]), 50 * per + 1, dt)[::per, 0, 0][1:]  # axle 1
+        np.testing.assert_allclose(pv[step], ahead, rtol=3e-7, atol=1e-12)
+    # and the next control step's preview1 is this step's road one point further on
+    np.testing.assert_allclose(pv[1, :-1], pv[0, 1:], rtol=3e-7, atol=1e-12)
+
+
+def test_preview_noise_and_bad_preview_settings():
+    task = make_task("SeatDamperPreview", full_state=True, episode_s=0.2, warmup_s=0.3,
+                     exact_road=False)
+    _, clean, _ = _run(task, 2)
+    _, noisy, _ = _run(make_task(task, preview_noise_m=0.002), 2)
+    pc, _ = _entries(task, clean, "preview")
+    pn, _ = _entries(task, noisy, "preview")
+    d = pn - pc
+    assert 0.001 < d.std() < 0.003  # about the 2 mm asked for
+    np.testing.assert_array_equal(clean[:, :30], noisy[:, :30])  # the rest is unchanged
+    with pytest.raises(ValueError, match="whole multiple"):
+        make_task("SeatDamper", preview_s=0.105, preview_step_s=0.01)
+    with pytest.raises(ValueError, match="preview_noise_m >= 0"):
+        make_task("SeatDamper", preview_s=0.1, preview_noise_m=-1.0)

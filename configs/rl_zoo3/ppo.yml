@@ -79,3 +79,42 @@ ride_env/AllDampers-v0:
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-2.0)"
+ride_env/SeatDamperPreview-v0:
+  n_envs: 16
+  n_timesteps: 2000000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.9}"
+  env_kwargs:
+    observation_version: 1
+    full_state: true
+    reward_weights: [1.0, 0.0]
+    stroke_penalty_weight: 500.0
+    stroke_penalty_start: 0.8
+  learning_rate: 0.0001
+  n_steps: 1024
+  batch_size: 2048
+  n_epochs: 10
+  gamma: 0.9
+  gae_lambda: 0.8
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-2.0)"
+ride_env/AllDampersPreview-v0:
+  n_envs: 16
+  n_timesteps: 1600000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.9}"
+  env_kwargs:
+    observation_version: 1
+    full_state: true
+    stroke_penalty_weight: 500.0
+    stroke_penalty_start: 0.8
+  learning_rate: 0.0001
+  n_steps: 1024
+  batch_size: 2048
+  n_epochs: 10
+  gamma: 0.9
+  gae_lambda: 0.8
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-2.0)"

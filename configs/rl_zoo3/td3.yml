@@ -99,3 +99,52 @@ ride_env/AllDampers-v0:
   target_policy_noise: 0.2
   target_noise_clip: 0.5
   policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.ReLU)"
+ride_env/SeatDamperPreview-v0:
+  n_envs: 8
+  n_timesteps: 500000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    observation_version: 1
+    full_state: true
+    reward_weights: [1.0, 0.0]
+    stroke_penalty_weight: 500.0
+    stroke_penalty_start: 0.8
+  noise_type: normal
+  noise_std: 0.1
+  learning_rate: 0.001
+  buffer_size: 300000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 2
+  learning_starts: 5000
+  tau: 0.005
+  gamma: 0.99
+  policy_delay: 2
+  target_policy_noise: 0.2
+  target_noise_clip: 0.5
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.ReLU)"
+ride_env/AllDampersPreview-v0:
+  n_envs: 8
+  n_timesteps: 500000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': True, 'norm_reward': False, 'clip_obs': 10.0, 'gamma': 0.99}"
+  env_kwargs:
+    observation_version: 1
+    full_state: true
+    stroke_penalty_weight: 500.0
+    stroke_penalty_start: 0.8
+  noise_type: normal
+  noise_std: 0.1
+  learning_rate: 0.001
+  buffer_size: 300000
+  batch_size: 256
+  train_freq: 1
+  gradient_steps: 2
+  learning_starts: 5000
+  tau: 0.005
+  gamma: 0.99
+  policy_delay: 2
+  target_policy_noise: 0.2
+  target_noise_clip: 0.5
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.ReLU)"

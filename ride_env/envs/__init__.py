@@ -36,9 +36,11 @@ __all__ = [
     "validation_scenarios",
 ]
 
-#: Registered ids, two per task: ``ride_env/<task>-v0`` (observation version 0) and
-#: ``ride_env/<task>-v1`` (version 1, Markov observations; same dynamics and reward).
-ENV_IDS = tuple(f"ride_env/{name}-v{v}" for v in (0, 1) for name in TASKS)
+#: Registered ids: ``ride_env/<task>-v0`` for every task and ``ride_env/<task>-v1``
+#: (observation version 1, Markov observations; same dynamics and reward) for the tasks
+#: whose preset has version 0 (the preview tasks have version-1 observations at -v0).
+ENV_IDS = tuple(f"ride_env/{name}-v{v}" for v in (0, 1) for name, t in TASKS.items()
+                if v == 0 or t.observation_version == 0)
 
 
 def register_envs() -> None:
@@ -46,9 +48,9 @@ def register_envs() -> None:
     import gymnasium as gym
 
     for version in (0, 1):
-        for name in TASKS:
+        for name, task in TASKS.items():
             env_id = f"ride_env/{name}-v{version}"
-            if env_id in gym.registry:
+            if env_id in gym.registry or (version and task.observation_version):
                 continue
             kwargs: dict[str, object] = {"task": name}
             if version:

@@ -143,6 +143,10 @@ def observation_table(task: RideTask) -> tuple[ObservationSpec, ...]:
         if v1:
             for name, meaning, unit, scale in _AXLE_SENSORS:
                 rows.append(ObservationSpec(name, meaning, unit, scale, True))
+    for k in range(1, task.preview_points + 1):
+        rows.append(ObservationSpec(f"preview{k}", f"road height {k * task.preview_step_s:g} s "
+                                    "ahead of axle 1 (preview sensor)", "m",
+                                    STATE_SCALES[0], False))
     rows.append(ObservationSpec("speed", "forward speed", "m/s", SPEED_SCALE_M_S, False))
     for d in task.dampers:
         rows.append(ObservationSpec(f"{d.element}_previous_action",
@@ -267,6 +271,12 @@ class RideBatch:
         self._inv_scale = np.array([1.0 / r.scale for r in self.obs_table])
         self._noise_scale = np.array([task.sensor_noise if r.noisy else 0.0
                                       for r in self.obs_table])
+        # preview sensor: its own noise (m, as scaled units)
+        self._n_preview = task.preview_points
+        self._preview_t = np.arange(1, self._n_preview + 1) * task.preview_step_s
+        for i, r in enumerate(self.obs_table):
+            if r.name.startswith("preview"):
+                self._noise_scale[i] = task.preview_noise_m / r.scale
         # reward constants: comfort = Σ(a_w²) / (n_sub a_ref²); stroke penalty =
         # w_s · Σ_dampers mean_samples ((|Δ|/Δ_max − 1)⁺)²
         self._comfort_scale = 1.0 / (self.n_sub * task.reward_reference_m_s2**2)
@@ -285,7 +295,8 @@ class RideBatch:
         # None: the default a_v² reward (no per-step weighting on the hot path)
         self._w_zx = (None if unit_weights else
                       np.array(task.reward_weights, dtype=np.float64)[None, :, None])
-        if not task.full_state and task.sensor_noise == 0.0 and unit_weights:
+        if (not task.full_state and task.sensor_noise == 0.0 and unit_weights
+                and not self._n_preview):
             try:
                 from ride_env.envs._fast import post_step
             except ImportError:  # pragma: no cover - numba is a dependency
@@ -422,6 +433,9 @@ class RideBatch:
             extra = self._markov_extra(u[:, 1], u[:, 0], fstate)
         elif self._axle_names:
             extra = y_last[:, ns + 2 * nd:]
+        if self._n_preview:
+            pv = self._preview(ahead, np.zeros(idx.size, dtype=np.int64))
+            extra = pv if extra is None else np.concatenate([extra, pv], axis=1)
         obs = self._observe(y_last[:, :ns], y_last[:, ns:ns + nd], y_last[:, ns + nd:ns + 2 * nd],
                             x0, np.array([s["speed_m_s"] for s in scen]), pa, rngs,
                             extra=extra)
@@ -453,7 +467,7 @@ class RideBatch:
         obs[:, k] = speed
         obs[:, k + 1:] = prev
         obs *= self._inv_scale
-        if self.task.sensor_noise > 0:
+        if self.task.sensor_noise > 0 or self.task.preview_noise_m > 0:
             noise = np.zeros_like(obs)
             for i, rng in enumerate(rngs):
                 if active is None or active[i]:
@@ -462,6 +476,14 @@ class RideBatch:
         out = np.empty(obs.shape, dtype=np.float32)
         np.clip(obs, -OBS_BOUND, OBS_BOUND, out=out)
         return out
+
+    def _preview(self, road: RoadInput, k: NDArray[np.int64]) -> FloatArray:
+        """Road heights (m) at the preview points ahead of axle 1, (n, n_preview): the road
+        profile at axle 1's position at step ``k`` plus V·t for each look-ahead t."""
+        x1 = road.positions_m(k, 1, self.dt_s)[0, :, 0]  # (n,)
+        pos = x1[None, :] + road.speed_m_s[None, :] * self._preview_t[:, None]  # (n_p, n)
+        h = road.heights_at(np.repeat(pos[:, :, None], N_AXLES, axis=2))[:, :, 0]
+        return np.ascontiguousarray(h.T)
 
     def _markov_extra(self, u: FloatArray, u_prev: FloatArray,
                       fstate: Mapping[str, FloatArray]) -> FloatArray:
@@ -514,6 +536,10 @@ class RideBatch:
             extra = self._markov_extra(u, u_prev, self.sim.filter_state)
         elif self._axle_names:
             extra = last[:, self._i_axle]
+        if self._n_preview:
+            k = np.rint(self.sim.time_s / self.dt_s).astype(np.int64)
+            pv = self._preview(self.sim.road, k)
+            extra = pv if extra is None else np.concatenate([extra, pv], axis=1)
         obs = self._observe(last[:, self._i_sensor], last[:, self._i_stroke],
                             last[:, self._i_rate], self.sim.state if t.full_state else last,
                             speed, a, rngs, active, extra=extra)

@@ -30,9 +30,15 @@ _MANUAL = """
     | `ride_env/CabDampers-v0` | cab_front, cab_rear | nominal with full cab suspension |
     | `ride_env/FifthWheelDamper-v0` | fifth_wheel | fifth-wheel suspension, full cab |
     | `ride_env/AllDampers-v0` | seat, cab_front, cab_rear, fifth_wheel | as FifthWheelDamper |
+    | `ride_env/SeatDamperPreview-v0` | seat, with a road preview sensor | as SeatDamper |
+    | `ride_env/AllDampersPreview-v0` | all four, with a road preview sensor | as AllDampers |
 
-    Each id also exists as ``-v1`` (Markov observations, see the observation tables and
-    the version history; same dynamics and reward).
+    The first four ids also exist as ``-v1`` (Markov observations, see the observation
+    tables and the version history; same dynamics and reward). The preview tasks have the
+    version-1 observations and a **road preview sensor**: the road height at 0.01, 0.02, …,
+    0.5 s ahead of axle 1 at the current speed (``preview_s``, ``preview_step_s``;
+    ``preview_noise_m`` adds Gaussian noise in metres), as camera or lidar preview
+    systems measure it.
 
     Physics: exact discretisation at 1 kHz (``physics_hz``), actions held over each
     control step at 100 Hz (``control_hz``), each damper following its command with a
@@ -68,6 +74,7 @@ _MANUAL = """
     | per damper | relative velocity across it | m/s | 0.2 |
     | v1 only: 5 | vertical acceleration of axles 1–5 | m/s² | 10 |
     | v1 only: 5 | suspension deflection at axles 1–5 (from static, + compression) | m | 0.02 |
+    | preview only | road height 0.01 … 0.5 s ahead of axle 1 | m | 0.01 |
     | next | forward speed | m/s | 30 |
     | last n_dampers | previous action | 1 | 1 |
 
@@ -84,6 +91,7 @@ _MANUAL = """
     | v1 only: 5 | road height under axles 1–5 | m | 0.01 |
     | v1 only: 5 | its rate (backward difference over the last physics step) | m/s | 0.1 |
     | v1 only: 2 per section | driver's causal Wk, then Wd, filter states (1) | m/s² | 1 |
+    | preview only | road height 0.01 … 0.5 s ahead of axle 1 | m | 0.01 |
     | next | forward speed | m/s | 30 |
     | last n_dampers | previous action | 1 | 1 |
 
@@ -132,7 +140,7 @@ _MANUAL = """
     ``episode_s``, ``warmup_s``, ``control_hz``, ``physics_hz``, ``roads``,
     ``speed_range_m_s``, ``loads``, ``reward_reference_m_s2``, ``reward_weights``,
     ``stroke_penalty_weight``, ``stroke_penalty_start``, ``sensor_noise``, ``full_state``,
-    ``observation_version``,
+    ``observation_version``, ``preview_s``, ``preview_step_s``, ``preview_noise_m``,
     ``dampers``, ``config``, ``overrides``, ``exact_road``, ``events``, ``target_metric``;
     and ``render_mode="rgb_array"`` (a side view of the truck with exaggerated motion and
     the live signals).

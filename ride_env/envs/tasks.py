@@ -27,6 +27,8 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from ride_env.road import RoadEvent
 
 __all__ = ["DEFAULT_DAMPERS", "OBSERVATION_VERSIONS", "TASKS", "DamperSpec", "RideTask",
@@ -96,6 +98,12 @@ class RideTask:
             observation is the whole state the reward depends on), and to the sensors the
             vertical acceleration and the suspension deflection of each axle (see the env
             manual's observation tables).
+        preview_s: look-ahead of the road preview sensor (s; 0: none): the road height at
+            ``preview_step_s, 2·preview_step_s, …, preview_s`` ahead of axle 1 (at the
+            current speed), as camera or lidar preview systems measure it.
+        preview_step_s: spacing of the preview points (s); ``preview_s`` must be a whole
+            multiple of it.
+        preview_noise_m: standard deviation of Gaussian noise on every preview height (m).
         exact_road: exact per-axle road series (fast; memory 5 floats per physics step
             per env); None: only for batches of at most 64 envs.
         events: bumps, potholes, steps (:class:`ride_env.road.RoadEvent`) added to every
@@ -124,6 +132,9 @@ class RideTask:
     sensor_noise: float = 0.0
     full_state: bool = False
     observation_version: int = 0
+    preview_s: float = 0.0
+    preview_step_s: float = 0.01
+    preview_noise_m: float = 0.0
     exact_road: bool | None = None
     events: tuple[RoadEvent, ...] = ()
     target_metric: str = "a_v_m_s2"
@@ -163,6 +174,17 @@ class RideTask:
             raise ValueError(f"observation_version must be one of "
                              f"{', '.join(map(str, OBSERVATION_VERSIONS))}, got "
                              f"{self.observation_version!r}")
+        if not (np.isfinite(self.preview_s) and self.preview_s >= 0
+                and np.isfinite(self.preview_step_s) and self.preview_step_s > 0
+                and np.isfinite(self.preview_noise_m) and self.preview_noise_m >= 0):
+            raise ValueError(f"need preview_s >= 0 s, preview_step_s > 0 s and "
+                             f"preview_noise_m >= 0 m, got {self.preview_s!r}, "
+                             f"{self.preview_step_s!r}, {self.preview_noise_m!r}")
+        if self.preview_s > 0:
+            k = self.preview_s / self.preview_step_s
+            if abs(k - round(k)) > 1e-9 or round(k) < 1 or round(k) > 1000:
+                raise ValueError(f"preview_s ({self.preview_s!r} s) must be a whole multiple "
+                                 f"(1 to 1000) of preview_step_s ({self.preview_step_s!r} s)")
         if self.sensor_noise < 0:
             raise ValueError(f"sensor_noise must be >= 0, got {self.sensor_noise!r}")
         for ev in self.events:
@@ -178,6 +200,11 @@ class RideTask:
     def steps_per_action(self) -> int:
         """Physics steps per control step."""
         return round(self.physics_hz / self.control_hz)
+
+    @property
+    def preview_points(self) -> int:
+        """Number of preview points (0 without the preview sensor)."""
+        return round(self.preview_s / self.preview_step_s) if self.preview_s > 0 else 0
 
     @property
     def episode_steps(self) -> int:
@@ -205,6 +232,15 @@ TASKS: dict[str, RideTask] = {
         overrides=_FW,
         description="seat, cab and fifth-wheel dampers together (fifth-wheel suspension, "
                     "full cab)"),
+    "SeatDamperPreview": RideTask(
+        "SeatDamperPreview", "nominal", (DEFAULT_DAMPERS["seat"],), target_metric="a_wz_m_s2",
+        observation_version=1, preview_s=0.5,
+        description="semi-active seat damper with a road preview sensor (0.5 s ahead)"),
+    "AllDampersPreview": RideTask(
+        "AllDampersPreview", "nominal",
+        tuple(DEFAULT_DAMPERS[k] for k in ("seat", "cab_front", "cab_rear", "fifth_wheel")),
+        overrides=_FW, observation_version=1, preview_s=0.5,
+        description="all four dampers with a road preview sensor (0.5 s ahead)"),
 }
 
 
