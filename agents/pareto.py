@@ -43,6 +43,7 @@ KNOBS: dict[str, tuple[str, str]] = {
     "clipped_lqr": ("q_stroke", "stroke weight × factor"),
     "clipped_iso_lqr": ("q_stroke", "stroke weight × factor"),
     "adaptive_iso_lqr": ("q_stroke", "stroke weight × factor"),
+    "preview_iso_lqr": ("q_stroke", "stroke weight × factor"),
 }
 
 #: Default factors of the sweep (1 = the tuned controller).
@@ -101,7 +102,10 @@ def pareto_task(task: RideTask | str, scenarios: Sequence[tuple[int, Mapping[str
     task = make_task(task) if isinstance(task, str) else task
     tuned = load_tuned() if tuned is None else tuned
     entry = tuned.get(task.name, {}).get("controllers", {})
-    families = list(families or KNOBS)
+    from agents.tuning import PREVIEW_FAMILIES
+
+    families = [f for f in (families or KNOBS)
+                if task.preview_s or f not in PREVIEW_FAMILIES or families]
     bad = [f for f in families if f not in KNOBS]
     if bad:
         raise ValueError(f"no aggressiveness knob for {bad[0]!r}; allowed: {', '.join(KNOBS)}")
@@ -114,7 +118,8 @@ def pareto_task(task: RideTask | str, scenarios: Sequence[tuple[int, Mapping[str
                            "seeds": [s for s, _ in scen], "families": {}}
     for fam in families:
         params = entry.get(fam, {}).get("params") or {}
-        if not params and fam not in ("clipped_iso_lqr", "adaptive_iso_lqr"):
+        if not params and fam not in ("clipped_iso_lqr", "adaptive_iso_lqr",
+                                      "preview_iso_lqr"):
             from agents.tuning import _defaults  # untuned: the search's starting point
             from ride_env.envs.core import RideBatch
 
