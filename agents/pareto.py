@@ -104,8 +104,9 @@ def pareto_task(task: RideTask | str, scenarios: Sequence[tuple[int, Mapping[str
     entry = tuned.get(task.name, {}).get("controllers", {})
     from agents.tuning import PREVIEW_FAMILIES
 
-    families = [f for f in (families or KNOBS)
-                if task.preview_s or f not in PREVIEW_FAMILIES or families]
+    if families is None:  # every family the task's sensors allow
+        families = [f for f in KNOBS if task.preview_s or f not in PREVIEW_FAMILIES]
+    families = list(families)
     bad = [f for f in families if f not in KNOBS]
     if bad:
         raise ValueError(f"no aggressiveness knob for {bad[0]!r}; allowed: {', '.join(KNOBS)}")
