@@ -6,6 +6,8 @@ generated_by:
   --passes 2 (2026-12-15; written to a copy of this file while other runs shared the machine)
 - python scripts/tune_baselines.py --families clipped_iso_lqr adaptive_iso_lqr --tasks CabDampers FifthWheelDamper
   --passes 1 (2026-12-15; written to a copy of this file while other runs shared the machine, then merged)
+- python scripts/tune_baselines.py --families preview_iso_lqr --tasks SeatDamperPreview AllDampersPreview
+  --passes 2 (2026-12-15; written to a copy of this file, then copied here)
 date: '2026-12-15'
 method: coordinate descent on validation roads (agents/tuning.py); objective = mean ratio of the task's
   target metric to passive
@@ -566,3 +568,106 @@ tasks:
         exceedance_limit: 0.004
         evaluations: 131
     wall_clock_s: 1247.0
+  SeatDamperPreview:
+    target_metric: a_wz_m_s2
+    episodes: 30
+    episode_s: 20.0
+    seeds:
+    - 500000
+    - 500001
+    - 500002
+    - 500003
+    - 500004
+    - 500005
+    - 500006
+    - 500007
+    - 500008
+    - 500009
+    - 500010
+    - 500011
+    - 500012
+    - 500013
+    - 500014
+    - 500015
+    - 500016
+    - 500017
+    - 500018
+    - 500019
+    - 500020
+    - 500021
+    - 500022
+    - 500023
+    - 500024
+    - 500025
+    - 500026
+    - 500027
+    - 500028
+    - 500029
+    passive_target_mean: 0.37763501109324527
+    controllers:
+      preview_iso_lqr:
+        params:
+          rho: 0.056234132519034905
+          q_stroke:
+          - 0.1
+          w_x: 1.0
+          road_pole_hz: 0.02
+        objective: 0.5651971638330765
+        ratio_to_passive: 0.5651971638330765
+        exceedance: 0.003931666666666667
+        exceedance_limit: 0.004
+        evaluations: 67
+    wall_clock_s: 230.8
+  AllDampersPreview:
+    target_metric: a_v_m_s2
+    episodes: 30
+    episode_s: 20.0
+    seeds:
+    - 500000
+    - 500001
+    - 500002
+    - 500003
+    - 500004
+    - 500005
+    - 500006
+    - 500007
+    - 500008
+    - 500009
+    - 500010
+    - 500011
+    - 500012
+    - 500013
+    - 500014
+    - 500015
+    - 500016
+    - 500017
+    - 500018
+    - 500019
+    - 500020
+    - 500021
+    - 500022
+    - 500023
+    - 500024
+    - 500025
+    - 500026
+    - 500027
+    - 500028
+    - 500029
+    passive_target_mean: 0.5673694087935526
+    controllers:
+      preview_iso_lqr:
+        params:
+          rho: 0.1778279410038923
+          q_stroke:
+          - 0.2
+          - 0.5
+          - 0.3
+          - 1.0
+          w_x: 2.0
+          road_pole_hz: 0.02
+        objective: 0.6265433152934514
+        ratio_to_passive: 0.6265433152934514
+        exceedance: 0.0038633333333333336
+        exceedance_limit: 0.004
+        evaluations: 129
+    wall_clock_s: 458.8
