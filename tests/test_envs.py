@@ -257,10 +257,11 @@ def test_vector_env_rejects_render_and_counts():
     assert ride_env.envs.TASKS["SeatDamper"].episode_steps == 2000
 
 
-@pytest.mark.parametrize("task", ["SeatDamper", "AllDampers"])
-def test_compiled_bookkeeping_equals_the_numpy_path(task):
-    fast = RideEnv(task, **SHORT)
-    slow = RideEnv(task, **SHORT)
+@pytest.mark.parametrize(("task", "version"), [("SeatDamper", 0), ("AllDampers", 0),
+                                                ("AllDampers", 1)])
+def test_compiled_bookkeeping_equals_the_numpy_path(task, version):
+    fast = RideEnv(task, observation_version=version, **SHORT)
+    slow = RideEnv(task, observation_version=version, **SHORT)
     assert fast.core._fast is not None
     slow.core._fast = None  # force the numpy path
     fast.reset(seed=9)
