@@ -151,6 +151,28 @@ def test_benchmark_bad_input(tmp_path, capsys):
     assert main(["benchmark", "--tasks", "SeatDamper", "--episodes", "1",
                  "--out", str(tmp_path)]) == 2
     assert "episodes must be >= 2" in capsys.readouterr().err
+    assert main(["benchmark", "--held-out-set", "0", "--out", str(tmp_path)]) == 2
+    assert "--held-out-set must be >= 1" in capsys.readouterr().err
+    assert main(["benchmark", "--episode-s", "0", "--out", str(tmp_path)]) == 2
+    assert "--episode-s must be > 0" in capsys.readouterr().err
+
+
+def test_further_held_out_sets_have_other_seeds_and_speeds():
+    from ride_env.envs import EVAL_SEED_BASE, evaluation_scenarios
+
+    task = make_task("AllDampers")
+    one, two = evaluation_scenarios(30, task), evaluation_scenarios(30, task, held_out_set=2)
+    assert not {s for s, _ in one} & {s for s, _ in two}
+    assert min(s for s, _ in two) >= EVAL_SEED_BASE
+    sp1 = {o["speed_m_s"] for _, o in one}
+    sp2 = {o["speed_m_s"] for _, o in two}
+    assert not sp1 & sp2 and len(sp2) == 5
+    lo, hi = task.speed_range_m_s
+    assert all(lo < v < hi for v in sp2)
+    # every road x load x speed once, as in set 1
+    assert len({(o["road"], o["trailer_load"], o["speed_m_s"]) for _, o in two}) == 30
+    with pytest.raises(ValueError, match="held_out_set"):
+        evaluation_scenarios(3, task, held_out_set=0)
 
 
 def test_run_task_without_policy_has_no_verdict():
