@@ -157,6 +157,9 @@ def observation_table(task: RideTask) -> tuple[ObservationSpec, ...]:
 
 #: Seed offset of each further held-out set (set k starts at EVAL_SEED_BASE + (k−1)·this).
 HELD_OUT_SET_STRIDE = 100_000
+#: Speeds of held-out set k: lo + (i + frac((k−1)·this))·(hi − lo)/5, i < 5 (0.382: none of
+#: them coincides with set 1's lo + i·(hi − lo)/4 or with another set's for small k).
+_SPEED_SHIFT = 0.382
 
 
 def _scenarios(n: int, task: RideTask | None, seed_base: int, speed_shift: float = 0.0
@@ -166,7 +169,7 @@ def _scenarios(n: int, task: RideTask | None, seed_base: int, speed_shift: float
     task = task or TASKS["SeatDamper"]
     lo, hi = task.speed_range_m_s
     speeds = (np.linspace(lo, hi, 5) if speed_shift == 0.0 else
-              lo + (np.arange(5) + speed_shift) * (hi - lo) / 5.0)
+              np.round(lo + (np.arange(5) + speed_shift) * (hi - lo) / 5.0, 6))
     out = []
     for i in range(int(n)):
         road = task.roads[i % len(task.roads)]
@@ -185,16 +188,17 @@ def evaluation_scenarios(n: int, task: RideTask | None = None, held_out_set: int
     over its speed range, its ends included (30 episodes cover every combination once).
 
     ``held_out_set=2, 3, …`` gives further held-out sets with other seeds
-    (``EVAL_SEED_BASE + (k − 1)·HELD_OUT_SET_STRIDE + i``) and other speeds (the midpoints
-    of five equal parts of the range), to check that a conclusion does not depend on the
-    particular roads.
+    (``EVAL_SEED_BASE + (k − 1)·HELD_OUT_SET_STRIDE + i``) and other speeds (five speeds
+    inside the range, shifted from set 1's: 16.15, 19.15, … m/s for set 2 of 15–30 m/s),
+    to check that a conclusion does not depend on the particular roads.
     """
     k = int(held_out_set)
     if k != held_out_set or k < 1:
         raise ValueError(f"held_out_set must be a whole number >= 1, got {held_out_set!r}")
     if k == 1:
         return _scenarios(n, task, EVAL_SEED_BASE)
-    return _scenarios(n, task, EVAL_SEED_BASE + (k - 1) * HELD_OUT_SET_STRIDE, 0.5)
+    shift = ((k - 1) * _SPEED_SHIFT) % 1.0
+    return _scenarios(n, task, EVAL_SEED_BASE + (k - 1) * HELD_OUT_SET_STRIDE, shift)
 
 
 def validation_scenarios(n: int, task: RideTask | None = None
