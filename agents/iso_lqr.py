@@ -47,7 +47,10 @@ taken nearest on a log grid of factors 1 … 1000. This controller is then state
 
 The controller reads the version-1 full-state observation (``observation_version=1``,
 ``full_state=True``): the vehicle state, the road under each axle and the driver's ISO
-filter states.
+filter states. Families (``agents.tuning``): ``clipped_iso_lqr`` (:class:`ClippedISOLQR`,
+stateless), ``adaptive_iso_lqr`` (:class:`AdaptiveISOLQR`, the severity adaptation on)
+and ``preview_iso_lqr`` (:class:`PreviewISOLQR`: on the preview tasks, the road preview
+points ahead of axle 1 are states of the design model too).
 """
 
 from __future__ import annotations
