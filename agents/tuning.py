@@ -30,6 +30,7 @@ with the command, the episodes and the objective of every controller, and read b
 from __future__ import annotations
 
 import dataclasses
+import itertools
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -221,8 +222,6 @@ def tune_controller(task: RideTask, family: str, scenarios: Sequence[tuple[int, 
     space = SEARCH_SPACES[family]
     grid = _GRID_START.get(family, {})
     if grid:
-        import itertools
-
         n = len(task.dampers)
         names = list(grid)
         for combo in itertools.product(*(grid[k] for k in names)):
