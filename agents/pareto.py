@@ -27,7 +27,8 @@ from typing import Any
 import numpy as np
 
 from agents.evaluation import rollout
-from agents.tuning import load_tuned, make_spec
+from agents.tuning import PREVIEW_FAMILIES, default_params, load_tuned, make_spec, physics_twin
+from ride_env.envs.core import RideBatch
 from ride_env.envs.tasks import RideTask, make_task
 
 __all__ = ["FACTORS", "KNOBS", "front", "interpolate_front", "pareto_task", "plot_fronts"]
@@ -101,9 +102,9 @@ def pareto_task(task: RideTask | str, scenarios: Sequence[tuple[int, Mapping[str
     """Sweep every family's knob on ``scenarios``; a JSON-ready dict (module docstring)."""
     task = make_task(task) if isinstance(task, str) else task
     tuned = load_tuned() if tuned is None else tuned
-    entry = tuned.get(task.name, {}).get("controllers", {})
-    from agents.tuning import PREVIEW_FAMILIES
-
+    # a preview task's laws without preview are its twin's (agents.tuning.controller_specs)
+    entry = dict(tuned.get(physics_twin(task.name), {}).get("controllers", {}))
+    entry.update(tuned.get(task.name, {}).get("controllers", {}))
     if families is None:  # every family the task's sensors allow
         families = [f for f in KNOBS if task.preview_s or f not in PREVIEW_FAMILIES]
     families = list(families)
@@ -118,14 +119,10 @@ def pareto_task(task: RideTask | str, scenarios: Sequence[tuple[int, Mapping[str
     out: dict[str, Any] = {"task": task.name, "target_metric": tgt, "levels": list(levels),
                            "seeds": [s for s, _ in scen], "families": {}}
     for fam in families:
-        params = entry.get(fam, {}).get("params") or {}
-        if not params and fam not in ("clipped_iso_lqr", "adaptive_iso_lqr",
-                                      "preview_iso_lqr"):
-            from agents.tuning import _defaults  # untuned: the search's starting point
-            from ride_env.envs.core import RideBatch
-
-            params = _defaults(fam, task, RideBatch(make_task(task, exact_road=False),
-                                                    1).c_passive[0])
+        params = entry.get(fam, {}).get("params")
+        if not params:  # untuned: the search's starting point
+            params = default_params(fam, task, RideBatch(make_task(task, exact_road=False),
+                                                         1).c_passive[0])
         pts = []
         for f in factors:
             p = _scaled(fam, task, params, float(f))

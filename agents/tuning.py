@@ -47,9 +47,9 @@ from agents.lqr import ClippedLQR
 from ride_env.envs.core import RideBatch, validation_scenarios
 from ride_env.envs.tasks import TASKS, RideTask, make_task
 
-__all__ = ["FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "TUNING_EXCEEDANCE_LIMIT", "Candidate",
-           "controller_specs", "default_tuned_path", "load_tuned", "make_spec", "physics_twin",
-           "tune_controller", "tune_task"]
+__all__ = ["FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "TUNING_EXCEEDANCE_LIMIT",
+           "Candidate", "controller_specs", "default_params", "default_tuned_path",
+           "load_tuned", "make_spec", "physics_twin", "tune_controller", "tune_task"]
 
 #: Controller families the benchmark evaluates, in table order.
 FAMILIES = ("passive_best", "skyhook_on_off", "skyhook_continuous", "groundhook", "hybrid",
@@ -74,6 +74,13 @@ def _q_grid(task: RideTask, j: int) -> list[float]:
     return [0.0, 0.01, 0.03, 0.05, 0.07, 0.1, 0.14, 0.2, 0.3, 0.5, 1.0]
 
 
+#: The search space of the ISO LQRs (the adaptive one adds its gain).
+_ISO_SPACE: dict[str, tuple[str, Any]] = {
+    "rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 13)]),
+    "q_stroke": ("per_damper", _q_grid),
+    "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
+    "road_pole_hz": ("scalar", [0.02, 0.1, 0.5])}
+
 #: Per family: parameter name -> ("per_damper", grid function) or ("scalar", values).
 SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
     "passive_best": {"c_N_s_per_m": ("per_damper", _c_grid)},
@@ -91,28 +98,19 @@ SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
                     "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0])},
     # finer grids: the best designs sit on the stroke rule's edge, where a coarse step
     # jumps from feasible to infeasible
-    "clipped_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 13)]),
-                        "q_stroke": ("per_damper", _q_grid),
-                        "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
-                        "road_pole_hz": ("scalar", [0.02, 0.1, 0.5])},
-    "preview_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 13)]),
-                        "q_stroke": ("per_damper", _q_grid),
-                        "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
-                        "road_pole_hz": ("scalar", [0.02, 0.1, 0.5])},
-    "adaptive_iso_lqr": {"rho": ("scalar", [float(v) for v in np.geomspace(1e-3, 1.0, 13)]),
-                         "q_stroke": ("per_damper", _q_grid),
-                         "w_x": ("scalar", [0.0, 0.5, 1.0, 2.0]),
-                         "road_pole_hz": ("scalar", [0.02, 0.1, 0.5]),
+    "clipped_iso_lqr": _ISO_SPACE,
+    "preview_iso_lqr": _ISO_SPACE,
+    "adaptive_iso_lqr": {**_ISO_SPACE,
                          "q_stroke_gain": ("scalar", [0.1, 0.2, 0.3, 0.5, 1.0])},
 }
 
 #: Starting points that differ from the grid's middle: family -> parameter -> value (a
 #: per-damper value is repeated for every damper).
+_ISO_START = {"rho": 0.01, "q_stroke": 0.1, "w_x": 1.0, "road_pole_hz": 0.1}
 _START: dict[str, dict[str, float]] = {
-    "clipped_iso_lqr": {"rho": 0.01, "q_stroke": 0.1, "w_x": 1.0, "road_pole_hz": 0.1},
-    "preview_iso_lqr": {"rho": 0.01, "q_stroke": 0.1, "w_x": 1.0, "road_pole_hz": 0.1},
-    "adaptive_iso_lqr": {"rho": 0.01, "q_stroke": 0.05, "w_x": 1.0, "road_pole_hz": 0.1,
-                         "q_stroke_gain": 0.3},
+    "clipped_iso_lqr": _ISO_START,
+    "preview_iso_lqr": _ISO_START,
+    "adaptive_iso_lqr": {**_ISO_START, "q_stroke": 0.05, "q_stroke_gain": 0.3},
 }
 
 #: A coarse joint grid evaluated before the coordinate descent, whose best point is the
@@ -120,9 +118,10 @@ _START: dict[str, dict[str, float]] = {
 #: damper). Where the stroke rule cuts the space diagonally (a cheaper force needs a
 #: larger stroke weight), one coordinate at a time cannot cross from one feasible design
 #: to a better one.
+_ISO_GRID = {"rho": [0.01, 0.03, 0.1, 0.3], "q_stroke": [0.03, 0.05, 0.1, 0.2]}
 _GRID_START: dict[str, dict[str, list[float]]] = {
-    "clipped_iso_lqr": {"rho": [0.01, 0.03, 0.1, 0.3], "q_stroke": [0.03, 0.05, 0.1, 0.2]},
-    "preview_iso_lqr": {"rho": [0.01, 0.03, 0.1, 0.3], "q_stroke": [0.03, 0.05, 0.1, 0.2]},
+    "clipped_iso_lqr": _ISO_GRID,
+    "preview_iso_lqr": _ISO_GRID,
     "adaptive_iso_lqr": {"rho": [0.01, 0.03, 0.1], "q_stroke": [0.02, 0.05, 0.1],
                          "q_stroke_gain": [0.2, 0.5]},
 }
@@ -134,7 +133,10 @@ _GRID_START: dict[str, dict[str, list[float]]] = {
 TUNING_EXCEEDANCE_LIMIT = 0.004
 
 
-def _defaults(family: str, task: RideTask, core_c_passive: np.ndarray) -> dict[str, Any]:
+def default_params(family: str, task: RideTask, core_c_passive: np.ndarray
+                   ) -> dict[str, Any]:
+    """The coordinate descent's starting parameters of a family (``core_c_passive``: the
+    task's passive coefficients, for the constant damping)."""
     n = len(task.dampers)
     if family == "passive_best":
         return {"c_N_s_per_m": [float(v) for v in core_c_passive]}
@@ -201,7 +203,7 @@ def tune_controller(task: RideTask, family: str, scenarios: Sequence[tuple[int, 
     if not 0.0 < exceedance_limit <= 1.0:
         raise ValueError(f"exceedance_limit must lie in (0, 1], got {exceedance_limit!r}")
     core_c = RideBatch(make_task(task, exact_road=False), 1).c_passive[0]
-    params = _defaults(family, task, core_c)
+    params = default_params(family, task, core_c)
     cache: dict[str, Candidate] = {}
 
     def evaluate(p: dict[str, Any]) -> Candidate:

@@ -1,7 +1,10 @@
 """Tune every classical controller for every task on validation roads (reproducible).
 
-    python scripts/tune_baselines.py                      # all tasks, ≈ 45 min on one core
+    python scripts/tune_baselines.py                      # all tasks, ≈ 1 h 45 min
     python scripts/tune_baselines.py --tasks SeatDamper --families clipped_lqr
+
+A preview task tunes only the laws that read its preview sensor unless ``--families``
+says otherwise: its other laws are its twin's (``agents.tuning.physics_twin``).
 
 Writes ``configs/baselines/tuned.yaml`` (atomically; tasks not tuned in this run are kept
 from the existing file). The search, its objective and the episodes are described in
@@ -21,9 +24,11 @@ from tqdm import tqdm
 
 from agents.tuning import (
     FAMILIES,
+    PREVIEW_FAMILIES,
     TUNING_EXCEEDANCE_LIMIT,
     default_tuned_path,
     load_tuned,
+    physics_twin,
     tune_task,
 )
 from ride_env._io import atomic_write_text, to_jsonable
@@ -33,7 +38,8 @@ from ride_env.envs.tasks import TASKS
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
-    p.add_argument("--families", nargs="+", default=list(FAMILIES), choices=list(FAMILIES))
+    p.add_argument("--families", nargs="+", default=None, choices=list(FAMILIES),
+                   help="default: every family (a preview task: its preview laws)")
     p.add_argument("--episodes", type=int, default=30, help="validation episodes (default 30)")
     p.add_argument("--episode-s", type=float, default=20.0, help="episode length (s)")
     p.add_argument("--passes", type=int, default=2, help="coordinate-descent passes")
@@ -62,11 +68,13 @@ def main(argv: list[str] | None = None) -> int:
 
     for name in args.tasks:
         t0 = time.perf_counter()
-        res = tune_task(name, args.families, n_episodes=args.episodes,
+        families = args.families or (list(PREVIEW_FAMILIES) if physics_twin(name) != name
+                                     else list(FAMILIES))
+        res = tune_task(name, families, n_episodes=args.episodes,
                         episode_s=args.episode_s, passes=args.passes,
                         exceedance_limit=args.exceedance_limit, progress=progress)
         res["wall_clock_s"] = round(time.perf_counter() - t0, 1)
-        if name in existing and set(args.families) != set(FAMILIES):
+        if name in existing and set(families) != set(FAMILIES):
             old = dict(existing[name].get("controllers", {}))
             old.update(res["controllers"])
             res["controllers"] = old

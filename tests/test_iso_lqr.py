@@ -121,7 +121,7 @@ def test_road_severity_adaptation_spends_less_stroke_on_rough_roads():
         "seat_stroke_rms_m"].mean()
 
 
-def test_preview_design_without_preview_is_the_iso_design():
+def test_preview_design_adds_the_preview_points_as_states():
     core, _ = _core()
     lim = np.array([d.stroke_limit_m for d in core.task.dampers])
     kw = {"dt_s": core.dt_s, "n_sub": core.n_sub, "rho": 0.1, "q_stroke": 0.1}

@@ -157,19 +157,23 @@ def test_bad_observation_version_is_refused():
 
 
 def test_preview_sensor_reads_the_road_ahead_of_axle_1():
-    """preview k = the road under axle 1 k·preview_step_s later (profile read directly)."""
+    """preview k = the road under axle 1 k·preview_step_s later. Reference: the exact
+    axle-1 series the simulator reads (each harmonic phase-shifted, no interpolation),
+    while the sensor interpolates the road's spatial grid."""
     task = make_task("SeatDamperPreview", full_state=True, episode_s=0.2, warmup_s=0.3,
-                     exact_road=False)
+                     exact_road=True)
     assert task.preview_points == 50
     core, obs, _ = _run(task, 3)
     pv, names = _entries(task, obs, "preview")
     assert names[0] == "preview1" and len(names) == 50
     road, dt, n_sub = core.sim.road, core.dt_s, task.steps_per_action
+    series, n_t = road.axle_z_m[0, :, 0], int(road.axle_n_t[0])  # axle 1, one period
     per = round(task.preview_step_s / dt)
+    scale = np.abs(series).max()
     for step in range(obs.shape[0]):
         k = step * n_sub
-        ahead = road.heights(np.array([k]), 50 * per + 1, dt)[::per, 0, 0][1:]  # axle 1
-        np.testing.assert_allclose(pv[step], ahead, rtol=3e-7, atol=1e-12)
+        ahead = series[(k + per * np.arange(1, 51)) % n_t]
+        np.testing.assert_allclose(pv[step], ahead, rtol=0, atol=1e-6 * scale)
     # and the next control step's preview1 is this step's road one point further on
     np.testing.assert_allclose(pv[1, :-1], pv[0, 1:], rtol=3e-7, atol=1e-12)
 

@@ -56,9 +56,6 @@ def run(args: argparse.Namespace) -> int:
         policies = {p.name: p for p in root.iterdir() if (p / "model.zip").exists()}
     if args.held_out_set < 1:
         raise ValueError(f"--held-out-set must be >= 1, got {args.held_out_set}")
-    if args.episodes < 2:
-        raise ValueError(f"--episodes must be >= 2 (for confidence intervals), got "
-                         f"{args.episodes}")
     if args.episode_s is not None and not args.episode_s > 0:
         raise ValueError(f"--episode-s must be > 0 s, got {args.episode_s}")
     changes = {"episode_s": args.episode_s} if args.episode_s else None

@@ -486,7 +486,7 @@ class RideBatch:
         profile at axle 1's position at step ``k`` plus V·t for each look-ahead t."""
         x1 = road.positions_m(k, 1, self.dt_s)[0, :, 0]  # (n,)
         pos = x1[None, :] + road.speed_m_s[None, :] * self._preview_t[:, None]  # (n_p, n)
-        h = road.heights_at(np.repeat(pos[:, :, None], N_AXLES, axis=2))[:, :, 0]
+        h = road.heights_at(pos[:, :, None])[:, :, 0]  # one "axle" column: axle 1 only
         return np.ascontiguousarray(h.T)
 
     def _markov_extra(self, u: FloatArray, u_prev: FloatArray,
