@@ -40,10 +40,11 @@ rate on driver vertical, driver longitudinal and trailer vertical acceleration, 
 response is within 1 % of the analog weighting over 0.1–50 Hz for ``dt_s <= 1/420 s``
 (checked at construction).
 
-Small batches sharing one configuration (e.g. a single Gymnasium environment) are advanced
-by a compiled kernel (:mod:`ride_env.sim._kernel`, numba) doing the same arithmetic in one
-call per block; larger or mixed-configuration batches, and machines without numba, use the
-numpy path (the two agree to round-off, ``tests/test_sim_kernel.py``).
+The stepping itself is :mod:`ride_env.sim.engine`: an immutable plan per configuration
+group and block length (the lifted maps of a block of steps), the explicit state (x, filter
+states, damper coefficients, running sums) and the ``numpy`` / ``numba`` backends, for any
+batch size and mixed configurations (``tests/test_engine.py`` proves them equal to an
+independent step-by-step implementation).
 """
 
 from __future__ import annotations
@@ -55,7 +56,6 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.linalg.blas import dgemm as _dgemm
 
 from ride_env import iso2631
 from ride_env.analysis import RIDE_OUTPUTS
@@ -67,6 +67,17 @@ from ride_env.sim.discretize import (
     discretize,
     output_matrices,
     unique_members,
+)
+from ride_env.sim.engine import (
+    Backend,
+    BlockPlan,
+    BlockResult,
+    EngineState,
+    GroupMatrices,
+    advance,
+    build_plan,
+    resolve_backend,
+    weighted_rms,
 )
 from ride_env.sim.road_input import RoadInput, RoadReader
 
@@ -84,27 +95,11 @@ ISO_OUTPUTS: dict[str, tuple[str, str]] = {
     "trailer_vertical_acc_wk": ("trailer_vertical_acc", "Wk"),
 }
 
-_MAX_RUNS = 8
-_PER_STEP_BATCH = 64
+#: default physics steps per engine block (one lifted block, see ride_env.sim.engine)
+DEFAULT_BLOCK_STEPS = 10
+#: longest block the engine builds a plan for
+MAX_BLOCK_STEPS = 64
 _ISO_TOLERANCE = 0.01
-#: largest batch stepped by the compiled kernel (:mod:`ride_env.sim._kernel`); larger
-#: batches are BLAS-bound and keep the numpy path
-_KERNEL_MAX_BATCH = 16
-_REC_CODES = {"model": 0, "iso": 1, "road": 2, "force": 3, "c": 4}
-_kernel_module: Any = None  # the compiled-kernel module once loaded, False if unavailable
-
-
-def _load_kernel() -> Any:
-    """The :mod:`ride_env.sim._kernel` module (numba), or None when numba is unavailable."""
-    global _kernel_module
-    if _kernel_module is None:
-        try:
-            from ride_env.sim import _kernel
-
-            _kernel_module = _kernel
-        except ImportError:  # pragma: no cover - numba not installed
-            _kernel_module = False
-    return _kernel_module or None
 
 
 @dataclass(frozen=True)
@@ -168,101 +163,6 @@ class TimeResponse:
         }
 
 
-def _accumulate_numpy(phi_f: FloatArray, x: FloatArray, out: FloatArray) -> None:
-    out += x @ phi_f.T
-
-
-def _accumulate_blas(phi_f: FloatArray, x: FloatArray, out: FloatArray) -> None:
-    # out (n, 30) C-order is out.T (30, n) column-major: out.T <- Φ x.T + out.T, in place
-    _dgemm(1.0, phi_f, x.T, 1.0, out.T, overwrite_c=1)
-
-
-def _select_accumulate() -> Any:
-    """``out += x Φᵀ`` in one BLAS call (dgemm, beta = 1) when it works in place."""
-    try:
-        rng = np.random.default_rng(0)
-        phi = np.asfortranarray(rng.standard_normal((N_STATES, N_STATES)))
-        x = rng.standard_normal((3, N_STATES))
-        out = rng.standard_normal((3, N_STATES))
-        want = out + x @ phi.T
-        _accumulate_blas(phi, x, out)
-        if np.allclose(out, want, rtol=1e-12, atol=1e-12):
-            return _accumulate_blas
-    except Exception:  # pragma: no cover - scipy without a usable dgemm
-        pass
-    return _accumulate_numpy  # pragma: no cover
-
-
-_accumulate = _select_accumulate()
-
-
-class _ShortBlockFilter:
-    """A WeightingFilter's cascade applied to short blocks with precomputed matrices.
-
-    The cascade of direct-form-II-transposed sections is linear in (state, input) with the
-    state exactly ``WeightingFilter.state`` (sosfilt's ``zi``): z_{k+1} = A z_k + B x_k,
-    w_k = C z_k + D x_k. For a block of m <= ``max_block`` samples,
-    ``w = x Tᵀ + z0 Oᵀ`` and ``z_m = z0 (A^m)ᵀ + x Rᵀ`` (four small products instead of
-    ``sosfilt``'s per-call overhead); longer blocks use ``WeightingFilter.filter``. Same
-    filter, same state; results agree with sosfilt to ~1e-11 relative (round-off).
-    """
-
-    max_block = 64
-
-    def __init__(self, sos: FloatArray) -> None:
-        ns = sos.shape[0]
-        A, B, c, d = iso2631.sos_state_space(sos)
-        self.n_sections = ns
-        self.A, self.B, self.C, self.D = A, B, c, d
-        self._cache: dict[int, tuple[FloatArray, ...]] = {}
-
-    def _matrices(self, m: int) -> tuple[FloatArray, ...]:
-        if m not in self._cache:
-            n = self.A.shape[0]
-            O = np.empty((m, n))
-            T = np.zeros((m, m))
-            R = np.empty((n, m))
-            Ak = np.eye(n)
-            h = [self.D]
-            for j in range(m):
-                O[j] = self.C @ Ak
-                Ak = self.A @ Ak
-            v = self.B.copy()
-            for _ in range(1, m):
-                h.append(float(self.C @ v))
-                v = self.A @ v
-            for j in range(m):
-                T[j, : j + 1] = np.array(h[: j + 1])[::-1]
-            v = self.B.copy()
-            for i in range(m - 1, -1, -1):
-                R[:, i] = v
-                v = self.A @ v
-            self._cache[m] = (np.ascontiguousarray(T.T), np.ascontiguousarray(O.T),
-                              np.ascontiguousarray(Ak.T), np.ascontiguousarray(R.T))
-        return self._cache[m]
-
-    def filter(self, filt: iso2631.WeightingFilter, x: FloatArray) -> FloatArray:
-        """Filter x (n_batch, m) from, and update, ``filt``'s state."""
-        m = x.shape[1]
-        if m > self.max_block:
-            return filt.filter(x)
-        Tt, Ot, Amt, Rt = self._matrices(m)
-        z = filt.state  # (n_sections, n_batch, 2)
-        z0 = np.ascontiguousarray(np.transpose(z, (1, 0, 2))).reshape(x.shape[0], -1)
-        w = x @ Tt + z0 @ Ot
-        zm = z0 @ Amt + x @ Rt
-        filt.state = np.transpose(zm.reshape(x.shape[0], self.n_sections, 2), (1, 0, 2))
-        return w
-
-
-def _runs(groups: NDArray[np.intp]) -> list[tuple[int, int, int]]:
-    """Contiguous runs (start, stop, group) of equal entries."""
-    edges = np.flatnonzero(np.diff(groups)) + 1
-    starts = np.concatenate([[0], edges])
-    stops = np.concatenate([edges, [groups.size]])
-    return [(int(s), int(e), int(groups[s])) for s, e in zip(starts, stops, strict=True)]
-
-
 class Simulator:
     """Batched exact-step simulator of the vehicle on a road, with semi-active dampers.
 
@@ -279,9 +179,11 @@ class Simulator:
         iso_filters: run the ISO 2631-1 weighting filters and running RMS.
         command_out_of_range: ``"raise"`` (ValueError) or ``"clip"`` (clip and count in
             :attr:`clip_count`) for damper commands outside ``[c_min, c_max]``; NaN raises.
-        chunk_steps: steps per internal block (memory ~ chunk × n_batch × 30 × 8 B);
-            default ``clip(65536 // n_batch, 16, 4096)``. Results do not depend on it
-            (beyond round-off).
+        chunk_steps: physics steps per engine block (at most 64; default 10). Results do
+            not depend on it beyond round-off.
+        backend: ``"auto"`` (numba when importable), ``"numpy"`` or ``"numba"``: how the
+            engine's force recursion runs (:mod:`ride_env.sim.engine`); the results agree
+            to round-off.
 
     Call :meth:`reset` with a :class:`RoadInput` before :meth:`step` or :meth:`simulate`.
     """
@@ -290,12 +192,8 @@ class Simulator:
                  dampers: Sequence[SemiActiveDamper] = (),
                  outputs: Sequence[str] = DEFAULT_OUTPUTS, iso_filters: bool = True,
                  command_out_of_range: Literal["raise", "clip"] = "raise",
-                 chunk_steps: int | None = None, _use_kernel: bool | None = None) -> None:
-        # _use_kernel (private, for tests): None = compiled kernel for small shared batches
-        # when numba is importable; False = always numpy; True = kernel whenever shared
-        self._use_kernel = _use_kernel
-        if _use_kernel and _load_kernel() is None:
-            raise ImportError("_use_kernel=True needs numba")
+                 chunk_steps: int | None = None, backend: Backend = "auto") -> None:
+        self.backend = resolve_backend(backend)
         dt = float(dt_s)
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f"dt_s must be finite and > 0 s, got {dt_s!r}")
@@ -314,8 +212,9 @@ class Simulator:
         self.command_out_of_range = command_out_of_range
         self.iso_filters = bool(iso_filters)
         self.chunk_steps = None if chunk_steps is None else int(chunk_steps)
-        if self.chunk_steps is not None and self.chunk_steps < 1:
-            raise ValueError(f"chunk_steps must be >= 1, got {chunk_steps!r}")
+        if self.chunk_steps is not None and not 1 <= self.chunk_steps <= MAX_BLOCK_STEPS:
+            raise ValueError(f"chunk_steps must be in [1, {MAX_BLOCK_STEPS}], got "
+                             f"{chunk_steps!r}")
         if self.iso_filters:
             fs = 1.0 / dt
             for w in ("Wk", "Wd"):
@@ -338,23 +237,8 @@ class Simulator:
             g[:, j] = el.g
             cnom[:, j] = el.c_N_s_per_m
         self.discrete: DiscreteModel = discretize(umodel, dt, g if nd else None)
-        dm = self.discrete
-        self._PT = np.ascontiguousarray(np.swapaxes(dm.phi, 1, 2))
-        self._PF = [np.asfortranarray(p) for p in dm.phi]  # Φ for BLAS (column-major)
-        self._B0T = np.ascontiguousarray(np.swapaxes(dm.b0, 1, 2))
-        self._B1T = np.ascontiguousarray(np.swapaxes(dm.b1, 1, 2))
         self._cnom_g = cnom
         self._K_g, self._Br_g = umodel.K, umodel.Br
-        gx = np.zeros((umodel.n_batch, nd, N_STATES))
-        gx[:, :, :N_DOF] = g
-        gv = np.zeros((umodel.n_batch, nd, N_STATES))
-        gv[:, :, N_DOF:] = g
-        self._GxT = np.ascontiguousarray(np.swapaxes(gx, 1, 2))
-        self._GvT = np.ascontiguousarray(np.swapaxes(gv, 1, 2))
-        self._GfT = np.ascontiguousarray(np.swapaxes(dm.gamma_f, 1, 2))
-        S = gx @ dm.gamma_f  # (n_g, nd, nd): deflection change per unit force held one step
-        self._S = S
-        self._ST = np.ascontiguousarray(np.swapaxes(S, 1, 2))
         self._cmin = np.array([d.c_min_N_s_per_m for d in self.dampers])
         self._cmax = np.array([d.c_max_N_s_per_m for d in self.dampers])
         tau = np.array([d.tau_s for d in self.dampers])
@@ -362,10 +246,11 @@ class Simulator:
             r = np.where(tau > 0.0, dt / np.where(tau > 0.0, tau, 1.0), np.inf)
             self._alpha = np.where(tau > 0.0, np.exp(-r), 0.0)
             self._beta = np.where(tau > 0.0, -np.expm1(-r) / r, 0.0)
-
         self._setup_outputs(umodel, [str(o) for o in outputs], g)
         self._n_batch = 0
         self._road: RoadInput | None = None
+        self._plans: dict[tuple[int, bool], BlockPlan] = {}
+        self._state = EngineState.zeros(0, nd, self._gm.n_z, len(self._gm.iso_sos))
 
     # ------------------------------------------------------------------ outputs
     def _setup_outputs(self, umodel: VehicleModel, names: list[str], g: FloatArray) -> None:
@@ -418,10 +303,24 @@ class Simulator:
                 self._units.append(unit)
         # y = Ox x + Ou u + Ov u̇ + Of f   (Ẍ substituted from the equations of motion)
         ox, ou, ov, of = output_matrices(umodel, model_out, g)
-        self._OxT = np.ascontiguousarray(np.swapaxes(ox, 1, 2))
-        self._OuT = np.ascontiguousarray(np.swapaxes(ou, 1, 2))
-        self._OvT = np.ascontiguousarray(np.swapaxes(ov, 1, 2))
-        self._OfT = np.ascontiguousarray(np.swapaxes(of, 1, 2))
+        dm = self.discrete
+        nd = len(self.dampers)
+        gx = np.zeros((umodel.n_batch, nd, N_STATES))
+        gx[:, :, :N_DOF] = g
+        gv = np.zeros((umodel.n_batch, nd, N_STATES))
+        gv[:, :, N_DOF:] = g
+        fs = 1.0 / self.dt_s
+        iso_sos = (tuple(np.ascontiguousarray(iso2631.discrete_weighting_sos(w, fs))
+                         for _, w in ISO_OUTPUTS.values()) if self.iso_filters else ())
+        self._gm = GroupMatrices(
+            dt_s=self.dt_s, phi=dm.phi, b0=dm.b0, b1=dm.b1, gamma_f=dm.gamma_f, gx=gx, gv=gv,
+            cnom=self._cnom_g, alpha=self._alpha.astype(float), beta=self._beta.astype(float),
+            ox=ox, ou=ou, ov=ov, of=of, iso_sos=iso_sos,
+            iso_src=tuple(self._iso_src.values()))
+        self._rec_rows = tuple(i for kind, i in self._record_plan if kind == "model")
+        zoff = np.concatenate([[0], np.cumsum([2 * s.shape[0] for s in iso_sos])]).astype(int)
+        self._z_slices = {k: (int(zoff[q]), int(zoff[q + 1]))
+                          for q, k in enumerate(ISO_OUTPUTS)} if self.iso_filters else {}
 
     @property
     def output_names(self) -> tuple[str, ...]:
@@ -448,33 +347,8 @@ class Simulator:
     def _set_groups(self, groups: NDArray[np.intp]) -> None:
         """Assign each trajectory its configuration group (discrete matrices)."""
         self._member_group = groups
-        self._n_groups = int(self._PT.shape[0])
-        runs = _runs(groups)
-        self._run_list = runs if len(runs) <= _MAX_RUNS else None
-        # one configuration for every trajectory (any one): the fast shared-matrix paths
-        self._shared = bool(np.all(groups == groups[0]))
-        self._g0 = int(groups[0])
+        self._state.set_groups(groups)
         self._cnom = self._cnom_g[groups]
-        self._S_member = self._S[groups] if len(self.dampers) else self._S
-        self._kernel = None
-        n = groups.size
-        if self._shared and self._use_kernel is not False and (
-                self._use_kernel or n <= _KERNEL_MAX_BATCH):
-            kern = _load_kernel()
-            if kern is not None:
-                self._kernel = kern.advance_block
-                g0 = self._g0
-                self._kmats = (self._PT[g0], self._B0T[g0], self._B1T[g0], self._GxT[g0],
-                               self._GvT[g0], self._GfT[g0], np.ascontiguousarray(self._S[g0]),
-                               np.ascontiguousarray(self._cnom), self._alpha.astype(float),
-                               self._beta.astype(float), 1.0 / self.dt_s)
-                self._kout = (self._OxT[g0], self._OuT[g0], self._OvT[g0], self._OfT[g0])
-                self._kplan = (np.array([_REC_CODES[k] for k, _ in self._record_plan],
-                                        dtype=np.int64),
-                               np.array([i for _, i in self._record_plan], dtype=np.int64))
-                self._kdummy = (np.zeros((1, 6)), np.zeros((1, n, 2)), np.zeros(n),
-                                np.zeros(n, dtype=np.int64))
-                self._kiso_src = np.array(list(self._iso_src.values()), dtype=np.int64)
 
     def _bind_batch(self, n: int, groups: NDArray[np.intp] | None = None) -> None:
         if groups is None:
@@ -485,39 +359,21 @@ class Simulator:
             groups = (np.zeros(n, dtype=np.intp) if self.model.n_batch == 1
                       else self._model_groups.astype(np.intp))
         self._n_batch = n
+        self._state = EngineState.zeros(n, len(self.dampers), self._gm.n_z,
+                                        len(self._gm.iso_sos))
         self._set_groups(groups)
-        self._chunk = self.chunk_steps or int(np.clip(2**16 // n, 16, 4096))
-        # per-step road products for large batches (keeps the working set in cache);
-        # road terms of a whole block in one product for small ones
-        self._per_step = n >= _PER_STEP_BATCH
-        nd = len(self.dampers)
-        self._x = np.zeros((n, N_STATES))
-        self._k = np.zeros(n, dtype=np.int64)
-        self._c = np.zeros((n, nd))
-        self._cmd = np.zeros((n, nd))
-        self.clip_count = np.zeros((n, nd), dtype=np.int64)
-        if self.iso_filters:
-            fs = 1.0 / self.dt_s
-            self._filters = {k: iso2631.WeightingFilter(w, fs, n)
-                             for k, (_, w) in ISO_OUTPUTS.items()}
-            self._blocks = {k: _ShortBlockFilter(f.sos) for k, f in self._filters.items()}
-            self._rms = {k: iso2631.RunningRMS(n) for k in ISO_OUTPUTS}
-            self._ksos = tuple(np.ascontiguousarray(f.sos, dtype=float)
-                               for f in self._filters.values())
-        self._kone = np.ones(n, dtype=np.int64)
+        self._block = self.chunk_steps or DEFAULT_BLOCK_STEPS
+        self.clip_count = np.zeros((n, len(self.dampers)), dtype=np.int64)
 
-    def _apply(self, x: FloatArray, mats: FloatArray) -> FloatArray:
-        """x (..., n_batch, k) times each member's matrix mats[group] (k, j)."""
-        if self._shared:
-            if x.ndim > 2 and x.flags.c_contiguous:
-                return (x.reshape(-1, x.shape[-1]) @ mats[self._g0]).reshape(*x.shape[:-1], -1)
-            return x @ mats[self._g0]
-        if self._run_list is not None:
-            out = np.empty((*x.shape[:-1], mats.shape[-1]))
-            for s, e, g in self._run_list:
-                np.matmul(x[..., s:e, :], mats[g], out=out[..., s:e, :])
-            return out
-        return np.matmul(x[..., None, :], mats[self._member_group])[..., 0, :]
+    def plan(self, m: int, per_sample: bool = True) -> BlockPlan:
+        """The engine's plan of ``m``-step blocks recording this simulator's model outputs
+        at every sample (``per_sample``) or at the block's last sample (cached)."""
+        key = (int(m), bool(per_sample))
+        if key not in self._plans:
+            if not 1 <= key[0] <= MAX_BLOCK_STEPS:
+                raise ValueError(f"a block has 1 to {MAX_BLOCK_STEPS} steps, got {m!r}")
+            self._plans[key] = build_plan(self._gm, key[0], self._rec_rows, key[1])
+        return self._plans[key]
 
     # ------------------------------------------------------------------ reset
     def reset(self, road: RoadInput, *, x0: ArrayLike | Literal["zero", "quasi_static"] = "zero",
@@ -552,7 +408,7 @@ class Simulator:
                              else self._config_groups(config_index, road.n_batch))
             self._road = road
             self._road_owned = False
-            self._reader = RoadReader(road, self.dt_s, self._chunk + 2)
+            self._reader = RoadReader(road, self.dt_s, MAX_BLOCK_STEPS + 2)
             sel = np.ones(road.n_batch, dtype=bool)
         else:
             if self._road is None:
@@ -572,10 +428,11 @@ class Simulator:
                 self._reader.refresh_members(sel)
             else:
                 self._road = self._road.replace_members(sel, road)
-                self._reader = RoadReader(self._road, self.dt_s, self._chunk + 2)
+                self._reader = RoadReader(self._road, self.dt_s, MAX_BLOCK_STEPS + 2)
         n_sel = int(sel.sum())
         idx = np.flatnonzero(sel)
-        self._k[sel] = 0
+        st = self._state
+        st.k[sel] = 0
         nd = len(self.dampers)
         if nd:
             self.clip_count[sel] = 0
@@ -584,17 +441,17 @@ class Simulator:
             else:
                 c_init = np.broadcast_to(np.asarray(c0, dtype=float), (n_sel, nd)).copy()
                 c_init = self._check_command(c_init[None], member_index=idx)[0]
-            self._c[sel] = c_init
-            self._cmd[sel] = c_init
+            st.c[sel] = c_init
+            st.cmd[sel] = c_init
         if isinstance(x0, str):
             if x0 == "zero":
-                self._x[sel] = 0.0
+                st.x[sel] = 0.0
             elif x0 == "quasi_static":
-                u0 = self._reader.heights(self._k, 1)[idx, 0, :]  # (n_sel, 5)
+                u0 = self._reader.heights(st.k, 1)[idx, 0, :]  # (n_sel, 5)
                 g = self._member_group[idx]
                 rhs = (self._Br_g[g] @ u0[:, :, None])[..., 0]
-                self._x[idx, :N_DOF] = np.linalg.solve(self._K_g[g], rhs[..., None])[..., 0]
-                self._x[idx, N_DOF:] = 0.0
+                st.x[idx, :N_DOF] = np.linalg.solve(self._K_g[g], rhs[..., None])[..., 0]
+                st.x[idx, N_DOF:] = 0.0
             else:
                 raise ValueError(f"x0 must be 'zero', 'quasi_static' or an array, got {x0!r}")
         else:
@@ -606,25 +463,24 @@ class Simulator:
                                  f"got {xa.shape}") from None
             if not np.all(np.isfinite(xa)):
                 raise ValueError("x0 must be finite")
-            self._x[sel] = xa
+            st.x[sel] = xa
         if self.iso_filters:
-            for f in self._filters.values():
-                f.reset(sel)
-            for r in self._rms.values():
-                r.reset(sel)
+            st.z[sel] = 0.0
+            st.sum_sq[sel] = 0.0
+            st.count[sel] = 0
             if filter_state is not None:
-                for key, f in self._filters.items():
+                for key, (lo, hi) in self._z_slices.items():
                     if key not in filter_state:
                         raise ValueError(f"filter_state needs the key {key!r}; has "
                                          f"{sorted(filter_state)}")
-                    st = f.state
+                    n_sec = (hi - lo) // 2
                     given = np.asarray(filter_state[key], dtype=float)
-                    if given.shape != (st.shape[0], n_sel, st.shape[2]):
+                    if given.shape != (n_sec, n_sel, 2):
                         raise ValueError(f"filter_state[{key!r}] must have shape "
-                                         f"{(st.shape[0], n_sel, st.shape[2])}, got "
-                                         f"{given.shape}")
-                    st[:, sel] = given
-                    f.state = st
+                                         f"{(n_sec, n_sel, 2)}, got {given.shape}")
+                    if not np.all(np.isfinite(given)):
+                        raise ValueError(f"filter_state[{key!r}] must be finite")
+                    st.z[idx, lo:hi] = np.transpose(given, (1, 0, 2)).reshape(n_sel, -1)
 
     # ------------------------------------------------------------------ state access
     def _require_reset(self) -> RoadInput:
@@ -645,17 +501,17 @@ class Simulator:
     @property
     def state(self) -> FloatArray:
         """Copy of the state ``x = [X, Ẋ]``, (n_batch, 30) (m, rad, m/s, rad/s)."""
-        return self._x.copy()
+        return self._state.x.copy()
 
     @property
     def time_s(self) -> FloatArray:
         """(n_batch,) simulation time of each member (s)."""
-        return self._k * self.dt_s
+        return self._state.k * self.dt_s
 
     @property
     def damper_c(self) -> FloatArray:
         """(n_batch, n_dampers) actual (lagged) damper coefficients (N s/m)."""
-        return self._c.copy()
+        return self._state.c.copy()
 
     @property
     def c_min_N_s_per_m(self) -> FloatArray:
@@ -675,7 +531,10 @@ class Simulator:
     @property
     def filter_state(self) -> dict[str, FloatArray]:
         """Copies of the ISO weighting filter states, (n_sections, n_batch, 2) per signal."""
-        return {k: f.state.copy() for k, f in self._filters.items()} if self.iso_filters else {}
+        z = self._state.z
+        return {k: np.ascontiguousarray(np.transpose(
+            z[:, lo:hi].reshape(z.shape[0], (hi - lo) // 2, 2), (1, 0, 2)))
+            for k, (lo, hi) in self._z_slices.items()}
 
     def weighted_rms(self) -> dict[str, FloatArray]:
         """ISO 2631-1 weighted RMS (m/s²) since the last reset of the accumulators.
@@ -685,19 +544,16 @@ class Simulator:
         """
         if not self.iso_filters:
             return {}
-        rz, rx, rt = (self._rms[k] for k in ISO_OUTPUTS)
-        # RunningRMS.value and iso2631.combined(wx, wz), inlined (same arithmetic)
-        wz = np.sqrt(rz.sum_sq / np.maximum(rz.count, 1))
-        wx = np.sqrt(rx.sum_sq / np.maximum(rx.count, 1))
+        st = self._state
+        wz, wx, wt = weighted_rms(st.sum_sq, st.count).T
         return {"driver_a_wz": wz, "driver_a_wx": wx,
-                "driver_a_v": np.sqrt(wx * wx + wz * wz),
-                "trailer_a_wz": np.sqrt(rt.sum_sq / np.maximum(rt.count, 1))}
+                "driver_a_v": iso2631.combined(wx, wz), "trailer_a_wz": wt}
 
     def reset_rms(self) -> None:
         """Restart the running weighted RMS accumulators (the filters keep their state)."""
         if self.iso_filters:
-            for r in self._rms.values():
-                r.reset()
+            self._state.sum_sq[...] = 0.0
+            self._state.count[...] = 0
 
     # ------------------------------------------------------------------ commands
     def _check_command(self, c: FloatArray, member_index: NDArray[np.intp] | None = None
@@ -742,7 +598,7 @@ class Simulator:
             lo, hi = self._cmin, self._cmax
             if not ((held >= lo) & (held <= hi)).all():  # NaN or out of range
                 held = self._check_command(held[None])[0].copy()
-            self._cmd = held
+            self._state.cmd[...] = held
             return None
         if per_step_ok and c.shape == (n, n_steps, nd):
             return self._check_command(np.ascontiguousarray(np.swapaxes(c, 0, 1)))
@@ -769,26 +625,42 @@ class Simulator:
         self._commands(command, n_steps, per_step_ok=False)
         return self._run(n_steps, None, record=True)
 
-    def step_samples(self, command: ArrayLike | None = None, n_steps: int = 1, *,
-                     validated: bool = False) -> FloatArray:
-        """:meth:`step` returning only the samples ``y`` (n_batch, n_outputs, n_steps).
+    def advance(self, command: ArrayLike | None = None, n_steps: int = 1, *,
+                per_sample: bool = True, validated: bool = False) -> BlockResult:
+        """Advance ``n_steps`` (<= 64) physics steps as one engine block: the lean path of
+        environment steps (no :class:`TimeResponse`, no copies of the running sums).
 
-        The lean path of environment steps: no :class:`TimeResponse`, no copies of the
-        running RMS or clip counts (read :meth:`weighted_rms` when needed). With
-        ``validated=True`` the caller guarantees ``command`` is a fresh float array of shape
-        (n_batch, n_dampers) inside every damper's range (the environments clip it), and
-        the checks are skipped.
+        Args:
+            command: damper coefficients (N s/m), (n_dampers,) or (n_batch, n_dampers)
+                held; None keeps the previous one.
+            n_steps: physics steps of the block.
+            per_sample: the recorded model outputs at every sample; False: at the last
+                sample only (:attr:`BlockResult.y` then has one sample).
+            validated: the caller guarantees ``command`` is a float array (n_batch,
+                n_dampers) inside every damper's range (the environments clip it), and
+                the checks are skipped.
+
+        Returns:
+            The block's :class:`~ride_env.sim.engine.BlockResult`; ``y`` rows are
+            :attr:`model_output_names`.
         """
         self._require_reset()
+        n_steps = int(n_steps)
         if validated:
-            self._cmd = command  # type: ignore[assignment]
+            self._state.cmd[...] = command
         else:
             self._commands(command, n_steps, per_step_ok=False)
-        if self._kernel is None or not 1 <= n_steps <= self._chunk:
-            return self.step(None, n_steps).y
-        y = np.empty((self._n_batch, len(self._out_names), n_steps))
-        self._advance_kernel(n_steps, None, y, 0)
-        return y
+        return self._block_step(self.plan(n_steps, per_sample), None)
+
+    @property
+    def model_output_names(self) -> tuple[str, ...]:
+        """The model outputs in :attr:`BlockResult.y` of :meth:`advance`, in row order."""
+        return tuple(self._model_out[i] for i in self._rec_rows)
+
+    def _block_step(self, plan: BlockPlan, cmd: FloatArray | None) -> BlockResult:
+        st = self._state
+        U = self._reader.heights(st.k, plan.m + 2).reshape(self._n_batch, -1)
+        return advance(plan, self._gm, st, U, cmd, self.backend)
 
     def simulate(self, duration_s: float, command: ArrayLike | None = None, *,
                  warmup_s: float = 0.0, record: bool = True) -> TimeResponse:
@@ -820,202 +692,27 @@ class Simulator:
         t0 = self.time_s
         n_out = len(self._out_names)
         y_all = np.empty((self._n_batch, n_out, n_steps if record else 0))
+        rec_pos = {row: p for p, row in enumerate(self._rec_rows)}
         done = 0
         while done < n_steps:
-            m = min(self._chunk, n_steps - done)
-            c = None if cmd is None else cmd[done:done + m]
-            if self._kernel is not None:
-                self._advance_kernel(m, c, y_all, done)
-            else:
-                self._advance(m, c, y_all[:, :, done:done + m] if record and n_out else None)
+            m = min(self._block, n_steps - done)
+            res = self._block_step(self.plan(m, True), None if cmd is None
+                                   else cmd[done:done + m])
+            if record and n_out:
+                sink = y_all[:, :, done:done + m]
+                for col, (kind, i) in enumerate(self._record_plan):
+                    if kind == "model":
+                        sink[:, col] = res.y[:, rec_pos[i]]
+                    elif kind == "iso":
+                        sink[:, col] = res.w[:, i]
+                    elif kind == "road":
+                        sink[:, col] = res.u[:, 1:m + 1, i]
+                    elif kind == "force":
+                        sink[:, col] = res.c[:, i] * res.stroke_rate[:, i]
+                    else:  # "c"
+                        sink[:, col] = res.c[:, i]
             done += m
         t = np.arange(1, y_all.shape[-1] + 1) * self.dt_s
         return TimeResponse(t_s=t, t0_s=t0, y=y_all, outputs=tuple(self._out_names),
                             units=tuple(self._units), dt_s=self.dt_s,
                             weighted_rms=self.weighted_rms(), clip_count=self.clip_count.copy())
-
-    def _advance_kernel(self, m: int, cmd: FloatArray | None, y_all: FloatArray,
-                        off: int) -> None:
-        """:meth:`_advance` by the compiled kernel (shared configuration, small batch);
-        records samples ``off .. off + m - 1`` of ``y_all`` (when it has any)."""
-        rd = self._reader
-        if rd.exact and m + 2 <= rd.max_steps:
-            uflat, k0, period = rd._flat, self._k, rd.road.axle_n_t
-        else:
-            nb = self._n_batch
-            uflat = rd.heights(self._k, m + 2).reshape(nb, (m + 2) * N_AXLES)
-            k0 = period = self._kone
-        if self.iso_filters:
-            filters = tuple(self._filters.values())
-            for f in filters:
-                if not f._z.flags.c_contiguous:
-                    f._z = np.ascontiguousarray(f._z)
-            rms = tuple(self._rms.values())
-            sos, zs = self._ksos, tuple(f._z for f in filters)
-            ssq, cnt = tuple(r.sum_sq for r in rms), tuple(r.count for r in rms)
-            iso_src = self._kiso_src
-        else:
-            d = self._kdummy
-            sos, zs, ssq, cnt = (d[0],) * 3, (d[1],) * 3, (d[2],) * 3, (d[3],) * 3
-            iso_src = self._kiso_src
-        self._kernel(self._x, uflat, k0, period, m, *self._kmats, self._c,
-                     self._cmd[None] if cmd is None else cmd, *self._kout,
-                     self.iso_filters or (y_all.shape[1] > 0 and y_all.shape[2] > 0),
-                     sos, zs, ssq, cnt, iso_src, *self._kplan, y_all, off)
-        self._k = self._k + m
-        if cmd is not None:
-            self._cmd = np.array(cmd[-1], copy=True)
-
-    def _advance(self, m: int, cmd: FloatArray | None, sink: FloatArray | None) -> None:
-        """Advance m steps; write the recorded outputs into sink (n_batch, n_out, m)."""
-        self._require_reset()
-        nb = self._n_batch
-        U_mm = self._reader.heights(self._k, m + 2)  # [b, j] = u_{k+j}, (nb, m+2, 5)
-        nd = len(self.dampers)
-        want_y = sink is not None or self.iso_filters
-        shared = self._shared
-        per_step = self._per_step and shared
-        # time-major history for the block-road-term path; member-major samples for outputs
-        H = np.empty((m + 1, nb, N_STATES)) if (want_y or not per_step) else None
-        if per_step:
-            # member-major rows: [u_{k+i}, u_{k+i+1}] are 10 adjacent numbers per member
-            Uf = U_mm.reshape(nb, (m + 2) * N_AXLES)
-            B01T = np.concatenate([self._B0T[self._g0], self._B1T[self._g0]], axis=0)
-        else:
-            assert H is not None
-            U = np.ascontiguousarray(U_mm.transpose(1, 0, 2))
-            H[1:] = self._apply(U[0:m], self._B0T)
-            H[1:] += self._apply(U[1:m + 1], self._B1T)
-        x = self._x.copy()
-        if H is not None:
-            H[0] = x
-        xb = np.empty((nb, N_STATES))
-        PF = self._PF[self._g0]
-        C_hist = np.empty((m, nb, nd)) if nd else None
-        sa = _SemiActiveStep(self, shared) if nd else None
-        if sa is not None:
-            sa.start(x)
-        for i in range(m):
-            # passive prediction x~_{i+1} = Φ x_i + B0 u_i + B1 u_{i+1}
-            if per_step:
-                np.matmul(Uf[:, N_AXLES * i:N_AXLES * (i + 2)], B01T, out=xb)
-                _accumulate(PF, x, xb)  # xb += x Φᵀ
-                x, xb = xb, x
-                if H is not None:
-                    H[i + 1] = x
-            else:
-                assert H is not None
-                if shared:
-                    _accumulate(PF, H[i], H[i + 1])
-                else:
-                    H[i + 1] += self._apply(H[i], self._PT)
-                x = H[i + 1]
-            if sa is not None:
-                assert C_hist is not None
-                sa.correct(x, None if cmd is None else cmd[i])  # in place
-                C_hist[i] = sa.c_act
-        self._x = np.array(x, copy=True)
-        self._k = self._k + m
-        if sa is not None:
-            self._c = np.array(sa.c_act, copy=True)
-            if cmd is not None:
-                self._cmd = np.array(cmd[-1], copy=True)
-        if want_y:
-            assert H is not None
-            U = np.ascontiguousarray(U_mm.transpose(1, 0, 2))
-            self._outputs(H[1:], U, C_hist, m, sink)
-
-    def _outputs(self, X: FloatArray, U: FloatArray, C: FloatArray | None, m: int,
-                 sink: FloatArray | None) -> None:
-        """Outputs at m samples, time-major: X (m, n_b, 30) at steps k+1 .. k+m, U (m+2, n_b, 5)
-        road samples at steps k .. k+m+1, C (m, n_b, n_d) damper coefficients. Runs the ISO
-        filters and fills ``sink`` (n_b, n_out, m)."""
-        dt = self.dt_s
-        nd = len(self.dampers)
-        Y = None
-        if self._model_out:
-            ud = (U[2:m + 2] - U[0:m]) * (0.5 / dt)
-            Y = self._apply(X, self._OxT)
-            Y += self._apply(U[1:m + 1], self._OuT)
-            Y += self._apply(ud, self._OvT)
-        vel = None
-        if nd:
-            assert C is not None
-            vel = self._apply(X, self._GvT)  # (m, nb, nd) deflection rates
-            if Y is not None:
-                Y += self._apply(-(C - self._cnom) * vel, self._OfT)
-        W: list[FloatArray] = []
-        if self.iso_filters:
-            assert Y is not None
-            for key, i_src in self._iso_src.items():
-                w = self._blocks[key].filter(self._filters[key],
-                                             np.ascontiguousarray(Y[:, :, i_src].T))
-                self._rms[key].update(w)
-                W.append(w)
-        if sink is None:
-            return
-        for col, (kind, i) in enumerate(self._record_plan):
-            if kind == "model":
-                assert Y is not None
-                sink[:, col, :] = Y[:, :, i].T
-            elif kind == "iso":
-                sink[:, col, :] = W[i]
-            elif kind == "road":
-                sink[:, col, :] = U[1:m + 1, :, i].T
-            elif kind == "force":
-                assert C is not None and vel is not None
-                sink[:, col, :] = (C[:, :, i] * vel[:, :, i]).T
-            else:  # "c"
-                assert C is not None
-                sink[:, col, :] = C[:, :, i].T
-
-
-class _SemiActiveStep:
-    """The implicit semi-active force of one step (see the module docstring).
-
-    After the passive prediction x~ of a step: r = G x~ − Δ_k (deflection change without the
-    force), c̄ the lagged coefficient's step mean, δ = (c̄ − c_nom)/dt, and
-    f = −δ ⊙ (r + S f), i.e. (I + diag(δ) S) f = −δ ⊙ r with S = G Γ_f; then
-    x_{k+1} = x~ + Γ_f f and Δ_{k+1} = G x~ + S f.
-    """
-
-    def __init__(self, sim: Simulator, shared: bool) -> None:
-        self.sim = sim
-        self.shared = shared
-        self.nd = len(sim.dampers)
-        self.inv_dt = 1.0 / sim.dt_s
-        self.alpha, self.beta = sim._alpha, sim._beta
-        self.cnom = sim._cnom
-        self.c_act = np.array(sim._c, copy=True)
-        self.held = sim._cmd
-        if shared:
-            g0 = sim._g0
-            self.GxT, self.GfT, self.ST = sim._GxT[g0], sim._GfT[g0], sim._ST[g0]
-            self.S = sim._S[g0]
-        else:
-            self.GxT, self.GfT, self.ST = sim._GxT, sim._GfT, sim._ST
-            self.S = sim._S_member
-        self.s11 = ((self.S[0, 0] if self.S.ndim == 2 else self.S[:, :1, 0])
-                    if self.nd == 1 else 0.0)
-        self.eye = np.eye(self.nd)
-
-    def mm(self, x: FloatArray, M: FloatArray) -> FloatArray:
-        return x @ M if self.shared else self.sim._apply(x, M)
-
-    def start(self, x: FloatArray) -> None:
-        self.d_cur = self.mm(x, self.GxT)
-
-    def correct(self, x: FloatArray, cmd: FloatArray | None) -> None:
-        q = self.mm(x, self.GxT)
-        r = q - self.d_cur
-        cc = self.held if cmd is None else cmd
-        diff = self.c_act - cc
-        c_bar = cc + diff * self.beta
-        self.c_act = cc + diff * self.alpha
-        dl = (c_bar - self.cnom) * self.inv_dt
-        if self.nd == 1:
-            f = -dl * r / (1.0 + dl * self.s11)
-        else:
-            f = np.linalg.solve(self.eye + dl[:, :, None] * self.S, (-dl * r)[..., None])[..., 0]
-        x += self.mm(f, self.GfT)
-        self.d_cur = q + self.mm(f, self.ST)

@@ -1,0 +1,456 @@
+"""The stepping engine of :class:`~ride_env.sim.Simulator`: immutable plans, explicit state.
+
+One physics step (``dt_s``) of one trajectory, from state ``x_i`` (30), damper coefficient
+``c_i`` and command ``c_cmd`` (see ``docs/SIMULATOR.md`` and :mod:`ride_env.sim.simulator`):
+
+* passive prediction ``x~ = Φ x_i + B0 u_i + B1 u_{i+1}``;
+* lag: ``c̄ = c_cmd + (c_i − c_cmd) β``, ``c_{i+1} = c_cmd + (c_i − c_cmd) α``,
+  ``δ = (c̄ − c_nom)/dt``;
+* implicit semi-active force: ``r = G x~ − Δ_i``, ``(I + diag(δ) S) f_i = −δ ⊙ r``,
+  ``x_{i+1} = x~ + Γ_f f_i``, ``Δ_{i+1} = G x~ + S f_i`` (``S = G Γ_f``);
+* outputs at the sample ``y = Ox x_{i+1} + Ou u_{i+1} + Ov (u_{i+2} − u_i)/(2 dt) + Of h_i``
+  with the sample's semi-active force ``h_i = −(c_{i+1} − c_nom) ⊙ Gv x_{i+1}``;
+* the ISO 2631-1 weighting cascades (direct-form-II-transposed sections,
+  :func:`ride_env.iso2631.sos_state_space`: ``w = C z + D s``, ``z ← A z + B s``) on the
+  weighted signals, and their running sums of squares.
+
+**Lifted blocks.** Everything but the force solve is linear, so a block of ``m`` steps is
+three parts, with every matrix built once per configuration group and block length
+(:class:`BlockPlan`):
+
+1. ``[x_0, U] @ M1`` gives, for every step, the deflection change without the block's
+   forces ``D_i = G(x^p_{i+1} − x^p_i)``, the passive deflection rates ``Vp_{i+1}`` and
+   ``Δ_0`` (``U`` the road samples ``u_0 .. u_{m+1}``, ``x^p`` the force-free response);
+2. the force recursion, per member (the only nonlinear part; compiled with numba, or
+   vectorised numpy): ``r_i = D_i + Σ_{j<i} E_{i−j} f_j`` with ``E_l = G Φ^{l−1}(Φ − I) Γ_f``,
+   the solve for ``f_i``, ``Δ_{i+1} = Δ_i + r_i + S f_i``,
+   ``vel_{i+1} = Vp_{i+1} + Σ_{j≤i} Gv Φ^{i−j} Γ_f f_j`` and ``h_i``;
+3. ``[x_0, U, F, H, z_0] @ M3`` gives ``x_m``, the filter states ``z_m``, every weighted
+   sample and the recorded outputs (at every sample, or at the last one only).
+
+Per member and block this is two dense products (BLAS) per configuration group instead of
+``m`` rounds of small ones; the arithmetic is the step above reassociated, so results agree
+with the step-by-step recursion to round-off (``tests/test_engine.py`` checks it against an
+independent step-by-step implementation, for every backend and path).
+
+**Backends.** ``"numpy"``: products by BLAS, the recursion vectorised over members in
+numpy. ``"numba"``: the same products, the recursion and the reductions compiled
+(:mod:`numba`, optional at run time). ``"auto"``: numba when importable.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ride_env import iso2631
+from ride_env.model import N_AXLES
+
+__all__ = ["BACKENDS", "BlockPlan", "BlockResult", "EngineState", "GroupMatrices",
+           "advance", "build_plan", "resolve_backend"]
+
+FloatArray = NDArray[np.float64]
+N_STATES = 30
+
+#: Engine backends: ``auto`` (numba when importable, else numpy), ``numpy``, ``numba``.
+BACKENDS = ("auto", "numpy", "numba")
+Backend = Literal["auto", "numpy", "numba"]
+
+_numba_module: Any = None  # the compiled helpers once loaded, False when unavailable
+
+
+def _load_numba() -> Any:
+    global _numba_module
+    if _numba_module is None:
+        try:
+            from ride_env.sim import _engine_numba
+
+            _numba_module = _engine_numba
+        except ImportError:  # pragma: no cover - numba not installed
+            _numba_module = False
+    return _numba_module or None
+
+
+def resolve_backend(backend: str) -> str:
+    """``"numpy"`` or ``"numba"`` for a requested backend (``"auto"`` picks numba when
+    importable); ValueError for an unknown name, ImportError for numba without numba."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    if backend == "numpy":
+        return "numpy"
+    if _load_numba() is None:
+        if backend == "numba":
+            raise ImportError("backend='numba' needs the numba package (pip install numba); "
+                              "use backend='numpy' or 'auto'")
+        return "numpy"  # pragma: no cover - numba is a dependency
+    return "numba"
+
+
+@dataclass(frozen=True, eq=False)
+class GroupMatrices:
+    """The discrete model of every configuration group, stacked on axis 0 (G groups).
+
+    Attributes:
+        dt_s: physics step (s).
+        phi, b0, b1: (G, 30, 30), (G, 30, 5), (G, 30, 5) exact step matrices.
+        gamma_f: (G, 30, nd) force input of the semi-active dampers (per N).
+        gx, gv: (G, nd, 30) each damper's deflection (m) and deflection rate (m/s) rows.
+        cnom: (G, nd) passive coefficients of the controlled elements (N s/m).
+        alpha, beta: (nd,) lag factors over one step (new value, step mean).
+        ox, ou, ov, of: (G, ny, ·) model outputs ``y = Ox x + Ou u + Ov u̇ + Of h``.
+        iso_sos: second-order sections of each weighted signal's filter.
+        iso_src: row of ``ox`` filtered by each weighted signal.
+    """
+
+    dt_s: float
+    phi: FloatArray
+    b0: FloatArray
+    b1: FloatArray
+    gamma_f: FloatArray
+    gx: FloatArray
+    gv: FloatArray
+    cnom: FloatArray
+    alpha: FloatArray
+    beta: FloatArray
+    ox: FloatArray
+    ou: FloatArray
+    ov: FloatArray
+    of: FloatArray
+    iso_sos: tuple[FloatArray, ...]
+    iso_src: tuple[int, ...]
+
+    @property
+    def n_groups(self) -> int:
+        return int(self.phi.shape[0])
+
+    @property
+    def n_dampers(self) -> int:
+        return int(self.gx.shape[1])
+
+    @property
+    def iso_sections(self) -> tuple[int, ...]:
+        """Second-order sections of each weighted signal's cascade."""
+        return tuple(int(s.shape[0]) for s in self.iso_sos)
+
+    @property
+    def n_z(self) -> int:
+        """Number of ISO filter states (two per section)."""
+        return 2 * sum(self.iso_sections)
+
+
+@dataclass(frozen=True, eq=False)
+class BlockPlan:
+    """The lifted maps of an ``m``-step block (see the module docstring), per group.
+
+    Attributes:
+        m: physics steps per block.
+        out_rows: rows of :attr:`GroupMatrices.ox` recorded by part 3.
+        per_sample: the recorded outputs at every sample (else at the block's last one).
+        M1: (G, 30 + 5(m+2), nd + 2 m nd): ``[Δ_0 | D_0..D_{m−1} | Vp_1..Vp_m]``.
+        E: (G, m, nd, nd): ``E[l]`` for l ≥ 1 (``E[0]`` unused, zero).
+        KV: (G, m, nd, nd): ``Gv Φ^l Γ_f``.
+        S: (G, nd, nd): ``G Γ_f``.
+        M3: (G, 30 + 5(m+2) + 2 m nd + n_z, 30 + n_z + n_iso m + n_out n_s):
+            ``[x_0, U, F, H, z_0] → [x_m, z_m, W, Y]`` (n_s = m or 1).
+    """
+
+    m: int
+    out_rows: tuple[int, ...]
+    per_sample: bool
+    M1: FloatArray
+    E: FloatArray
+    KV: FloatArray
+    S: FloatArray
+    M3: FloatArray
+
+    @property
+    def n_samples_out(self) -> int:
+        return self.m if self.per_sample else 1
+
+
+def build_plan(gm: GroupMatrices, m: int, out_rows: tuple[int, ...] = (),
+               per_sample: bool = True) -> BlockPlan:
+    """The :class:`BlockPlan` of ``m``-step blocks recording the model outputs ``out_rows``
+    (rows of ``gm.ox``) at every sample (``per_sample``) or at the block's last sample."""
+    m = int(m)
+    if m < 1:
+        raise ValueError(f"a block needs at least one step, got m={m}")
+    G, nd, nz = gm.n_groups, gm.n_dampers, gm.n_z
+    n_iso = len(gm.iso_sos)
+    nu = N_AXLES * (m + 2)
+    # rows of the input vector V = [x0 | U | F | H | z0]
+    r_u, r_f = N_STATES, N_STATES + nu
+    r_h = r_f + m * nd
+    r_z = r_h + m * nd
+    n_rows = r_z + nz
+    n_s = m if per_sample else 1
+    n_out = len(out_rows)
+    c_z = N_STATES
+    c_w = c_z + nz
+    c_y = c_w + n_iso * m
+    n_cols = c_y + n_out * n_s
+    dt = gm.dt_s
+    iso_ss = [iso2631.sos_state_space(s) for s in gm.iso_sos]
+    z_off = np.concatenate([[0], np.cumsum([2 * s.shape[0] for s in gm.iso_sos])]).astype(int)
+    M1 = np.zeros((G, N_STATES + nu, nd + 2 * m * nd))
+    E = np.zeros((G, m, nd, nd))
+    KV = np.zeros((G, m, nd, nd))
+    S = np.zeros((G, nd, nd))
+    M3 = np.zeros((G, n_rows, n_cols))
+    rows = list(out_rows)
+    for g in range(G):
+        phi, b0, b1, gf = gm.phi[g], gm.b0[g], gm.b1[g], gm.gamma_f[g]
+        gx, gv = gm.gx[g], gm.gv[g]
+        ox, ou, ov, of = gm.ox[g], gm.ou[g], gm.ov[g], gm.of[g]
+        # K_l = G Φ^l Γ_f and Gv Φ^l Γ_f
+        P = gf.copy()
+        K = np.zeros((m + 1, nd, nd))
+        for k in range(m + 1):
+            K[k] = gx @ P
+            if k < m:
+                KV[g, k] = gv @ P
+            P = phi @ P
+        S[g] = K[0]
+        for k in range(1, m):
+            E[g, k] = K[k] - K[k - 1]
+        # the state as a linear map of V: X (n_rows, 30) with x_i = V @ X
+        X = np.zeros((n_rows, N_STATES))
+        X[:N_STATES] = np.eye(N_STATES)
+        Z = np.zeros((n_rows, nz))
+        if nz:
+            Z[r_z:] = np.eye(nz)
+        Xp_prev = X[:N_STATES + nu].copy()  # passive part (rows x0 and U only)
+        M1[g, :, :nd] = Xp_prev @ gx.T
+        for i in range(m):
+            # x_{i+1} = Φ x_i + B0 u_i + B1 u_{i+1} + Γ_f f_i
+            Xn = X @ phi.T
+            Xn[r_u + N_AXLES * i:r_u + N_AXLES * (i + 1)] += b0.T
+            Xn[r_u + N_AXLES * (i + 1):r_u + N_AXLES * (i + 2)] += b1.T
+            Xn[r_f + nd * i:r_f + nd * (i + 1)] += gf.T
+            X = Xn
+            Xp = X[:N_STATES + nu]
+            M1[g, :, nd + nd * i:nd + nd * (i + 1)] = (Xp - Xp_prev) @ gx.T
+            M1[g, :, nd + m * nd + nd * i:nd + m * nd + nd * (i + 1)] = Xp @ gv.T
+            Xp_prev = Xp.copy()
+            # outputs at sample i + 1: Ox x + Ou u_{i+1} + Ov (u_{i+2} − u_i)/(2 dt) + Of h_i
+            Y = X @ ox.T
+            Y[r_u + N_AXLES * (i + 1):r_u + N_AXLES * (i + 2)] += ou.T
+            Y[r_u + N_AXLES * (i + 2):r_u + N_AXLES * (i + 3)] += ov.T * (0.5 / dt)
+            Y[r_u + N_AXLES * i:r_u + N_AXLES * (i + 1)] -= ov.T * (0.5 / dt)
+            Y[r_h + nd * i:r_h + nd * (i + 1)] += of.T
+            for q, (A, B, C, D) in enumerate(iso_ss):
+                s = Y[:, gm.iso_src[q]]
+                zq = Z[:, z_off[q]:z_off[q + 1]]
+                M3[g, :, c_w + q * m + i] = zq @ C + D * s
+                Z[:, z_off[q]:z_off[q + 1]] = zq @ A.T + np.outer(s, B)
+            if per_sample:
+                for o, row in enumerate(rows):
+                    M3[g, :, c_y + o * m + i] = Y[:, row]
+            elif i == m - 1:
+                for o, row in enumerate(rows):
+                    M3[g, :, c_y + o] = Y[:, row]
+        M3[g, :, :N_STATES] = X
+        M3[g, :, c_z:c_w] = Z
+    return BlockPlan(m=m, out_rows=tuple(rows), per_sample=bool(per_sample), M1=M1, E=E,
+                     KV=KV, S=S, M3=M3)
+
+
+@dataclass(eq=False)
+class EngineState:
+    """The explicit state of a batch of ``n`` trajectories (every array owned, C-ordered).
+
+    Attributes:
+        x: (n, 30) state ``[X, Ẋ]``.
+        z: (n, n_z) ISO filter states, signal by signal, in ``sosfilt``'s ``zi`` layout
+            (section by section, two entries each).
+        c: (n, nd) actual (lagged) damper coefficients (N s/m).
+        cmd: (n, nd) command held (N s/m).
+        k: (n,) physics step index (time ``k·dt``).
+        sum_sq: (n, n_iso) running sums of the squared weighted samples ((m/s²)²).
+        count: (n,) samples in the running sums.
+        group: (n,) configuration group of each member.
+    """
+
+    x: FloatArray
+    z: FloatArray
+    c: FloatArray
+    cmd: FloatArray
+    k: NDArray[np.int64]
+    sum_sq: FloatArray
+    count: NDArray[np.int64]
+    group: NDArray[np.intp]
+    _runs: list[tuple[NDArray[np.intp] | slice, int]] | None = field(default=None, repr=False)
+
+    @classmethod
+    def zeros(cls, n: int, nd: int, nz: int, n_iso: int) -> EngineState:
+        return cls(x=np.zeros((n, N_STATES)), z=np.zeros((n, nz)), c=np.zeros((n, nd)),
+                   cmd=np.zeros((n, nd)), k=np.zeros(n, dtype=np.int64),
+                   sum_sq=np.zeros((n, n_iso)), count=np.zeros(n, dtype=np.int64),
+                   group=np.zeros(n, dtype=np.intp))
+
+    def set_groups(self, group: NDArray[np.intp]) -> None:
+        """Assign each member its configuration group."""
+        self.group = np.asarray(group, dtype=np.intp).copy()
+        self._runs = None
+
+    def group_members(self) -> list[tuple[NDArray[np.intp] | slice, int]]:
+        """(members, group) pairs: a slice for one group, index arrays otherwise."""
+        if self._runs is None:
+            g = self.group
+            present = np.unique(g)
+            if present.size == 1:
+                self._runs = [(slice(None), int(present[0]))]
+            else:
+                self._runs = [(np.flatnonzero(g == v), int(v)) for v in present]
+        return self._runs
+
+
+@dataclass(frozen=True, eq=False)
+class BlockResult:
+    """What one block produced (arrays owned by the caller; sample ``i`` is step ``i+1``).
+
+    Attributes:
+        w: (n, n_iso, m) ISO-weighted samples (m/s²).
+        y: (n, n_out, m or 1) recorded model outputs (each in its unit).
+        stroke: (n, nd, m) damper deflections Δ (m).
+        stroke_rate: (n, nd, m) damper deflection rates (m/s).
+        c: (n, nd, m) actual damper coefficients at the samples (N s/m).
+        u: (n, m + 2, 5) road heights read, steps ``k .. k + m + 1`` (m).
+    """
+
+    w: FloatArray
+    y: FloatArray
+    stroke: FloatArray
+    stroke_rate: FloatArray
+    c: FloatArray
+    u: FloatArray
+
+
+def _recursion_numpy(P1: FloatArray, plan: BlockPlan, gm: GroupMatrices, group: NDArray[np.intp],
+                     single: int | None, c0: FloatArray, cmd: FloatArray, mc: int
+                     ) -> tuple[FloatArray, ...]:
+    """Part 2 vectorised over members. Returns F, H (n, m nd), Δ, vel, c (n, nd, m) and
+    the new coefficients (n, nd)."""
+    n = P1.shape[0]
+    m, nd = plan.m, gm.n_dampers
+    inv_dt = 1.0 / gm.dt_s
+    if single is not None:
+        E, KV, S, cnom = plan.E[single], plan.KV[single], plan.S[single], gm.cnom[single]
+        E, KV, S = E[None], KV[None], S[None]
+        cnom = np.broadcast_to(cnom, (n, nd))
+    else:
+        E, KV, S, cnom = plan.E[group], plan.KV[group], plan.S[group], gm.cnom[group]
+    F = np.empty((n, m, nd))
+    H = np.empty((n, m, nd))
+    Dl = np.empty((n, nd, m))
+    V = np.empty((n, nd, m))
+    C = np.empty((n, nd, m))
+    delta = P1[:, :nd].copy()
+    D = P1[:, nd:nd + m * nd].reshape(n, m, nd)
+    Vp = P1[:, nd + m * nd:].reshape(n, m, nd)
+    c = c0.copy()
+    eye = np.eye(nd)
+    for i in range(m):
+        cc = cmd[min(i, mc - 1)]
+        r = D[:, i].copy()
+        for j in range(i):
+            r += np.einsum("bkl,bl->bk", E[:, i - j], F[:, j])
+        diff = c - cc
+        c_bar = cc + diff * gm.beta
+        c = cc + diff * gm.alpha
+        dl = (c_bar - cnom) * inv_dt
+        if nd == 1:
+            f = -dl * r / (1.0 + dl * S[:, :, 0])
+        else:
+            f = np.linalg.solve(eye + dl[:, :, None] * S, (-dl * r)[..., None])[..., 0]
+        F[:, i] = f
+        delta = delta + r + np.einsum("bkl,bl->bk", S, f)
+        vel = Vp[:, i].copy()
+        for j in range(i + 1):
+            vel += np.einsum("bkl,bl->bk", KV[:, i - j], F[:, j])
+        H[:, i] = -(c - cnom) * vel
+        Dl[:, :, i] = delta
+        V[:, :, i] = vel
+        C[:, :, i] = c
+    return F.reshape(n, m * nd), H.reshape(n, m * nd), Dl, V, C, c
+
+
+def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArray,
+            cmd: FloatArray | None, backend: str = "numpy") -> BlockResult:
+    """Advance every member of ``state`` by one block of ``plan.m`` steps, in place.
+
+    Args:
+        plan, gm: the block plan and the group matrices it was built from.
+        state: the batch state, updated (x, z, c, cmd, k, sum_sq, count).
+        U: (n, 5 (m + 2)) road heights (m) at steps ``k .. k + m + 1`` (member-major).
+        cmd: (m, n, nd) per-step commands (N s/m), or None to hold ``state.cmd``.
+        backend: ``"numpy"`` or ``"numba"`` (see :func:`resolve_backend`).
+    """
+    m, nd = plan.m, gm.n_dampers
+    n = state.x.shape[0]
+    nz, n_iso = gm.n_z, len(gm.iso_sos)
+    nu = N_AXLES * (m + 2)
+    runs = state.group_members()
+    single = runs[0][1] if len(runs) == 1 else None
+    held = cmd is None
+    cmds = state.cmd[None] if held else cmd
+    mc = 1 if held else m
+    # part 1 and 2: the forces
+    if nd:
+        V1 = np.empty((n, N_STATES + nu))
+        V1[:, :N_STATES] = state.x
+        V1[:, N_STATES:] = U
+        if single is not None:
+            P1 = V1 @ plan.M1[single]
+        else:
+            P1 = np.empty((n, plan.M1.shape[2]))
+            for idx, g in runs:
+                P1[idx] = V1[idx] @ plan.M1[g]
+        nb = _load_numba() if backend == "numba" else None
+        if nb is not None:
+            F, H, Dl, Vl, Cl = nb.recursion(P1, plan.E, plan.KV, plan.S, state.group,
+                                            gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
+                                            state.c, np.ascontiguousarray(cmds), m)
+        else:
+            F, H, Dl, Vl, Cl, c_new = _recursion_numpy(P1, plan, gm, state.group, single,
+                                                       state.c, cmds, mc)
+            state.c[...] = c_new
+    else:
+        F = H = np.empty((n, 0))
+        Dl = Vl = Cl = np.empty((n, 0, m))
+    # part 3: the state, the filters, the weighted samples and the outputs
+    V3 = np.empty((n, plan.M3.shape[1]))
+    V3[:, :N_STATES] = state.x
+    V3[:, N_STATES:N_STATES + nu] = U
+    o = N_STATES + nu
+    V3[:, o:o + m * nd] = F
+    V3[:, o + m * nd:o + 2 * m * nd] = H
+    V3[:, o + 2 * m * nd:] = state.z
+    if single is not None:
+        out = V3 @ plan.M3[single]
+    else:
+        out = np.empty((n, plan.M3.shape[2]))
+        for idx, g in runs:
+            out[idx] = V3[idx] @ plan.M3[g]
+    state.x[...] = out[:, :N_STATES]
+    state.z[...] = out[:, N_STATES:N_STATES + nz]
+    c_w = N_STATES + nz
+    w = out[:, c_w:c_w + n_iso * m].reshape(n, n_iso, m)
+    y = out[:, c_w + n_iso * m:].reshape(n, len(plan.out_rows), plan.n_samples_out)
+    if n_iso:
+        state.sum_sq += np.einsum("bqi,bqi->bq", w, w)
+        state.count += m
+    state.k += m
+    if nd and not held:
+        state.cmd[...] = cmd[-1]
+    return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl,
+                       u=U.reshape(n, m + 2, N_AXLES))
+
+
+def weighted_rms(sum_sq: FloatArray, count: NDArray[np.int64]) -> FloatArray:
+    """RMS (n, n_iso) from running sums (a member with no samples yet gives 0)."""
+    return np.sqrt(sum_sq / np.maximum(count, 1)[:, None])
+
