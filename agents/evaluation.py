@@ -194,7 +194,7 @@ def rollout(task: RideTask | str, spec: ControllerSpec,
     if not scen:
         raise ValueError("rollout needs at least one scenario")
     n = len(scen)
-    core = RideBatch(task, n)
+    core = RideBatch(task, n, record_samples=bool(record))
     ctrl = spec.build(core)
     rngs = [np.random.default_rng(seed) for seed, _ in scen]
     obs = core.reset(list(range(n)), rngs, [o for _, o in scen])

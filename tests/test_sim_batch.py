@@ -9,7 +9,6 @@ import pytest
 
 from ride_env import build_model, load_config
 from ride_env.sim import SemiActiveDamper, Simulator, random_road
-from ride_env.sim import simulator as simulator_module
 
 OUTS = ("driver_vertical_acc", "trailer_vertical_acc", "fifth_wheel_stroke", "wheel_force4",
         "seat_damper_force", "seat_damper_c", "road_height3", "driver_vertical_acc_wk")
@@ -49,13 +48,12 @@ def _cmd(n_steps: int, n: int) -> np.ndarray:
     return rng.uniform(400.0, 4000.0, (n, n_steps, 1))
 
 
-@pytest.mark.parametrize("max_runs", [8, 1])  # contiguous runs of configurations / per member
-def test_batch_equals_members_run_alone(batch, monkeypatch, max_runs):
-    monkeypatch.setattr(simulator_module, "_MAX_RUNS", max_runs)
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_batch_equals_members_run_alone(batch, backend):
     model, road = batch
     n_steps = 1500
     cmd = _cmd(n_steps, 3)
-    sim = Simulator(model, 1e-3, dampers=[_damper(model)], outputs=OUTS)
+    sim = Simulator(model, 1e-3, dampers=[_damper(model)], outputs=OUTS, backend=backend)
     sim.reset(road)
     r = sim.simulate(n_steps * 1e-3, command=cmd)
     assert r.y.shape == (3, len(OUTS), n_steps)
@@ -71,12 +69,11 @@ def test_batch_equals_members_run_alone(batch, monkeypatch, max_runs):
 
 
 def test_large_batch_per_step_path_equals_the_block_path(cfgs):
-    """Batches >= 64 use per-step road products; same physics as the block path."""
+    """A large batch (one configuration) gives each member's own run."""
     model = build_model(cfgs[0])
     road = random_road(model, "iso_c", 10.0, 1e-3, np.random.default_rng(3), n_batch=64)
     big = Simulator(model, 1e-3, outputs=OUTS[:4])
     big.reset(road)
-    assert big._per_step
     r = big.simulate(0.5)
     for i in (0, 63):
         one = Simulator(model, 1e-3, outputs=OUTS[:4])

@@ -80,22 +80,24 @@ def test_too_coarse_a_step_is_rejected_for_iso_filters(model):
         Simulator(model, iso_filters=False, outputs=("driver_vertical_acc_wk",))
 
 
-def test_short_block_filtering_equals_sosfilt():
-    """Short blocks (env steps) use precomputed block matrices on the WeightingFilter's own
-    state; any mix of block lengths gives sosfilt's output to round-off."""
-    from ride_env.sim.simulator import _ShortBlockFilter
+def test_weighted_outputs_equal_sosfilt_of_the_unweighted_signal():
+    """The engine's lifted ISO cascade, over any mix of block lengths, gives
+    ``scipy.signal.sosfilt`` of the recorded unweighted signal to round-off (the cascade
+    runs in the direct form, so Wd's poles near z = 1 cost no accuracy)."""
+    from scipy import signal
 
-    rng = np.random.default_rng(0)
-    x = rng.standard_normal((3, 4000))
-    for name in ("Wk", "Wd"):
-        ref = iso2631.WeightingFilter(name, 1000.0, 3).filter(x)
-        filt = iso2631.WeightingFilter(name, 1000.0, 3)
-        blk = _ShortBlockFilter(filt.sos)
-        out, j = [], 0
-        for m in [10, 64, 1, 7, 300, 33] * 40:
-            if j >= x.shape[1]:
-                break
-            out.append(blk.filter(filt, x[:, j : j + m]))
-            j += m
-        got = np.concatenate(out, axis=1)
-        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-10 * np.abs(ref).max())
+    from ride_env import build_model, load_config
+    from ride_env.sim import Simulator, random_road
+
+    model = build_model(load_config("nominal"))
+    road = random_road(model, "iso_c", 6.0, 1e-3, np.random.default_rng(2), n_batch=2)
+    outs = ["driver_vertical_acc", "driver_vertical_acc_wk", "driver_longitudinal_acc",
+            "driver_longitudinal_acc_wd"]
+    sim = Simulator(model, 1e-3, outputs=outs, chunk_steps=16)
+    sim.reset(road, x0="quasi_static")
+    parts = [sim.step(n_steps=m).y for m in [10, 64, 1, 7, 33, 300] * 5]
+    y = np.concatenate(parts, axis=-1)
+    for src, w, name in ((0, 1, "Wk"), (2, 3, "Wd")):
+        sos = iso2631.discrete_weighting_sos(name, 1000.0)
+        ref = signal.sosfilt(sos, y[:, src], axis=-1)
+        np.testing.assert_allclose(y[:, w], ref, rtol=0, atol=1e-10 * np.abs(ref).max())

@@ -32,6 +32,7 @@ from ride_env.envs.tasks import RideTask
 from ride_env.model import COORDINATES, N_AXLES, N_DOF, build_model
 from ride_env.road import ROAD_NAMES
 from ride_env.sim import RoadInput, RoadReader, SemiActiveDamper, Simulator, random_road
+from ride_env.sim.engine import BlockResult
 
 __all__ = [
     "EVAL_SEED_BASE",
@@ -215,9 +216,14 @@ class RideBatch:
     Args:
         task: the task preset (damper set, config, episode, randomisation, reward).
         n: number of environments.
+        record_samples: keep every output of :attr:`sample_index` at every physics sample
+            of a step in :attr:`last_samples` (evaluation); False (default, training):
+            the sensors' outputs only at the step's last sample, the cheaper engine path.
+        backend: the simulator's engine backend (``"auto"``, ``"numpy"``, ``"numba"``).
     """
 
-    def __init__(self, task: RideTask, n: int = 1) -> None:
+    def __init__(self, task: RideTask, n: int = 1, *, record_samples: bool = False,
+                 backend: str = "auto") -> None:
         if int(n) < 1:
             raise ValueError(f"the number of environments must be >= 1, got {n!r}")
         self.task = task
@@ -246,17 +252,25 @@ class RideBatch:
         self._road_names = ([f"road_height{n}" for n in range(1, N_AXLES + 1)]
                             if v1 and task.full_state else [])
         self._markov = bool(self._road_names)
-        outputs = ["driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
-                   *self._sensor_names, *strokes, *rates, *forces, *self._axle_names,
-                   *self._road_names]
-        self._out = {name: i for i, name in enumerate(outputs)}
-        self._i_stroke = np.array([self._out[s] for s in strokes])
-        self._i_rate = np.array([self._out[s] for s in rates])
-        self._i_sensor = np.array([self._out[s] for s in self._sensor_names])
-        self._i_axle = np.array([self._out[s] for s in self._axle_names], dtype=np.intp)
-        self._i_road = np.array([self._out[s] for s in self._road_names], dtype=np.intp)
+        self.record_samples = bool(record_samples)
+        # rows of last_samples: the weighted signals, strokes, rates and forces come from
+        # the engine at every sample anyway; the sensors only when recorded per sample
+        per_sample_model = ([*self._sensor_names, *self._axle_names]
+                            if self.record_samples else [])
+        samples = ["driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
+                   *per_sample_model[:len(self._sensor_names)], *strokes, *rates, *forces,
+                   *per_sample_model[len(self._sensor_names):], *self._road_names]
+        self._out = {name: i for i, name in enumerate(samples)}
+        self._strokes, self._rates, self._forces = strokes, rates, forces
+        model_outputs = [*self._sensor_names, *self._axle_names]
+        self._i_sensor = np.arange(len(self._sensor_names))
+        self._i_axle = np.arange(len(self._sensor_names), len(model_outputs), dtype=np.intp)
         self._road_last = np.zeros((self.n, N_AXLES))
-        self.sim = Simulator(self.model, self.dt_s, dampers=dampers, outputs=outputs)
+        self.sim = Simulator(self.model, self.dt_s, dampers=dampers,
+                             outputs=["driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
+                                      *model_outputs], backend=backend)
+        self._res: BlockResult | None = None
+        self._samples: FloatArray | None = None
         self._warm_outputs = [*self._sensor_names, *strokes, *rates, *self._axle_names]
         self.warm = Simulator(self.model, self.dt_s, outputs=self._warm_outputs)
         # passive coefficients of the controlled elements, per trailer load
@@ -264,9 +278,6 @@ class RideBatch:
                                              for d in task.dampers]) for i in range(2)])
         self.exact_road = (self.n <= 64) if task.exact_road is None else bool(task.exact_road)
         self._bound = False
-        #: the physics samples of the latest step, (n, n_outputs, steps_per_action), for
-        #: evaluation (see :attr:`sample_index`); overwritten by every step, never copied
-        self.last_samples: FloatArray | None = None
         self.prev_action = np.zeros((self.n, self.n_act))
         self.step_count = np.zeros(self.n, dtype=np.int64)
         self.scenario: list[dict[str, Any]] = [{} for _ in range(self.n)]
@@ -289,31 +300,39 @@ class RideBatch:
         self._inv_limit = (1.0 / (self.stroke_limit * task.stroke_penalty_start))[None, :, None]
         self._half_span = 0.5 * (self.c_max - self.c_min)
         self._speed = np.zeros(self.n)
-        # compiled bookkeeping (sensor observations without noise; numba optional)
-        self._fast = None
-        self._rms_keys = ("driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
-                          "trailer_vertical_acc_wk")
-        self._i_obs = np.concatenate([self._i_sensor, self._i_stroke, self._i_rate,
-                                      self._i_axle]).astype(np.intp)
         unit_weights = task.reward_weights == (1.0, 1.0)
         # None: the default a_v² reward (no per-step weighting on the hot path)
         self._w_zx = (None if unit_weights else
                       np.array(task.reward_weights, dtype=np.float64)[None, :, None])
-        if (not task.full_state and task.sensor_noise == 0.0 and unit_weights
-                and not self._n_preview):
-            try:
-                from ride_env.envs._fast import post_step
-            except ImportError:  # pragma: no cover - numba is a dependency
-                post_step = None
-            self._fast = post_step
 
     @property
     def sample_index(self) -> dict[str, int]:
         """Row of each output in :attr:`last_samples`: ``driver_vertical_acc_wk``,
-        ``driver_longitudinal_acc_wd`` (ISO-weighted, m/s²), the sensors (m/s²) and per
-        damper ``<element>_stroke`` (m), ``_stroke_rate`` (m/s), ``_damper_force`` (N,
-        c·Δ̇, positive resisting compression; force × stroke rate is the dissipated power)."""
+        ``driver_longitudinal_acc_wd`` (ISO-weighted, m/s²), per damper ``<element>_stroke``
+        (m), ``_stroke_rate`` (m/s), ``_damper_force`` (N, c·Δ̇, positive resisting
+        compression; force × stroke rate is the dissipated power), the road heights of
+        version-1 full-state observations and, with ``record_samples``, the sensors."""
         return dict(self._out)
+
+    @property
+    def last_samples(self) -> FloatArray | None:
+        """The physics samples of the latest step, (n, len(sample_index),
+        steps_per_action), built on first access after each step (None before the first)."""
+        res = self._res
+        if res is None:
+            return None
+        if self._samples is None:
+            parts = [res.w[:, :2]]
+            ns = len(self._sensor_names)
+            if self.record_samples:
+                parts.append(res.y[:, :ns])
+            parts += [res.stroke, res.stroke_rate, res.c * res.stroke_rate]
+            if self.record_samples:
+                parts.append(res.y[:, ns:])
+            if self._road_names:
+                parts.append(np.swapaxes(res.u[:, 1:-1], 1, 2))
+            self._samples = np.concatenate(parts, axis=1)
+        return self._samples
 
     # ------------------------------------------------------------------ actions
     def passive_action(self, load: str = "loaded") -> NDArray[np.float32]:
@@ -514,39 +533,38 @@ class RideBatch:
         a, clipped = self.check_action(action)
         c = self.c_min + (a + 1.0) * self._half_span
         np.clip(c, self.c_min, self.c_max, out=c)  # exactly inside despite rounding
-        y = self.sim.step_samples(c, self.n_sub, validated=True)
-        self.last_samples = y
+        res = self.sim.advance(c, self.n_sub, per_sample=self.record_samples, validated=True)
+        self._res = res
+        self._samples = None
         self.prev_action = a
         self.step_count += 1
-        if self._fast is not None:
-            return self._step_fast(y, a, clipped)
         t = self.task
-        w = y[:, :2]  # Wk-weighted vertical, Wd-weighted longitudinal (n, 2, n_sub)
+        w = res.w[:, :2]  # Wk-weighted vertical, Wd-weighted longitudinal (n, 2, n_sub)
         ww = w if self._w_zx is None else w * self._w_zx
         comfort = np.einsum("bij,bij->b", ww, w) * self._comfort_scale
-        strokes = y[:, self._i_stroke]  # (n, n_act, n_sub)
+        strokes = res.stroke  # (n, n_act, n_sub)
         over = np.abs(strokes) * self._inv_limit - 1.0  # beyond the limit, in limits
         np.maximum(over, 0.0, out=over)
         penalty = np.einsum("bij,bij->b", over, over) * self._penalty_scale
         reward = -comfort - penalty
         truncated = self.step_count >= t.episode_steps
-        speed = self._speed
-        last = y[:, :, -1]
+        y_last = res.y[:, :, -1]
         extra = None
         if self._markov:
-            u = last[:, self._i_road]
-            u_prev = y[:, self._i_road, -2] if y.shape[2] >= 2 else self._road_last
+            u = res.u[:, -2]  # the road at the step's last sample
+            u_prev = res.u[:, -3] if self.n_sub >= 2 else self._road_last
             self._road_last = u.copy()
             extra = self._markov_extra(u, u_prev, self.sim.filter_state)
         elif self._axle_names:
-            extra = last[:, self._i_axle]
+            extra = y_last[:, self._i_axle]
         if self._n_preview:
             k = np.rint(self.sim.time_s / self.dt_s).astype(np.int64)
             pv = self._preview(self.sim.road, k)
             extra = pv if extra is None else np.concatenate([extra, pv], axis=1)
-        obs = self._observe(last[:, self._i_sensor], last[:, self._i_stroke],
-                            last[:, self._i_rate], self.sim.state if t.full_state else last,
-                            speed, a, rngs, active, extra=extra)
+        obs = self._observe(y_last[:, self._i_sensor], strokes[:, :, -1],
+                            res.stroke_rate[:, :, -1],
+                            self.sim.state if t.full_state else y_last,
+                            self._speed, a, rngs, active, extra=extra)
         self._last_obs = obs.copy()
         iso = self.sim.weighted_rms()
         info = {
@@ -554,42 +572,13 @@ class RideBatch:
             "reward_stroke": -penalty,
             "a_wz_m_s2": iso["driver_a_wz"], "a_wx_m_s2": iso["driver_a_wx"],
             "a_v_m_s2": iso["driver_a_v"], "trailer_a_wz_m_s2": iso["trailer_a_wz"],
-            "damper_c_N_s_per_m": self.sim._c.copy(),
+            "damper_c_N_s_per_m": self.sim.damper_c,
             "stroke_m": strokes[:, :, -1],
             "stroke_over_limit": over.reshape(self.n, -1).max(axis=1) > 0.0,
             "action_clipped": clipped,
             "episode_time_s": self.step_count / t.control_hz,
         }
         return obs, reward, truncated, info
-
-    def _step_fast(self, y: FloatArray, a: FloatArray, clipped: NDArray[np.bool_]
-                   ) -> tuple[NDArray[np.float32], FloatArray, NDArray[np.bool_],
-                              dict[str, Any]]:
-        """The bookkeeping of :meth:`step` in one compiled call (sensor observations, no
-        noise): the same arithmetic as the numpy path."""
-        n, nd = self.n, self.n_act
-        obs = np.empty((n, self.obs_dim), dtype=np.float32)
-        comfort, penalty = np.empty(n), np.empty(n)
-        over = np.empty(n, dtype=np.bool_)
-        stroke = np.empty((n, nd))
-        iso = np.empty((n, 4))
-        rms = self.sim._rms  # rebuilt at every full reset of the simulator
-        rz, rx, rt = (rms[k] for k in self._rms_keys)
-        self._fast(y, self._i_obs, self._inv_scale, self._speed, a, self._comfort_scale,
-                   self._penalty_scale, self._i_stroke, self._inv_limit[0, :, 0], OBS_BOUND,
-                   rz.sum_sq, rz.count, rx.sum_sq, rx.count, rt.sum_sq, rt.count,
-                   obs, comfort, penalty, over, stroke, iso)
-        self._last_obs = obs.copy()
-        truncated = self.step_count >= self.task.episode_steps
-        info = {
-            "reward_comfort": -comfort, "reward_stroke": -penalty,
-            "a_wz_m_s2": iso[:, 0], "a_wx_m_s2": iso[:, 1], "a_v_m_s2": iso[:, 2],
-            "trailer_a_wz_m_s2": iso[:, 3],
-            "damper_c_N_s_per_m": self.sim._c.copy(), "stroke_m": stroke,
-            "stroke_over_limit": over, "action_clipped": clipped,
-            "episode_time_s": self.step_count / self.task.control_hz,
-        }
-        return obs, -comfort - penalty, truncated, info
 
     @property
     def observations(self) -> NDArray[np.float32]:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["recursion", "solve_small"]
+__all__ = ["cascades", "recursion", "solve_small"]
 
 
 @numba.njit(cache=True)
@@ -110,3 +110,30 @@ def recursion(P1, E, KV, S, group, cnom, alpha, beta, inv_dt, c, cmds, m):  # pr
                 Vl[b, k, i] = v
                 Cl[b, k, i] = c[b, k]
     return F, H, Dl, Vl, Cl
+
+
+@numba.njit(cache=True)
+def cascades(src, sos, z, sum_sq):  # pragma: no cover - compiled
+    """The ISO weighting cascades of a block, sample by sample, in sosfilt's arithmetic.
+
+    src (n, n_iso, m) inputs; sos (n_iso, n_sections, 6) (identity padding sections);
+    z (n_iso, n_sections, n, 2) states and sum_sq (n, n_iso) running sums, updated.
+    Returns the weighted samples (n, n_iso, m).
+    """
+    n, n_iso, m = src.shape
+    n_sec = sos.shape[1]
+    w = np.empty((n, n_iso, m))
+    for b in range(n):
+        for q in range(n_iso):
+            acc = 0.0
+            for i in range(m):
+                y = src[b, q, i]
+                for k in range(n_sec):
+                    out = sos[q, k, 0] * y + z[q, k, b, 0]
+                    z[q, k, b, 0] = sos[q, k, 1] * y - sos[q, k, 4] * out + z[q, k, b, 1]
+                    z[q, k, b, 1] = sos[q, k, 2] * y - sos[q, k, 5] * out
+                    y = out
+                w[b, q, i] = y
+                acc += y * y
+            sum_sq[b, q] += acc
+    return w

@@ -10,9 +10,9 @@ One physics step (``dt_s``) of one trajectory, from state ``x_i`` (30), damper c
   ``x_{i+1} = x~ + Γ_f f_i``, ``Δ_{i+1} = G x~ + S f_i`` (``S = G Γ_f``);
 * outputs at the sample ``y = Ox x_{i+1} + Ou u_{i+1} + Ov (u_{i+2} − u_i)/(2 dt) + Of h_i``
   with the sample's semi-active force ``h_i = −(c_{i+1} − c_nom) ⊙ Gv x_{i+1}``;
-* the ISO 2631-1 weighting cascades (direct-form-II-transposed sections,
-  :func:`ride_env.iso2631.sos_state_space`: ``w = C z + D s``, ``z ← A z + B s``) on the
-  weighted signals, and their running sums of squares.
+* the ISO 2631-1 weighting cascades (direct-form-II-transposed second-order sections, the
+  arithmetic of ``scipy.signal.sosfilt``) on the weighted signals, and their running sums
+  of squares.
 
 **Lifted blocks.** Everything but the force solve is linear, so a block of ``m`` steps is
 three parts, with every matrix built once per configuration group and block length
@@ -25,8 +25,12 @@ three parts, with every matrix built once per configuration group and block leng
    vectorised numpy): ``r_i = D_i + Σ_{j<i} E_{i−j} f_j`` with ``E_l = G Φ^{l−1}(Φ − I) Γ_f``,
    the solve for ``f_i``, ``Δ_{i+1} = Δ_i + r_i + S f_i``,
    ``vel_{i+1} = Vp_{i+1} + Σ_{j≤i} Gv Φ^{i−j} Γ_f f_j`` and ``h_i``;
-3. ``[x_0, U, F, H, z_0] @ M3`` gives ``x_m``, the filter states ``z_m``, every weighted
-   sample and the recorded outputs (at every sample, or at the last one only).
+3. ``[x_0, U, F, H] @ M3`` gives ``x_m``, the weighted signals' inputs at every sample and
+   the recorded outputs (at every sample, or at the last one only); then the ISO cascades
+   filter the block's inputs sample by sample from their states (``sosfilt`` with ``zi``,
+   or its compiled twin). The cascades are not lifted: Wd's sections have poles close to
+   z = 1 at 1 kHz, and a state-space form of them loses six digits over a few seconds
+   where the direct form keeps sosfilt's accuracy.
 
 Per member and block this is two dense products (BLAS) per configuration group instead of
 ``m`` rounds of small ones; the arithmetic is the step above reassociated, so results agree
@@ -45,8 +49,8 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import signal
 
-from ride_env import iso2631
 from ride_env.model import N_AXLES
 
 __all__ = ["BACKENDS", "BlockPlan", "BlockResult", "EngineState", "GroupMatrices",
@@ -136,9 +140,15 @@ class GroupMatrices:
         return tuple(int(s.shape[0]) for s in self.iso_sos)
 
     @property
-    def n_z(self) -> int:
-        """Number of ISO filter states (two per section)."""
-        return 2 * sum(self.iso_sections)
+    def sos_padded(self) -> FloatArray:
+        """(n_iso, max sections, 6) the cascades, shorter ones padded with identity
+        sections (``[1, 0, 0, 1, 0, 0]``: output = input exactly, state stays zero)."""
+        n_max = max(self.iso_sections, default=0)
+        out = np.zeros((len(self.iso_sos), n_max, 6))
+        out[:, :, 0] = out[:, :, 3] = 1.0
+        for q, sos in enumerate(self.iso_sos):
+            out[q, :sos.shape[0]] = sos
+        return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -153,8 +163,8 @@ class BlockPlan:
         E: (G, m, nd, nd): ``E[l]`` for l ≥ 1 (``E[0]`` unused, zero).
         KV: (G, m, nd, nd): ``Gv Φ^l Γ_f``.
         S: (G, nd, nd): ``G Γ_f``.
-        M3: (G, 30 + 5(m+2) + 2 m nd + n_z, 30 + n_z + n_iso m + n_out n_s):
-            ``[x_0, U, F, H, z_0] → [x_m, z_m, W, Y]`` (n_s = m or 1).
+        M3: (G, 30 + 5(m+2) + 2 m nd, 30 + n_iso m + n_out n_s):
+            ``[x_0, U, F, H] → [x_m, S, Y]`` (S the weighted signals' inputs, n_s = m or 1).
     """
 
     m: int
@@ -178,23 +188,19 @@ def build_plan(gm: GroupMatrices, m: int, out_rows: tuple[int, ...] = (),
     m = int(m)
     if m < 1:
         raise ValueError(f"a block needs at least one step, got m={m}")
-    G, nd, nz = gm.n_groups, gm.n_dampers, gm.n_z
+    G, nd = gm.n_groups, gm.n_dampers
     n_iso = len(gm.iso_sos)
     nu = N_AXLES * (m + 2)
     # rows of the input vector V = [x0 | U | F | H | z0]
     r_u, r_f = N_STATES, N_STATES + nu
     r_h = r_f + m * nd
-    r_z = r_h + m * nd
-    n_rows = r_z + nz
+    n_rows = r_h + m * nd
     n_s = m if per_sample else 1
     n_out = len(out_rows)
-    c_z = N_STATES
-    c_w = c_z + nz
+    c_w = N_STATES
     c_y = c_w + n_iso * m
     n_cols = c_y + n_out * n_s
     dt = gm.dt_s
-    iso_ss = [iso2631.sos_state_space(s) for s in gm.iso_sos]
-    z_off = np.concatenate([[0], np.cumsum([2 * s.shape[0] for s in gm.iso_sos])]).astype(int)
     M1 = np.zeros((G, N_STATES + nu, nd + 2 * m * nd))
     E = np.zeros((G, m, nd, nd))
     KV = np.zeros((G, m, nd, nd))
@@ -219,9 +225,6 @@ def build_plan(gm: GroupMatrices, m: int, out_rows: tuple[int, ...] = (),
         # the state as a linear map of V: X (n_rows, 30) with x_i = V @ X
         X = np.zeros((n_rows, N_STATES))
         X[:N_STATES] = np.eye(N_STATES)
-        Z = np.zeros((n_rows, nz))
-        if nz:
-            Z[r_z:] = np.eye(nz)
         Xp_prev = X[:N_STATES + nu].copy()  # passive part (rows x0 and U only)
         M1[g, :, :nd] = Xp_prev @ gx.T
         for i in range(m):
@@ -241,11 +244,8 @@ def build_plan(gm: GroupMatrices, m: int, out_rows: tuple[int, ...] = (),
             Y[r_u + N_AXLES * (i + 2):r_u + N_AXLES * (i + 3)] += ov.T * (0.5 / dt)
             Y[r_u + N_AXLES * i:r_u + N_AXLES * (i + 1)] -= ov.T * (0.5 / dt)
             Y[r_h + nd * i:r_h + nd * (i + 1)] += of.T
-            for q, (A, B, C, D) in enumerate(iso_ss):
-                s = Y[:, gm.iso_src[q]]
-                zq = Z[:, z_off[q]:z_off[q + 1]]
-                M3[g, :, c_w + q * m + i] = zq @ C + D * s
-                Z[:, z_off[q]:z_off[q + 1]] = zq @ A.T + np.outer(s, B)
+            for q, src in enumerate(gm.iso_src):
+                M3[g, :, c_w + q * m + i] = Y[:, src]
             if per_sample:
                 for o, row in enumerate(rows):
                     M3[g, :, c_y + o * m + i] = Y[:, row]
@@ -253,7 +253,6 @@ def build_plan(gm: GroupMatrices, m: int, out_rows: tuple[int, ...] = (),
                 for o, row in enumerate(rows):
                     M3[g, :, c_y + o] = Y[:, row]
         M3[g, :, :N_STATES] = X
-        M3[g, :, c_z:c_w] = Z
     return BlockPlan(m=m, out_rows=tuple(rows), per_sample=bool(per_sample), M1=M1, E=E,
                      KV=KV, S=S, M3=M3)
 
@@ -264,8 +263,8 @@ class EngineState:
 
     Attributes:
         x: (n, 30) state ``[X, Ẋ]``.
-        z: (n, n_z) ISO filter states, signal by signal, in ``sosfilt``'s ``zi`` layout
-            (section by section, two entries each).
+        z: (n_iso, max sections, n, 2) ISO filter states, per weighted signal in
+            ``sosfilt``'s ``zi`` layout (padding sections stay zero).
         c: (n, nd) actual (lagged) damper coefficients (N s/m).
         cmd: (n, nd) command held (N s/m).
         k: (n,) physics step index (time ``k·dt``).
@@ -285,8 +284,9 @@ class EngineState:
     _runs: list[tuple[NDArray[np.intp] | slice, int]] | None = field(default=None, repr=False)
 
     @classmethod
-    def zeros(cls, n: int, nd: int, nz: int, n_iso: int) -> EngineState:
-        return cls(x=np.zeros((n, N_STATES)), z=np.zeros((n, nz)), c=np.zeros((n, nd)),
+    def zeros(cls, n: int, nd: int, n_iso: int, n_sections: int) -> EngineState:
+        return cls(x=np.zeros((n, N_STATES)), z=np.zeros((n_iso, n_sections, n, 2)),
+                   c=np.zeros((n, nd)),
                    cmd=np.zeros((n, nd)), k=np.zeros(n, dtype=np.int64),
                    sum_sq=np.zeros((n, n_iso)), count=np.zeros(n, dtype=np.int64),
                    group=np.zeros(n, dtype=np.intp))
@@ -391,7 +391,7 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
     """
     m, nd = plan.m, gm.n_dampers
     n = state.x.shape[0]
-    nz, n_iso = gm.n_z, len(gm.iso_sos)
+    n_iso = len(gm.iso_sos)
     nu = N_AXLES * (m + 2)
     runs = state.group_members()
     single = runs[0][1] if len(runs) == 1 else None
@@ -421,14 +421,13 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
     else:
         F = H = np.empty((n, 0))
         Dl = Vl = Cl = np.empty((n, 0, m))
-    # part 3: the state, the filters, the weighted samples and the outputs
+    # part 3: the state, the weighted signals' inputs and the outputs
     V3 = np.empty((n, plan.M3.shape[1]))
     V3[:, :N_STATES] = state.x
     V3[:, N_STATES:N_STATES + nu] = U
     o = N_STATES + nu
     V3[:, o:o + m * nd] = F
-    V3[:, o + m * nd:o + 2 * m * nd] = H
-    V3[:, o + 2 * m * nd:] = state.z
+    V3[:, o + m * nd:] = H
     if single is not None:
         out = V3 @ plan.M3[single]
     else:
@@ -436,13 +435,22 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
         for idx, g in runs:
             out[idx] = V3[idx] @ plan.M3[g]
     state.x[...] = out[:, :N_STATES]
-    state.z[...] = out[:, N_STATES:N_STATES + nz]
-    c_w = N_STATES + nz
-    w = out[:, c_w:c_w + n_iso * m].reshape(n, n_iso, m)
-    y = out[:, c_w + n_iso * m:].reshape(n, len(plan.out_rows), plan.n_samples_out)
+    src = out[:, N_STATES:N_STATES + n_iso * m].reshape(n, n_iso, m)
+    y = out[:, N_STATES + n_iso * m:].reshape(n, len(plan.out_rows), plan.n_samples_out)
     if n_iso:
-        state.sum_sq += np.einsum("bqi,bqi->bq", w, w)
+        nb = _load_numba() if backend == "numba" else None
+        if nb is not None:
+            w = nb.cascades(src, gm.sos_padded, state.z, state.sum_sq)
+        else:
+            w = np.empty_like(src)
+            for q, sos in enumerate(gm.iso_sos):
+                ns = sos.shape[0]
+                w[:, q], zf = signal.sosfilt(sos, src[:, q], axis=-1, zi=state.z[q, :ns])
+                state.z[q, :ns] = zf
+            state.sum_sq += np.einsum("bqi,bqi->bq", w, w)
         state.count += m
+    else:
+        w = src
     state.k += m
     if nd and not held:
         state.cmd[...] = cmd[-1]

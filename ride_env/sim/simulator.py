@@ -250,7 +250,8 @@ class Simulator:
         self._n_batch = 0
         self._road: RoadInput | None = None
         self._plans: dict[tuple[int, bool], BlockPlan] = {}
-        self._state = EngineState.zeros(0, nd, self._gm.n_z, len(self._gm.iso_sos))
+        self._state = EngineState.zeros(0, nd, len(self._gm.iso_sos),
+                                        max(self._gm.iso_sections, default=0))
 
     # ------------------------------------------------------------------ outputs
     def _setup_outputs(self, umodel: VehicleModel, names: list[str], g: FloatArray) -> None:
@@ -318,9 +319,9 @@ class Simulator:
             ox=ox, ou=ou, ov=ov, of=of, iso_sos=iso_sos,
             iso_src=tuple(self._iso_src.values()))
         self._rec_rows = tuple(i for kind, i in self._record_plan if kind == "model")
-        zoff = np.concatenate([[0], np.cumsum([2 * s.shape[0] for s in iso_sos])]).astype(int)
-        self._z_slices = {k: (int(zoff[q]), int(zoff[q + 1]))
-                          for q, k in enumerate(ISO_OUTPUTS)} if self.iso_filters else {}
+        #: weighted signal -> (index in the engine state, number of sections)
+        self._z_index = ({k: (q, int(iso_sos[q].shape[0])) for q, k in enumerate(ISO_OUTPUTS)}
+                         if self.iso_filters else {})
 
     @property
     def output_names(self) -> tuple[str, ...]:
@@ -359,8 +360,8 @@ class Simulator:
             groups = (np.zeros(n, dtype=np.intp) if self.model.n_batch == 1
                       else self._model_groups.astype(np.intp))
         self._n_batch = n
-        self._state = EngineState.zeros(n, len(self.dampers), self._gm.n_z,
-                                        len(self._gm.iso_sos))
+        self._state = EngineState.zeros(n, len(self.dampers), len(self._gm.iso_sos),
+                                        max(self._gm.iso_sections, default=0))
         self._set_groups(groups)
         self._block = self.chunk_steps or DEFAULT_BLOCK_STEPS
         self.clip_count = np.zeros((n, len(self.dampers)), dtype=np.int64)
@@ -465,22 +466,21 @@ class Simulator:
                 raise ValueError("x0 must be finite")
             st.x[sel] = xa
         if self.iso_filters:
-            st.z[sel] = 0.0
+            st.z[:, :, sel] = 0.0
             st.sum_sq[sel] = 0.0
             st.count[sel] = 0
             if filter_state is not None:
-                for key, (lo, hi) in self._z_slices.items():
+                for key, (q, n_sec) in self._z_index.items():
                     if key not in filter_state:
                         raise ValueError(f"filter_state needs the key {key!r}; has "
                                          f"{sorted(filter_state)}")
-                    n_sec = (hi - lo) // 2
                     given = np.asarray(filter_state[key], dtype=float)
                     if given.shape != (n_sec, n_sel, 2):
                         raise ValueError(f"filter_state[{key!r}] must have shape "
                                          f"{(n_sec, n_sel, 2)}, got {given.shape}")
                     if not np.all(np.isfinite(given)):
                         raise ValueError(f"filter_state[{key!r}] must be finite")
-                    st.z[idx, lo:hi] = np.transpose(given, (1, 0, 2)).reshape(n_sel, -1)
+                    st.z[q, :n_sec, idx] = np.transpose(given, (1, 0, 2))
 
     # ------------------------------------------------------------------ state access
     def _require_reset(self) -> RoadInput:
@@ -532,9 +532,7 @@ class Simulator:
     def filter_state(self) -> dict[str, FloatArray]:
         """Copies of the ISO weighting filter states, (n_sections, n_batch, 2) per signal."""
         z = self._state.z
-        return {k: np.ascontiguousarray(np.transpose(
-            z[:, lo:hi].reshape(z.shape[0], (hi - lo) // 2, 2), (1, 0, 2)))
-            for k, (lo, hi) in self._z_slices.items()}
+        return {k: z[q, :ns].copy() for k, (q, ns) in self._z_index.items()}
 
     def weighted_rms(self) -> dict[str, FloatArray]:
         """ISO 2631-1 weighted RMS (m/s²) since the last reset of the accumulators.
