@@ -5,11 +5,13 @@ Prints:
 1. single-env steps/s of every task (``gym.make``, all default wrappers, resets included
    at the default 20 s episodes) against Gymnasium's ``CartPole-v1`` made the same way,
    the two measured in alternating windows — target ≥ 0.15 of CartPole's rate;
-2. batched env-steps/s of the SB3 ``VecEnv`` at 256 and 1024 envs against the limit set
-   by the simulator's bare batched step of the same work (the same semi-active
-   ``Simulator.step(n_steps=10)`` with the same outputs, no env logic) — target ≥ 0.5.
+2. batched env-steps/s of the SB3 ``VecEnv`` (``SeatDamper`` and ``AllDampers``, the
+   configuration training and the benchmark use: ``full_state=True``, both trailer loads
+   mixed in the batch) at 256 and 1024 envs against the bare batched product of the same
+   shapes, ``x (N, 30) @ Φᵀ`` ten times per env step (100 Hz control over 1 kHz physics),
+   measured in alternating windows — target ≥ 0.25 (issue 11; the goal beyond it is 0.5).
 
-Usage: ``python scripts/bench_env.py [--seconds 2] [--json]``
+Usage: ``python scripts/bench_env.py [--seconds 3] [--json] [--backend auto]``
 """
 
 from __future__ import annotations
@@ -39,8 +41,8 @@ def rate(fn: Callable[[], object], seconds: float, per_call: int = 1) -> float:
     return best
 
 
-def single_env_rate(env_id: str, seconds: float) -> float:
-    env = gym.make(env_id)
+def single_env_rate(env_id: str, seconds: float, **kwargs: object) -> float:
+    env = gym.make(env_id, **kwargs)
     env.reset(seed=0)
     a = env.action_space.sample()
 
@@ -52,58 +54,75 @@ def single_env_rate(env_id: str, seconds: float) -> float:
     return rate(step, seconds)
 
 
-def batched_rates(n: int, seconds: float) -> tuple[float, float]:
-    """(env-steps/s of the SB3 VecEnv, env-steps/s of the bare simulator step)."""
-    venv = RideSB3VecEnv(n, "SeatDamper", seed=0, episode_s=60.0, warmup_s=1.0)
+def batched_rates(task: str, n: int, seconds: float, backend: str = "auto"
+                  ) -> tuple[float, float]:
+    """(env-steps/s of the SB3 VecEnv, env-steps/s of the bare product), best of three
+    alternating windows each."""
+    venv = RideSB3VecEnv(n, task, seed=0, full_state=True, backend=backend)
     venv.reset()
+    loads = {s["trailer_load"] for s in venv.reset_infos}
+    assert loads == {"loaded", "unloaded"}, loads  # both loads in the batch
     a = np.zeros((n, venv.action_space.shape[0]), np.float32)
 
     def env_step() -> None:
         venv.step_async(a)
         venv.step_wait()
 
-    sim = venv.core.sim
-    c = np.broadcast_to(venv.core.action_to_c(np.zeros((1, 1))), (n, 1)).copy()
+    x = np.random.default_rng(0).standard_normal((n, 30))
+    phi_t = np.ascontiguousarray(venv.core.sim.discrete.phi[0].T)
 
     def bare() -> None:
-        sim.step(command=c, n_steps=venv.core.n_sub)
+        for _ in range(venv.core.n_sub):
+            x @ phi_t
 
-    return rate(env_step, seconds, n), rate(bare, seconds, n)
+    env_best = bare_best = 0.0
+    for _ in range(3):
+        env_best = max(env_best, rate(env_step, seconds / 3, n))
+        bare_best = max(bare_best, rate(bare, seconds / 3, n))
+    return env_best, bare_best
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seconds", type=float, default=3.0, help="time per measurement (s)")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--backend", default="auto", choices=("auto", "numpy", "numba"),
+                    help="engine backend of the envs (default auto)")
+    ap.add_argument("--single-only", action="store_true", help="skip the batched part")
+    ap.add_argument("--batched-only", action="store_true", help="skip the single-env part")
     args = ap.parse_args()
     res: dict[str, object] = {"single": {}, "batched": {}}
     carts = []
-    for env_id in ENV_IDS:
-        # interleave the reference and the env (best of 3 windows each) against drift
-        c_best = r_best = 0.0
-        for _ in range(3):
-            c_best = max(c_best, rate_cartpole(args.seconds / 3))
-            r_best = max(r_best, single_env_rate(env_id, args.seconds / 3))
-        carts.append(c_best)
-        res["single"][env_id] = {"steps_per_s": r_best,  # type: ignore[index]
-                                 "cartpole_steps_per_s": c_best,
-                                 "ratio_to_cartpole": r_best / c_best}
-    cart = max(carts)
-    res["cartpole_steps_per_s"] = cart
-    for n in (256, 1024):
-        env_r, bare_r = batched_rates(n, args.seconds)
-        res["batched"][str(n)] = {"env_steps_per_s": env_r,  # type: ignore[index]
-                                  "bare_sim_steps_per_s": bare_r, "ratio": env_r / bare_r}
+    for env_id in ([] if args.batched_only else ENV_IDS):
+        for full in (False, True):
+            # interleave the reference and the env (best of 3 windows each) against drift
+            c_best = r_best = 0.0
+            for _ in range(3):
+                c_best = max(c_best, rate_cartpole(args.seconds / 3))
+                r_best = max(r_best, single_env_rate(env_id, args.seconds / 3,
+                                                     full_state=full, backend=args.backend))
+            carts.append(c_best)
+            key = env_id + (" full_state" if full else "")
+            res["single"][key] = {"steps_per_s": r_best,  # type: ignore[index]
+                                  "cartpole_steps_per_s": c_best,
+                                  "ratio_to_cartpole": r_best / c_best}
+    res["cartpole_steps_per_s"] = max(carts, default=0.0)
+    for task in ([] if args.single_only else ("SeatDamper", "AllDampers")):
+        for n in (256, 1024):
+            env_r, bare_r = batched_rates(task, n, args.seconds, args.backend)
+            res["batched"][f"{task} {n}"] = {  # type: ignore[index]
+                "env_steps_per_s": env_r, "bare_product_steps_per_s": bare_r,
+                "ratio": env_r / bare_r}
     if args.json:
         print(json.dumps(res, indent=2))
         return 0
     for env_id, d in res["single"].items():  # type: ignore[union-attr]
-        print(f"{env_id:35s} {d['steps_per_s']:12,.0f} steps/s  {d['ratio_to_cartpole']:.3f} of "
+        print(f"{env_id:46s} {d['steps_per_s']:12,.0f} steps/s  {d['ratio_to_cartpole']:.3f} of "
               f"CartPole-v1's {d['cartpole_steps_per_s']:,.0f} (target >= 0.15)")
-    for n, d in res["batched"].items():  # type: ignore[union-attr]
-        print(f"SB3 VecEnv, {n:>4s} envs               {d['env_steps_per_s']:12,.0f} env-steps/s"
-              f"  {d['ratio']:.3f} of the bare simulator step "
-              f"({d['bare_sim_steps_per_s']:,.0f}; target >= 0.5)")
+    for key, d in res["batched"].items():  # type: ignore[union-attr]
+        print(f"SB3 VecEnv {key:>16s} envs, full state {d['env_steps_per_s']:10,.0f} "
+              f"env-steps/s  {d['ratio']:.3f} of the bare product x @ Φᵀ ×10 "
+              f"({d['bare_product_steps_per_s']:,.0f}; target >= 0.25)")
     return 0
 
 

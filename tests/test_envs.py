@@ -146,7 +146,7 @@ def test_bad_actions_raise_or_clip_never_nan():
     obs, r, _, _, info = env.step(np.array([7.0], np.float32))
     assert info["action_clipped"] is True and np.all(np.isfinite(obs)) and np.isfinite(r)
     c_max = env.task.dampers[0].c_max_N_s_per_m
-    assert env.core.sim._cmd[0, 0] == pytest.approx(c_max)  # clipped to +1 = c_max
+    assert env.core.sim.command_N_s_per_m[0, 0] == pytest.approx(c_max)  # clipped to +1 = c_max
 
 
 def test_reset_options_fix_the_scenario_and_bad_options_are_named():
@@ -257,13 +257,15 @@ def test_vector_env_rejects_render_and_counts():
     assert ride_env.envs.TASKS["SeatDamper"].episode_steps == 2000
 
 
-@pytest.mark.parametrize(("task", "version"), [("SeatDamper", 0), ("AllDampers", 0),
-                                                ("AllDampers", 1)])
-def test_compiled_bookkeeping_equals_the_numpy_path(task, version):
-    fast = RideEnv(task, observation_version=version, **SHORT)
-    slow = RideEnv(task, observation_version=version, **SHORT)
-    assert fast.core._fast is not None
-    slow.core._fast = None  # force the numpy path
+@pytest.mark.parametrize(("task", "kw"), [
+    ("SeatDamper", {}), ("AllDampers", {}), ("AllDampers", {"observation_version": 1}),
+    ("AllDampers", {"full_state": True, "observation_version": 1}),
+    ("SeatDamper", {"sensor_noise": 0.05, "reward_weights": (1.0, 0.5)})])
+def test_backends_give_the_same_env(task, kw):
+    """Every observation mode, noise and reward weights: numba and numpy backends agree."""
+    fast = RideEnv(task, backend="numba", **kw, **SHORT)
+    slow = RideEnv(task, backend="numpy", **kw, **SHORT)
+    assert fast.core.sim.backend == "numba" and slow.core.sim.backend == "numpy"
     fast.reset(seed=9)
     slow.reset(seed=9)
     rng = np.random.default_rng(4)

@@ -23,7 +23,7 @@ def _names(task):
 
 
 def _run(task, n_steps, seed=3, action=None):
-    core = RideBatch(task, 1)
+    core = RideBatch(task, 1, record_samples=True)
     rngs = [np.random.default_rng(seed)]
     obs = [core.reset([0], rngs, [{"road": "iso_c", "speed_m_s": 25.0}])[0]]
     samples = []

@@ -163,13 +163,13 @@ class RideEnv(gym.Env[np.ndarray, np.ndarray]):
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 25}
 
     def __init__(self, task: str | RideTask = "SeatDamper", render_mode: str | None = None,
-                 **kwargs: Any) -> None:
+                 *, backend: str = "auto", **kwargs: Any) -> None:
         self.task = make_task(task, **kwargs)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r} is not allowed; allowed: "
                              f"{', '.join(self.metadata['render_modes'])} or None")
         self.render_mode = render_mode
-        self.core = RideBatch(self.task, 1)
+        self.core = RideBatch(self.task, 1, backend=backend)
         n = self.core.n_act
         self.action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
         self.observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (self.core.obs_dim,),
@@ -218,12 +218,13 @@ class RideVectorEnv(VectorEnv):
                                           "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs: int = 1, task: str | RideTask = "SeatDamper",
-                 render_mode: str | None = None, **kwargs: Any) -> None:
+                 render_mode: str | None = None, *, backend: str = "auto",
+                 **kwargs: Any) -> None:
         if render_mode is not None:
             raise ValueError("RideVectorEnv does not render; render a single RideEnv")
         self.task = make_task(task, **kwargs)
         self.num_envs = int(num_envs)
-        self.core = RideBatch(self.task, self.num_envs)
+        self.core = RideBatch(self.task, self.num_envs, backend=backend)
         n = self.core.n_act
         self.single_action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
         self.single_observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND,

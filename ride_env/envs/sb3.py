@@ -32,13 +32,15 @@ class RideSB3VecEnv(VecEnv):
         task: task name (``SeatDamper``, ``CabDampers``, ``FifthWheelDamper``,
             ``AllDampers``) or a :class:`~ride_env.envs.RideTask`.
         seed: seed of member 0 (member i: seed + i) for the first reset; None: random.
+        backend: the simulation engine's backend (``"auto"``, ``"numpy"``, ``"numba"``; see
+            :mod:`ride_env.sim.engine`).
         **kwargs: task fields to change (see :class:`~ride_env.envs.RideEnv`).
     """
 
     def __init__(self, num_envs: int = 1, task: str | RideTask = "SeatDamper",
-                 seed: int | None = None, **kwargs: Any) -> None:
+                 seed: int | None = None, *, backend: str = "auto", **kwargs: Any) -> None:
         self.task = make_task(task, **kwargs)
-        self.core = RideBatch(self.task, int(num_envs))
+        self.core = RideBatch(self.task, int(num_envs), backend=backend)
         obs_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (self.core.obs_dim,), np.float32)
         act_space = spaces.Box(-1.0, 1.0, (self.core.n_act,), np.float32)
         self.render_mode = None

@@ -514,6 +514,11 @@ class Simulator:
         return self._state.c.copy()
 
     @property
+    def command_N_s_per_m(self) -> FloatArray:
+        """(n_batch, n_dampers) the damper command held (N s/m)."""
+        return self._state.cmd.copy()
+
+    @property
     def c_min_N_s_per_m(self) -> FloatArray:
         """(n_dampers,) lowest coefficient of each semi-active damper (N s/m)."""
         return self._cmin.copy()
