@@ -42,7 +42,6 @@ from typing import Any
 import numpy as np
 
 from agents.evaluation import (
-    BASE_METRICS,
     STROKE_EXCEEDANCE_LIMIT,
     ControllerSpec,
     paired_change,
@@ -54,8 +53,9 @@ from agents.policies import policy_spec, shipped_policies
 from agents.tuning import controller_specs, load_tuned, make_spec
 from ride_env import iso2631
 from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
-from ride_env.envs.core import EVAL_SEED_BASE, evaluation_scenarios
+from ride_env.envs.scenarios import EVAL_SEED_BASE, evaluation_scenarios
 from ride_env.envs.tasks import TASKS, RideTask, make_task
+from ride_env.metrics import EXCEEDANCE, ISO_METRICS, STROKE_PEAK_RATIO, VDV_Z, metric
 from ride_env.road import bump
 
 __all__ = ["BUMP", "TABLE_METRICS", "benchmark", "markdown_report", "run_task"]
@@ -64,9 +64,13 @@ __all__ = ["BUMP", "TABLE_METRICS", "benchmark", "markdown_report", "run_task"]
 BUMP = {"delay_s": 1.0, "speed_m_s": 20.0, "length_m": 1.0, "height_m": 0.03,
         "duration_s": 4.0}
 
-#: Columns of the table (besides the target metric and the changes).
-TABLE_METRICS = ("a_wz_m_s2", "a_wx_m_s2", "a_v_m_s2", "trailer_a_wz_m_s2", "vdv_z_m_s175",
-                 "stroke_peak_ratio", "exceedance")
+_TABLE = (*ISO_METRICS, VDV_Z, STROKE_PEAK_RATIO, EXCEEDANCE)
+#: Columns of the table (besides the target metric and the changes): metric keys of
+#: :mod:`ride_env.metrics`.
+TABLE_METRICS: tuple[str, ...] = tuple(m.key for m in _TABLE)
+#: Their column heads.
+_HEADS = (*(m.short for m in ISO_METRICS), f"{VDV_Z.short} ({VDV_Z.unit})",
+          STROKE_PEAK_RATIO.short, f"{EXCEEDANCE.short} (%)")
 
 _RECORD = ("driver_vertical_acc", "driver_longitudinal_acc")
 _CACHE_VERSION = 1
@@ -251,11 +255,11 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
              f"stroke in at most {100 * STROKE_EXCEEDANCE_LIMIT:.1f} % of the samples.", ""]
     for res in results:
         tgt = res["target_metric"]
-        lab = BASE_METRICS[tgt][0]
+        lab = metric(tgt).label
         lines += [f"## {res['task']} (target: {lab})", "",
-                  f"| controller | {lab} (m/s²) | vs passive | vs best classical | headroom | "
-                  "a_wz | a_wx | a_v | trailer a_wz | VDV (m/s^1.75) | stroke peak/limit | "
-                  "beyond stroke (%) | power (W) | within limits |",
+                  f"| controller | {lab} ({metric(tgt).unit}) | vs passive | "
+                  "vs best classical | headroom | " + " | ".join(_HEADS)
+                  + " | power (W) | within limits |",
                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for row in res["rows"]:
             s = row["summary"]
@@ -265,8 +269,8 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
                      ("–" if row.get("headroom_share") is None
                       else f"{100 * row['headroom_share']:.0f} %"),
                      *(f"{s[k]['mean']:.3f}" for k in TABLE_METRICS[:5]),
-                     f"{s['stroke_peak_ratio']['mean']:.2f}",
-                     f"{100 * s['exceedance']['mean']:.2f}", f"{row['power_W']:.0f}",
+                     f"{s[STROKE_PEAK_RATIO.key]['mean']:.2f}",
+                     f"{100 * s[EXCEEDANCE.key]['mean']:.2f}", f"{row['power_W']:.0f}",
                      "yes" if row["within_stroke_limits"] else "no"]
             lines.append("| " + " | ".join(cells) + " |")
         v = res["verdict"]
@@ -302,7 +306,7 @@ def _plots(results: Sequence[Mapping[str, Any]], out: Path) -> list[Path]:
     for res in results:
         paths.append(plot_bars(res, out / f"bars_{res['task']}.png"))
         paths.append(plot_spectra(res, out / f"spectra_{res['task']}.png"))
-        paths.append(plot_bump(res, out / f"bump_{res['task']}.png"))
+        paths.append(plot_bump(res, out / f"bump_{res['task']}.png", BUMP))
     return paths
 
 

@@ -7,14 +7,16 @@ LQR of :mod:`agents.lqr`, a learned policy of :mod:`agents.policies`). It is des
 :class:`ControllerSpec`: a label, a factory that builds it for a
 :class:`~ride_env.envs.RideBatch`, and the observation it reads (``full_state``).
 
-Episodes are ``(seed, options)`` pairs (:func:`ride_env.envs.evaluation_scenarios` for the
-held-out benchmark roads, :func:`ride_env.envs.validation_scenarios` for tuning and model
-selection, :func:`training_scenarios` for anything else). Every member of the batch gets a
+Episodes are ``(seed, options)`` pairs (:mod:`ride_env.envs.scenarios`:
+:func:`~ride_env.envs.evaluation_scenarios` for the held-out benchmark roads,
+:func:`~ride_env.envs.validation_scenarios` for tuning and model selection,
+:func:`~ride_env.envs.training_scenarios` for anything else). Every member of the batch gets a
 generator ``numpy.random.default_rng(seed)`` — what ``RideEnv.reset(seed=seed)`` uses — so
 the roads, speeds and loads are the same for every controller (paired comparisons), and
 the observation kind does not change the physics.
 
-Per-episode metrics (:data:`METRICS`), all over the whole episode after the warm-up:
+Per-episode metrics (:data:`BASE_METRICS`, named in :mod:`ride_env.metrics`), all over the
+whole episode after the warm-up:
 
 * ``a_wz_m_s2``, ``a_wx_m_s2``, ``a_v_m_s2`` (driver Wk vertical, Wd longitudinal and
   √(a_wx² + a_wz²)), ``trailer_a_wz_m_s2``: ISO 2631-1 weighted RMS from the
@@ -45,6 +47,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from ride_env.envs.core import RideBatch
 from ride_env.envs.tasks import RideTask, make_task
+from ride_env.metrics import (
+    EPISODE_METRICS,
+    EXCEEDANCE,
+    ISO_KEYS,
+    REWARD,
+    STROKE_PEAK_RATIO,
+    VDV_Z,
+)
+from ride_env.metrics import labels as metric_labels
 
 __all__ = [
     "BASE_METRICS",
@@ -56,23 +67,14 @@ __all__ = [
     "paired_change",
     "rollout",
     "summarize",
-    "training_scenarios",
     "within_stroke_limits",
 ]
 
 FloatArray = NDArray[np.float64]
 
-#: Whole-vehicle metrics of every episode: key -> (label, unit).
-BASE_METRICS: dict[str, tuple[str, str]] = {
-    "a_wz_m_s2": ("driver a_wz (Wk)", "m/s²"),
-    "a_wx_m_s2": ("driver a_wx (Wd)", "m/s²"),
-    "a_v_m_s2": ("driver a_v", "m/s²"),
-    "trailer_a_wz_m_s2": ("trailer a_wz (Wk)", "m/s²"),
-    "vdv_z_m_s175": ("driver VDV (Wk)", "m/s^1.75"),
-    "stroke_peak_ratio": ("max stroke peak / usable stroke", "1"),
-    "exceedance": ("max fraction of samples beyond the usable stroke", "1"),
-    "reward": ("mean reward per step", "1"),
-}
+#: Whole-vehicle metrics of every episode: key -> (label, unit)
+#: (:data:`ride_env.metrics.EPISODE_METRICS`).
+BASE_METRICS: dict[str, tuple[str, str]] = metric_labels(EPISODE_METRICS)
 
 #: Per-damper metrics: suffix -> (label, unit); the key is ``<element>_<suffix>``.
 DAMPER_METRICS: dict[str, tuple[str, str]] = {
@@ -88,9 +90,6 @@ DAMPER_METRICS: dict[str, tuple[str, str]] = {
 #: the held-out samples (poor roads at high speed), so a zero tolerance would rule out
 #: the passive vehicle itself.
 STROKE_EXCEEDANCE_LIMIT = 0.005
-
-#: Seeds of :func:`training_scenarios` start here (below the validation seeds).
-TRAINING_SEED_BASE = 10_000
 
 
 class Controller(Protocol):
@@ -125,18 +124,6 @@ class ControllerSpec:
     params: Mapping[str, Any] = field(default_factory=dict)
     vehicle_task: str | None = None
     observation_version: int | None = None
-
-
-def training_scenarios(n: int, task: RideTask, seed_base: int = TRAINING_SEED_BASE
-                       ) -> list[tuple[int, dict[str, Any]]]:
-    """``n`` episodes on training seeds (``seed_base + i``), cycling roads × loads × speeds
-    like :func:`ride_env.envs.evaluation_scenarios`."""
-    from ride_env.envs.core import VALIDATION_SEED_BASE, _scenarios
-
-    if seed_base + n > VALIDATION_SEED_BASE:
-        raise ValueError(f"training seeds must stay below {VALIDATION_SEED_BASE}, got "
-                         f"{seed_base} + {n}")
-    return _scenarios(n, task, seed_base)
 
 
 @dataclass
@@ -237,20 +224,15 @@ def rollout(task: RideTask | str, spec: ControllerSpec,
             progress(k + 1)
     n_samples = task.episode_steps * task.steps_per_action
     dt = 1.0 / task.physics_hz
-    m: dict[str, FloatArray] = {
-        "a_wz_m_s2": np.asarray(info["a_wz_m_s2"], dtype=float).copy(),
-        "a_wx_m_s2": np.asarray(info["a_wx_m_s2"], dtype=float).copy(),
-        "a_v_m_s2": np.asarray(info["a_v_m_s2"], dtype=float).copy(),
-        "trailer_a_wz_m_s2": np.asarray(info["trailer_a_wz_m_s2"], dtype=float).copy(),
-        "vdv_z_m_s175": (sum4 * dt) ** 0.25,
-    }
+    m: dict[str, FloatArray] = {k: np.asarray(info[k], dtype=float).copy() for k in ISO_KEYS}
+    m[VDV_Z.key] = (sum4 * dt) ** 0.25
     rms = np.sqrt(sum_sq / n_samples)
     frac = over / n_samples
     power = energy / n_samples
     lim = limit[0, :, 0]
-    m["stroke_peak_ratio"] = (peak / lim).max(axis=1)
-    m["exceedance"] = frac.max(axis=1)
-    m["reward"] = reward / task.episode_steps
+    m[STROKE_PEAK_RATIO.key] = (peak / lim).max(axis=1)
+    m[EXCEEDANCE.key] = frac.max(axis=1)
+    m[REWARD.key] = reward / task.episode_steps
     for j, e in enumerate(elements):
         m[f"{e}_stroke_rms_m"] = rms[:, j]
         m[f"{e}_stroke_peak_m"] = peak[:, j]

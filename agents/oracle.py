@@ -71,6 +71,7 @@ from ride_env._io import atomic_write_json, to_jsonable
 from ride_env.envs.core import RideBatch
 from ride_env.envs.tasks import RideTask, make_task
 from ride_env.iso2631 import discrete_weighting_sos, sos_state_space
+from ride_env.metrics import A_V, A_WX, A_WZ, EXCEEDANCE
 from ride_env.model import N_DOF
 from ride_env.sim.discretize import output_matrices, unique_members
 from ride_env.sim.road_input import RoadReader
@@ -99,7 +100,7 @@ Scenarios = Sequence[tuple[int, Mapping[str, Any]]]
 ORACLE_KIND = "oracle"
 ORACLE_LABEL = "oracle (clairvoyant)"
 #: comfort weights (w_z, w_x) of a_wz² and a_wx² per target metric
-_COMFORT_WEIGHTS = {"a_wz_m_s2": (1.0, 0.0), "a_v_m_s2": (1.0, 1.0), "a_wx_m_s2": (0.0, 1.0)}
+_COMFORT_WEIGHTS = {A_WZ.key: (1.0, 0.0), A_V.key: (1.0, 1.0), A_WX.key: (0.0, 1.0)}
 _CACHE_VERSION = "oracle-v1"
 _N_STATES = 2 * N_DOF
 
@@ -400,7 +401,7 @@ def _as_task(task: RideTask | str) -> RideTask:
 
 def _comfort_weights(task: RideTask) -> tuple[float, float]:
     if task.target_metric not in _COMFORT_WEIGHTS:
-        raise ValueError(f"the oracle optimises a_wz_m_s2, a_wx_m_s2 or a_v_m_s2; task "
+        raise ValueError(f"the oracle optimises {', '.join(_COMFORT_WEIGHTS)}; task "
                          f"{task.name!r} targets {task.target_metric!r}")
     return _COMFORT_WEIGHTS[task.target_metric]
 
@@ -1002,7 +1003,7 @@ def compute_oracle(task: RideTask | str, scenarios: Scenarios, *,
     pen = np.full(len(scen), float(penalty))
     for attempt in range(max_retries + 1):
         replay = rollout(task, replay_spec(actions, ORACLE_LABEL, ORACLE_KIND), scen)
-        exc = np.asarray(replay.metrics["exceedance"], dtype=float)
+        exc = np.asarray(replay.metrics[EXCEEDANCE.key], dtype=float)
         bad = np.flatnonzero(exc > STROKE_EXCEEDANCE_LIMIT)
         if bad.size == 0 or attempt == max_retries:
             break

@@ -30,6 +30,7 @@ from agents.evaluation import rollout
 from agents.tuning import PREVIEW_FAMILIES, default_params, load_tuned, make_spec, physics_twin
 from ride_env.envs.core import RideBatch
 from ride_env.envs.tasks import RideTask, make_task
+from ride_env.metrics import metric
 
 __all__ = ["FACTORS", "KNOBS", "front", "interpolate_front", "pareto_task", "plot_fronts"]
 
@@ -171,7 +172,7 @@ def plot_fronts(res: Mapping[str, Any], path: Any) -> Any:
     if shown:
         ax.set_ylim(min(shown) - 0.03, min(max(shown), 1.1) + 0.03)
     ax.set_xlabel(f"time beyond the usable stroke, largest damper (%; {floor} % = never)")
-    ax.set_ylabel(f"{res['target_metric']} / passive (paired mean)")
+    ax.set_ylabel(f"{metric(res['target_metric']).label} / passive (paired mean)")
     ax.set_title(f"{res['task']}: comfort against stroke exceedance, per controller family "
                  "(lines: fronts)", fontsize=10)
     ax.grid(True, alpha=0.3, which="both")

@@ -12,14 +12,13 @@ from typing import Any
 
 import numpy as np
 
-from agents.evaluation import BASE_METRICS
+from ride_env.metrics import A_V, A_WX, A_WZ, STROKE_PEAK_RATIO, TRAILER_A_WZ, VDV_Z
 from ride_env.plots import new_figure, save_figure
 from ride_env.plots.analysis import plot_band_spectra
 
 __all__ = ["plot_bars", "plot_bump", "plot_spectra"]
 
-_BAR_METRICS = ("a_wz_m_s2", "a_wx_m_s2", "a_v_m_s2", "trailer_a_wz_m_s2", "vdv_z_m_s175",
-                "stroke_peak_ratio")
+_BAR_METRICS = (A_WZ, A_WX, A_V, TRAILER_A_WZ, VDV_Z, STROKE_PEAK_RATIO)
 
 
 def _highlight(res: Mapping[str, Any]) -> list[Mapping[str, Any]]:
@@ -34,22 +33,22 @@ def plot_bars(res: Mapping[str, Any], path: str | Path) -> Path:
     labels = [r["label"] for r in rows]
     fig, axes = new_figure(2, 4, figsize=(16, 7.5))
     axes = axes.ravel()
-    metrics = [*_BAR_METRICS, "power"]
+    metrics = [*_BAR_METRICS, None]  # None: the power panel
     y = np.arange(len(rows))
     colours = ["tab:red" if r["kind"] == "learned" else "tab:purple" if r["kind"] == "oracle"
                else "tab:green" if r["label"] ==
                res.get("best_classical") else "tab:gray" if r["kind"] in ("passive",
                                                                          "reference")
                else "tab:blue" for r in rows]
-    for ax, key in zip(axes, metrics, strict=False):
-        if key == "power":
+    for ax, mt in zip(axes, metrics, strict=False):
+        if mt is None:
             vals = [r["power_W"] for r in rows]
             err = None
             title, unit = "dissipated power (all dampers)", "W"
         else:
-            vals = [r["summary"][key]["mean"] for r in rows]
-            err = [r["summary"][key]["ci"] for r in rows]
-            title, unit = BASE_METRICS[key]
+            vals = [r["summary"][mt.key]["mean"] for r in rows]
+            err = [r["summary"][mt.key]["ci"] for r in rows]
+            title, unit = mt.label, mt.unit
         ax.barh(y, vals, xerr=err, color=colours, capsize=3)
         ax.set_yticks(y, labels if ax in (axes[0], axes[4]) else [""] * len(rows), fontsize=8)
         ax.invert_yaxis()
@@ -75,8 +74,13 @@ def plot_spectra(res: Mapping[str, Any], path: str | Path) -> Path:
     return save_figure(fig, path)
 
 
-def plot_bump(res: Mapping[str, Any], path: str | Path) -> Path:
-    """Driver vertical acceleration and the first damper's stroke over a bump."""
+def plot_bump(res: Mapping[str, Any], path: str | Path,
+              bump: Mapping[str, float] | None = None) -> Path:
+    """Driver vertical acceleration and the first damper's stroke over a bump.
+
+    ``bump``: the bump's ``height_m``, ``length_m`` and ``speed_m_s`` for the title
+    (:data:`agents.benchmark.BUMP`; passed in, so that the plots do not import the
+    benchmark)."""
     rows = _highlight(res)
     fig, (a1, a2) = new_figure(2, 1, figsize=(10, 6), sharex=True)
     for r in rows:
@@ -92,8 +96,8 @@ def plot_bump(res: Mapping[str, Any], path: str | Path) -> Path:
     for a in (a1, a2):
         a.grid(True, alpha=0.3)
         a.legend(fontsize=7)
-    from agents.benchmark import BUMP
-
-    fig.suptitle(f"{res['task']}: {1000 * BUMP['height_m']:.0f} mm × {BUMP['length_m']:g} m "
-                 f"bump at {BUMP['speed_m_s']:g} m/s on a smooth highway (loaded)")
+    what = ("a bump" if bump is None else
+            f"{1000 * bump['height_m']:.0f} mm × {bump['length_m']:g} m bump at "
+            f"{bump['speed_m_s']:g} m/s")
+    fig.suptitle(f"{res['task']}: {what} on a smooth highway (loaded)")
     return save_figure(fig, path)

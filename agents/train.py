@@ -115,8 +115,10 @@ import yaml
 
 from ride_env._io import atomic_write_bytes, atomic_write_json, atomic_write_text
 from ride_env.config import ConfigError, config_dir
-from ride_env.envs.core import VALIDATION_SEED_BASE, RideBatch, validation_scenarios
+from ride_env.envs.core import RideBatch
+from ride_env.envs.scenarios import VALIDATION_SEED_BASE, validation_scenarios
 from ride_env.envs.tasks import OBSERVATION_VERSIONS, TASKS, RideTask, make_task
+from ride_env.metrics import A_V, A_WX, A_WZ, REWARD, TRAILER_A_WZ
 
 if TYPE_CHECKING:
     from stable_baselines3.common.base_class import BaseAlgorithm
@@ -148,7 +150,7 @@ ALGOS = ("ppo", "sac", "td3")
 ACTIVATIONS = {"tanh": "Tanh", "relu": "ReLU", "elu": "ELU", "leaky_relu": "LeakyReLU",
                "gelu": "GELU", "silu": "SiLU"}
 #: The ISO 2631-1 weighted RMS metrics evaluated on the validation roads (m/s²).
-METRICS = ("a_wz_m_s2", "a_v_m_s2", "trailer_a_wz_m_s2", "a_wx_m_s2")
+METRICS = (A_WZ.key, A_V.key, TRAILER_A_WZ.key, A_WX.key)
 POLICIES = ("MlpPolicy",)
 OFF_POLICY = ("sac", "td3")
 
@@ -812,7 +814,7 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     r = rollout(task, spec, validation_scenarios(episodes, task))
     out = {k: float(np.mean(r.metrics[k])) for k in METRICS}
     out["exceedance"] = max(float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements)
-    out["return"] = float(np.mean(r.metrics["reward"]) * task.episode_steps)
+    out["return"] = float(np.mean(r.metrics[REWARD.key]) * task.episode_steps)
     out["target"] = out[task.target_metric]
     return out
 

@@ -44,7 +44,8 @@ from agents.evaluation import (
 )
 from agents.iso_lqr import AdaptiveISOLQR, ClippedISOLQR, PreviewISOLQR
 from agents.lqr import ClippedLQR
-from ride_env.envs.core import RideBatch, validation_scenarios
+from ride_env.envs.core import RideBatch
+from ride_env.envs.scenarios import validation_scenarios
 from ride_env.envs.tasks import TASKS, RideTask, make_task
 
 __all__ = ["FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "TUNING_EXCEEDANCE_LIMIT",

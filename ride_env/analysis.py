@@ -24,6 +24,7 @@ import numpy as np
 from ride_env import iso2631
 from ride_env.config import VehicleConfig
 from ride_env.frequency import FrequencyResponse, frequency_response
+from ride_env.metrics import A_V, A_WX, A_WZ, RIDE_OUTPUTS
 from ride_env.model import VehicleModel, build_model
 from ride_env.road import road_psd
 
@@ -39,12 +40,7 @@ __all__ = [
 METHODS = ("thesis_bands", "exact")
 AnalysisMethod = Literal["thesis_bands", "exact"]
 
-#: Outputs every ride analysis evaluates.
-RIDE_OUTPUTS: tuple[str, ...] = (
-    "driver_vertical_acc", "driver_longitudinal_acc", "trailer_vertical_acc",
-    "fifth_wheel_stroke", "wheel_force1", "wheel_force2", "wheel_force3", "wheel_force4",
-    "wheel_force5",
-)
+# RIDE_OUTPUTS (the outputs every ride analysis evaluates) lives in ride_env.metrics.
 
 
 def analysis_grid_hz(method: AnalysisMethod, f_lo_hz: float = 0.1, f_hi_hz: float = 50.0,
@@ -104,11 +100,11 @@ class RideMetrics:
             "method": self.method,
             "speed_m_s": float(self.speed_m_s[i]),
             "road": self.road[i],
-            "driver": {"a_wz_m_s2": float(self.driver_a_wz[i]),
-                       "a_wx_m_s2": float(self.driver_a_wx[i]),
-                       "a_v_m_s2": float(self.driver_a_v[i]),
+            "driver": {A_WZ.key: float(self.driver_a_wz[i]),
+                       A_WX.key: float(self.driver_a_wx[i]),
+                       A_V.key: float(self.driver_a_v[i]),
                        "comfort": self.comfort[i]},
-            "trailer": {"a_wz_m_s2": float(self.trailer_a_wz[i])},
+            "trailer": {A_WZ.key: float(self.trailer_a_wz[i])},
             "fifth_wheel_stroke_rms_m": float(self.fifth_wheel_stroke_rms_m[i]),
             "wheel_force_rms_N": (None if self.wheel_force_rms_N is None
                                   else [float(v) for v in self.wheel_force_rms_N[i]]),

@@ -554,9 +554,16 @@ def combined(
     """Vibration total value ``a_v = √(kx²a_wx² + ky²a_wy² + kz²a_wz²)`` (m/s²).
 
     Comfort on a seat: ``kx = ky = kz = 1`` (health: ``kx = ky = 1.4``). Broadcasts.
+    This is the package's one a_v formula (:func:`ride_env.metrics.iso_metrics`, the
+    simulator, the envs and the analysis use it).
     """
-    ax, ay, az = (np.asarray(v, dtype=float) for v in (a_wx, a_wy, a_wz))
-    return np.sqrt((kx * ax) ** 2 + (ky * ay) ** 2 + (kz * az) ** 2)
+    ax, az = np.asarray(a_wx, dtype=float), np.asarray(a_wz, dtype=float)
+    sx, sz = (ax * ax if kx == 1.0 else (kx * ax) ** 2), (az * az if kz == 1.0 else
+                                                         (kz * az) ** 2)
+    if np.ndim(a_wy) == 0 and float(a_wy) == 0.0:  # no lateral axis: the same sum, faster
+        return np.sqrt(sx + sz)
+    ay = np.asarray(a_wy, dtype=float)
+    return np.sqrt(sx + (ky * ay) ** 2 + sz)
 
 
 COMFORT_CLASSES: tuple[str, ...] = (

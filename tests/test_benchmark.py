@@ -15,7 +15,6 @@ from agents.benchmark import run_task
 from agents.evaluation import paired_change, rollout
 from agents.policies import LearnedPolicy, load_policy, policy_spec
 from agents.tuning import make_spec
-from ride_env.cli import main
 from ride_env.envs import make_task, validation_scenarios
 
 TINY = {"episode_s": 0.5, "warmup_s": 0.5}
@@ -93,14 +92,14 @@ def test_residual_policy_is_base_plus_scaled_output(tmp_path):
                                rtol=1e-6, atol=1e-6)
 
 
-def test_benchmark_tiny(tmp_path):
+def test_benchmark_tiny(tmp_path, cli):
     pol_root = tmp_path / "policies"
     save_untrained_policy(pol_root / "SeatDamper")
     out = tmp_path / "bench"
     argv = ["benchmark", "--tasks", "SeatDamper", "FifthWheelDamper", "--episodes", "2",
             "--episode-s", "0.5", "--out", str(out), "--policies", str(pol_root),
             "--no-progress"]
-    assert main(argv) == 0
+    assert cli(argv) == 0
     for f in ("benchmark.md", "benchmark.json", "bars_SeatDamper.png",
               "spectra_SeatDamper.png", "bump_FifthWheelDamper.png"):
         assert (out / f).stat().st_size > 0
@@ -140,20 +139,20 @@ def test_benchmark_tiny(tmp_path):
     assert (dest / "benchmark.md").read_text() == md
     assert (dest / "bars_SeatDamper.png").read_bytes() == (out / "bars_SeatDamper.png").read_bytes()
     # the cache: a second run reads the rollouts back and gives the same numbers
-    assert main([*argv, "--no-plots"]) == 0
+    assert cli([*argv, "--no-plots"]) == 0
     doc2 = json.loads((out / "benchmark.json").read_text())
     assert doc2["tasks"][0]["rows"] == doc["tasks"][0]["rows"]
 
 
-def test_benchmark_bad_input(tmp_path, capsys):
-    assert main(["benchmark", "--tasks", "Seat", "--out", str(tmp_path)]) == 2
+def test_benchmark_bad_input(tmp_path, capsys, cli):
+    assert cli(["benchmark", "--tasks", "Seat", "--out", str(tmp_path)]) == 2
     assert "unknown task 'Seat'" in capsys.readouterr().err
-    assert main(["benchmark", "--tasks", "SeatDamper", "--episodes", "1",
+    assert cli(["benchmark", "--tasks", "SeatDamper", "--episodes", "1",
                  "--out", str(tmp_path)]) == 2
     assert "episodes must be >= 2" in capsys.readouterr().err
-    assert main(["benchmark", "--held-out-set", "0", "--out", str(tmp_path)]) == 2
+    assert cli(["benchmark", "--held-out-set", "0", "--out", str(tmp_path)]) == 2
     assert "--held-out-set must be >= 1" in capsys.readouterr().err
-    assert main(["benchmark", "--episode-s", "0", "--out", str(tmp_path)]) == 2
+    assert cli(["benchmark", "--episode-s", "0", "--out", str(tmp_path)]) == 2
     assert "--episode-s must be > 0" in capsys.readouterr().err
 
 

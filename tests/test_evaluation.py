@@ -15,13 +15,18 @@ from agents.evaluation import (
     paired_change,
     rollout,
     summarize,
-    training_scenarios,
     within_stroke_limits,
 )
 from agents.lqr import ClippedLQR, lqr_gain
 from agents.tuning import make_spec, tune_controller
-from ride_env.envs import RideEnv, evaluation_scenarios, make_task, validation_scenarios
-from ride_env.envs.core import EVAL_SEED_BASE, VALIDATION_SEED_BASE
+from ride_env.envs import RideEnv, make_task
+from ride_env.envs.scenarios import (
+    EVAL_SEED_BASE,
+    VALIDATION_SEED_BASE,
+    evaluation_scenarios,
+    training_scenarios,
+    validation_scenarios,
+)
 from ride_env.model import N_DOF, output_table
 from ride_env.road import bump
 

@@ -279,9 +279,8 @@ def test_sac_interrupted_by_ctrl_c_resumes_with_its_replay_buffer(tmp_path, monk
 # --------------------------------------------------------------------------- CLI
 
 
-def test_cli_train_end_to_end(tmp_path, monkeypatch, capsys):
-    from ride_env.cli import main
-
+def test_cli_train_end_to_end(tmp_path, monkeypatch, capsys, cli):
+    main = cli
     raw = tiny("ppo", timesteps=512).to_dict()
     raw["eval"]["freq_steps"] = 0  # validation at the end only
     path = write_yaml(tmp_path / "tiny.yaml", raw)
@@ -314,7 +313,12 @@ def test_cli_train_end_to_end(tmp_path, monkeypatch, capsys):
 
 
 def test_other_commands_do_not_import_torch_or_the_training_code():
-    code = ("import sys; from ride_env.cli import build_parser; build_parser(); "
+    code = ("import sys, tomllib; from importlib.metadata import EntryPoint; "
+            "from ride_env.cli import build_parser; "
+            "eps = tomllib.load(open('pyproject.toml', 'rb'))['project']['entry-points']"
+            "['ride_env.commands']; "
+            "p = build_parser([EntryPoint(k, v, 'ride_env.commands') for k, v in eps.items()]); "
+            "assert {'train', 'benchmark'} <= set(p._subparsers._group_actions[0].choices); "
             "print(sorted(m for m in ('torch', 'stable_baselines3', 'agents.train') "
             "if m in sys.modules))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -13,6 +13,7 @@ from ride_env._io import atomic_write_json, to_jsonable
 from ride_env.analysis import METHODS, ride_metrics
 from ride_env.commands import add_config_arguments, config_from_args
 from ride_env.config import VehicleConfig
+from ride_env.metrics import A_V, A_WX, A_WZ
 from ride_env.modal import modal_analysis
 from ride_env.model import build_model
 from ride_env.static import static_analysis
@@ -73,14 +74,11 @@ def format_report(d: dict[str, Any]) -> str:
         f"ride-env analysis of {d['config']!r}: {d['road']} at {d['speed_m_s']:.2f} m/s",
         "",
         f"{'ISO 2631-1 weighted RMS (m/s^2)':34s} {d['method']:>14s} {o['method']:>14s}",
-        f"{'  driver vertical a_wz (Wk)':34s} {d['driver']['a_wz_m_s2']:14.4f} "
-        f"{o['driver']['a_wz_m_s2']:14.4f}",
-        f"{'  driver longitudinal a_wx (Wd)':34s} {d['driver']['a_wx_m_s2']:14.4f} "
-        f"{o['driver']['a_wx_m_s2']:14.4f}",
-        f"{'  driver combined a_v':34s} {d['driver']['a_v_m_s2']:14.4f} "
-        f"{o['driver']['a_v_m_s2']:14.4f}",
-        f"{'  trailer CG vertical a_wz (Wk)':34s} {d['trailer']['a_wz_m_s2']:14.4f} "
-        f"{o['trailer']['a_wz_m_s2']:14.4f}",
+        *(f"{'  ' + text:34s} {d[part][m.key]:14.4f} {o[part][m.key]:14.4f}"
+          for text, part, m in (("driver vertical a_wz (Wk)", "driver", A_WZ),
+                                ("driver longitudinal a_wx (Wd)", "driver", A_WX),
+                                ("driver combined a_v", "driver", A_V),
+                                ("trailer CG vertical a_wz (Wk)", "trailer", A_WZ))),
         f"  comfort (ISO 2631-1 Annex C): {d['driver']['comfort']}",
         f"  fifth-wheel stroke RMS: {d['fifth_wheel_stroke_rms_m']:.3e} m",
         "  wheel-force RMS (N): " + ", ".join(f"{v:.0f}" for v in d["wheel_force_rms_N"]),

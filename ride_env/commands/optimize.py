@@ -8,6 +8,7 @@ from typing import Any
 
 from ride_env._io import atomic_write_json, to_jsonable
 from ride_env.commands.sweep import add_common_arguments, constraints_from, load_base
+from ride_env.metrics import A_V, A_WX, A_WZ, TRAILER_A_WZ
 
 _EPILOG = """\
 variables: KEY=LO:HI (numeric config keys; repeat --vary for several)
@@ -62,10 +63,9 @@ def format_report(d: dict[str, Any], config: str) -> str:
         lines.append(f"    {k} = {v:.6g}{rng}")
     m, b0 = d["metrics"], d["base"]
     lines.append(f"  {'':32s} {'base':>11s} {'optimum':>11s}")
-    for key, label in (("J", "J"), ("driver_a_v_m_s2", "driver a_v (m/s^2)"),
-                       ("driver_a_wz_m_s2", "driver a_wz (m/s^2)"),
-                       ("driver_a_wx_m_s2", "driver a_wx (m/s^2)"),
-                       ("trailer_a_wz_m_s2", "trailer a_wz (m/s^2)"),
+    iso = [(mt.study_key, f"{mt.label} ({mt.ascii_unit})") for mt in (A_V, A_WZ, A_WX,
+                                                                      TRAILER_A_WZ)]
+    for key, label in (("J", "J"), *iso,
                        ("fifth_wheel_stroke_rms_m", "fifth-wheel stroke RMS (m)"),
                        ("max_abs_ride_height_change_m", "max |ride height change| (m)")):
         lines.append(f"  {label:32s} {b0[key]:11.4g} {m[key]:11.4g}")

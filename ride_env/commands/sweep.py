@@ -12,6 +12,7 @@ from ride_env._io import atomic_write_json, to_jsonable
 from ride_env.analysis import METHODS
 from ride_env.commands import add_config_arguments, config_from_args
 from ride_env.config import VehicleConfig
+from ride_env.metrics import A_V, A_WX, A_WZ, TRAILER_A_WZ
 from ride_env.static import LOAD_LIMITS_LB
 
 _EPILOG = """\
@@ -96,9 +97,9 @@ def _fmt_point(p: dict[str, Any] | None) -> list[str]:
         return ["    none: every point violates a constraint"]
     lines = [f"    {k} = {v:.6g}" if isinstance(v, float) else f"    {k} = {v}"
              for k, v in p["values"].items()]
-    lines.append(f"    J = {p['J']:.4f}; driver a_v {p['driver_a_v_m_s2']:.4f} m/s^2 "
-                 f"(a_wz {p['driver_a_wz_m_s2']:.4f}, a_wx {p['driver_a_wx_m_s2']:.4f}); "
-                 f"trailer a_wz {p['trailer_a_wz_m_s2']:.4f} m/s^2")
+    v, wz, wx, tz = (p[m.study_key] for m in (A_V, A_WZ, A_WX, TRAILER_A_WZ))
+    lines.append(f"    J = {p['J']:.4f}; driver a_v {v:.4f} m/s^2 "
+                 f"(a_wz {wz:.4f}, a_wx {wx:.4f}); trailer a_wz {tz:.4f} m/s^2")
     lines.append(f"    max |ride height change| {1000 * p['max_abs_ride_height_change_m']:.1f} mm;"
                  f" fifth-wheel stroke RMS {p['fifth_wheel_stroke_rms_m']:.3g} m; axle loads "
                  + ", ".join(f"{v:,.0f}" for v in p["axle_load_lb"]) + " lb")
@@ -120,10 +121,11 @@ def format_report(d: dict[str, Any]) -> str:
     if d["links"]:
         lines.append("  links: " + "; ".join(d["links"]))
     r = d["reference"]
-    lines.append(f"  reference of J and ride height: {r['config']} (a_v {r['driver_a_v_m_s2']:.4f}"
-                 f" m/s^2, trailer a_wz {r['trailer_a_wz_m_s2']:.4f} m/s^2, J = 1)")
-    lines.append(f"  base: driver a_v {b['driver_a_v_m_s2']:.4f} m/s^2, trailer a_wz "
-                 f"{b['trailer_a_wz_m_s2']:.4f} m/s^2, J = {b['J']:.4f}"
+    av, tz = A_V.study_key, TRAILER_A_WZ.study_key
+    lines.append(f"  reference of J and ride height: {r['config']} (a_v {r[av]:.4f}"
+                 f" m/s^2, trailer a_wz {r[tz]:.4f} m/s^2, J = 1)")
+    lines.append(f"  base: driver a_v {b[av]:.4f} m/s^2, trailer a_wz "
+                 f"{b[tz]:.4f} m/s^2, J = {b['J']:.4f}"
                  + ("" if b["feasible"] else "; base violates " + ", ".join(b["violated"])))
     lims = d["constraints"]["limits"]
     lines.append("  constraints: " + (", ".join(f"{k} <= {v:g}" for k, v in lims.items())

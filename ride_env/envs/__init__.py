@@ -4,25 +4,33 @@
 * :class:`RideVectorEnv`: the native Gymnasium ``VectorEnv`` (``gym.make_vec``);
 * ``ride_env.envs.sb3.RideSB3VecEnv``: the native Stable-Baselines3 ``VecEnv``
   (imported on use, it needs stable-baselines3);
-* :class:`RideTask`, :data:`TASKS`: the presets; :func:`evaluation_scenarios`: held-out
-  evaluation episodes.
+* :class:`RideTask`, :data:`TASKS`: the presets;
+* :mod:`ride_env.envs.scenarios`: the training / validation / held-out seed ranges
+  (:data:`TRAINING_SEED_BASE`, :data:`VALIDATION_SEED_BASE`, :data:`EVAL_SEED_BASE`,
+  :data:`HELD_OUT_SET_STRIDE`, :func:`seed_split`) and their episode lists
+  (:func:`training_scenarios`, :func:`validation_scenarios`, :func:`evaluation_scenarios`).
 """
 
-from ride_env.envs.core import (
+from ride_env.envs.core import RideBatch, observation_table
+from ride_env.envs.gym_env import RideEnv, RideVectorEnv
+from ride_env.envs.scenarios import (
     EVAL_SEED_BASE,
+    HELD_OUT_SET_STRIDE,
+    TRAINING_SEED_BASE,
     VALIDATION_SEED_BASE,
-    RideBatch,
     evaluation_scenarios,
-    observation_table,
+    seed_split,
+    training_scenarios,
     validation_scenarios,
 )
-from ride_env.envs.gym_env import RideEnv, RideVectorEnv
 from ride_env.envs.tasks import DEFAULT_DAMPERS, TASKS, DamperSpec, RideTask, make_task
 
 __all__ = [
     "DEFAULT_DAMPERS",
     "EVAL_SEED_BASE",
+    "HELD_OUT_SET_STRIDE",
     "TASKS",
+    "TRAINING_SEED_BASE",
     "VALIDATION_SEED_BASE",
     "DamperSpec",
     "RideBatch",
@@ -33,6 +41,8 @@ __all__ = [
     "make_task",
     "observation_table",
     "register_envs",
+    "seed_split",
+    "training_scenarios",
     "validation_scenarios",
 ]
 

@@ -28,6 +28,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ride_env.config import load_config
+from ride_env.envs.scenarios import (  # the seed ranges live there; re-exported
+    EVAL_SEED_BASE,
+    HELD_OUT_SET_STRIDE,
+    VALIDATION_SEED_BASE,
+    evaluation_scenarios,
+    validation_scenarios,
+)
 from ride_env.envs.tasks import RideTask
 from ride_env.model import COORDINATES, N_AXLES, N_DOF, build_model
 from ride_env.road import ROAD_NAMES
@@ -46,13 +53,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-
-#: Seeds at and above this value are reserved for the held-out evaluation roads of the
-#: benchmark (never train, tune or select models on them).
-EVAL_SEED_BASE = 1_000_000
-#: Seeds in [VALIDATION_SEED_BASE, EVAL_SEED_BASE) are validation roads (evaluation during
-#: training, model selection, tuning); training seeds lie below it.
-VALIDATION_SEED_BASE = 500_000
 
 #: Reset options a user may fix.
 RESET_OPTIONS = ("road", "speed_m_s", "trailer_load")
@@ -153,60 +153,6 @@ def observation_table(task: RideTask) -> tuple[ObservationSpec, ...]:
                                     f"previous action of the {d.element} damper", "1", 1.0,
                                     False))
     return tuple(rows)
-
-
-#: Seed offset of each further held-out set (set k starts at EVAL_SEED_BASE + (k−1)·this).
-HELD_OUT_SET_STRIDE = 100_000
-#: Speeds of held-out set k: lo + (i + frac((k−1)·this))·(hi − lo)/5, i < 5 (0.382: none of
-#: them coincides with set 1's lo + i·(hi − lo)/4 or with another set's for small k).
-_SPEED_SHIFT = 0.382
-
-
-def _scenarios(n: int, task: RideTask | None, seed_base: int, speed_shift: float = 0.0
-               ) -> list[tuple[int, dict[str, Any]]]:
-    from ride_env.envs.tasks import TASKS
-
-    task = task or TASKS["SeatDamper"]
-    lo, hi = task.speed_range_m_s
-    speeds = (np.linspace(lo, hi, 5) if speed_shift == 0.0 else
-              np.round(lo + (np.arange(5) + speed_shift) * (hi - lo) / 5.0, 6))
-    out = []
-    for i in range(int(n)):
-        road = task.roads[i % len(task.roads)]
-        load = task.loads[(i // len(task.roads)) % len(task.loads)]
-        speed = float(speeds[(i // (len(task.roads) * len(task.loads))) % len(speeds)])
-        out.append((seed_base + i, {"road": road, "trailer_load": load, "speed_m_s": speed}))
-    return out
-
-
-def evaluation_scenarios(n: int, task: RideTask | None = None, held_out_set: int = 1
-                         ) -> list[tuple[int, dict[str, Any]]]:
-    """A fixed, held-out set of ``n`` evaluation episodes: ``(seed, options)`` pairs.
-
-    Seeds are ``EVAL_SEED_BASE + i`` (never used in training, tuning or model selection);
-    the options cycle through the task's roads × loads and through five speeds spread
-    over its speed range, its ends included (30 episodes cover every combination once).
-
-    ``held_out_set=2, 3, …`` gives further held-out sets with other seeds
-    (``EVAL_SEED_BASE + (k − 1)·HELD_OUT_SET_STRIDE + i``) and other speeds (five speeds
-    inside the range, shifted from set 1's: 16.15, 19.15, … m/s for set 2 of 15–30 m/s),
-    to check that a conclusion does not depend on the particular roads.
-    """
-    k = int(held_out_set)
-    if k != held_out_set or k < 1:
-        raise ValueError(f"held_out_set must be a whole number >= 1, got {held_out_set!r}")
-    if k == 1:
-        return _scenarios(n, task, EVAL_SEED_BASE)
-    shift = ((k - 1) * _SPEED_SHIFT) % 1.0
-    return _scenarios(n, task, EVAL_SEED_BASE + (k - 1) * HELD_OUT_SET_STRIDE, shift)
-
-
-def validation_scenarios(n: int, task: RideTask | None = None
-                         ) -> list[tuple[int, dict[str, Any]]]:
-    """Validation episodes for evaluation during training, model selection and the tuning
-    of the classical controllers: as :func:`evaluation_scenarios` with seeds
-    ``VALIDATION_SEED_BASE + i``, disjoint from the training and the held-out seeds."""
-    return _scenarios(n, task, VALIDATION_SEED_BASE)
 
 
 class RideBatch:

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from ride_env.metrics import A_V, A_WZ, ISO_KEYS
 from ride_env.road import RoadEvent
 
 __all__ = ["DEFAULT_DAMPERS", "OBSERVATION_VERSIONS", "TASKS", "DamperSpec", "RideTask",
@@ -110,8 +111,8 @@ class RideTask:
             road, their ``x0_m`` measured from axle 1's position at the episode start (the
             end of the warm-up), so ``bump(20.0, ...)`` at 20 m/s arrives after 1 s.
         target_metric: the benchmark metric the task's dampers are meant to reduce
-            (``a_wz_m_s2`` driver vertical, ``a_v_m_s2`` driver total; see
-            :data:`ride_env.envs.core.METRIC_KEYS`).
+            (``a_wz_m_s2`` driver vertical, ``a_v_m_s2`` driver total; one of
+            :data:`ride_env.metrics.ISO_KEYS`).
     """
 
     name: str
@@ -137,7 +138,7 @@ class RideTask:
     preview_noise_m: float = 0.0
     exact_road: bool | None = None
     events: tuple[RoadEvent, ...] = ()
-    target_metric: str = "a_v_m_s2"
+    target_metric: str = A_V.key
     description: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
@@ -191,7 +192,7 @@ class RideTask:
             if not isinstance(ev, RoadEvent):
                 raise ValueError(f"events must be ride_env.road.RoadEvent objects (bump, "
                                  f"pothole, step), got {ev!r}")
-        allowed = ("a_wz_m_s2", "a_wx_m_s2", "a_v_m_s2", "trailer_a_wz_m_s2")
+        allowed = ISO_KEYS
         if self.target_metric not in allowed:
             raise ValueError(f"target_metric {self.target_metric!r} is not allowed; allowed: "
                              f"{', '.join(allowed)}")
@@ -217,7 +218,7 @@ _FW = (("options.fifth_wheel", "suspension"), ("options.cab_suspension", "full")
 #: The registered tasks.
 TASKS: dict[str, RideTask] = {
     "SeatDamper": RideTask(
-        "SeatDamper", "nominal", (DEFAULT_DAMPERS["seat"],), target_metric="a_wz_m_s2",
+        "SeatDamper", "nominal", (DEFAULT_DAMPERS["seat"],), target_metric=A_WZ.key,
         description="semi-active seat damper of the nominal vehicle"),
     "CabDampers": RideTask(
         "CabDampers", "nominal", (DEFAULT_DAMPERS["cab_front"], DEFAULT_DAMPERS["cab_rear"]),
@@ -233,7 +234,7 @@ TASKS: dict[str, RideTask] = {
         description="seat, cab and fifth-wheel dampers together (fifth-wheel suspension, "
                     "full cab)"),
     "SeatDamperPreview": RideTask(
-        "SeatDamperPreview", "nominal", (DEFAULT_DAMPERS["seat"],), target_metric="a_wz_m_s2",
+        "SeatDamperPreview", "nominal", (DEFAULT_DAMPERS["seat"],), target_metric=A_WZ.key,
         observation_version=1, preview_s=0.5,
         description="semi-active seat damper with a road preview sensor (0.5 s ahead)"),
     "AllDampersPreview": RideTask(

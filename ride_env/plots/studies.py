@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from ride_env import iso2631
+from ride_env.metrics import A_V, A_WX, A_WZ, TRAILER_A_WZ
 from ride_env.plots import new_figure, save_figure
 from ride_env.studies.core import THESIS_WEIGHTINGS, KeyInfo
 from ride_env.studies.sweep import Axis, SweepResult
@@ -261,8 +262,8 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
     rf, ru = length_display(res.max_abs_ride_height_change_m)
     fig, axes = new_figure(2, 2, figsize=(11, 8.6))
     panels = (
-        (res.driver_a_v, "driver a_v (m/s²)", "driver combined a_v = √(a_wx² + a_wz²)", None),
-        (res.trailer_a_wz, "trailer a_wz (m/s²)", "trailer CG vertical a_wz (Wk)", None),
+        (res.driver_a_v, A_V.title, A_V.description, None),
+        (res.trailer_a_wz, TRAILER_A_WZ.title, TRAILER_A_WZ.description, None),
         (res.fifth_wheel_stroke_rms_m * sf, f"fifth-wheel stroke RMS ({su})",
          "fifth-wheel stroke RMS", None),
         (res.max_abs_ride_height_change_m * rf, f"max |ride height change| ({ru})",
@@ -278,7 +279,7 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
     path = out / f"{prefix}heatmaps.png"
     written.append(_save(fig, path, dpi, compact))
     written.append(_sidecar(path, res, {
-        "driver_a_v_m_s2": res.driver_a_v.tolist(), "trailer_a_wz_m_s2": res.trailer_a_wz.tolist(),
+        A_V.study_key: res.driver_a_v.tolist(), TRAILER_A_WZ.study_key: res.trailer_a_wz.tolist(),
         "fifth_wheel_stroke_rms_m": res.fifth_wheel_stroke_rms_m.tolist(),
         "max_abs_ride_height_change_m": res.max_abs_ride_height_change_m.tolist()}))
 
@@ -322,8 +323,8 @@ def _surfaces(res: SweepResult, path: Path, head: str, sub: str, dpi: int,
     fig = plt.figure(figsize=(16, 5.2))
     infeasible = ~res.feasible
     k1 = res.weights[0]
-    surf = ((res.driver_a_v, "driver a_v (m/s²)", res.base["driver_a_v_m_s2"]),
-            (res.trailer_a_wz, "trailer a_wz (m/s²)", res.base["trailer_a_wz_m_s2"]),
+    surf = ((res.driver_a_v, A_V.title, res.base[A_V.study_key]),
+            (res.trailer_a_wz, TRAILER_A_WZ.title, res.base[TRAILER_A_WZ.study_key]),
             (res.J, f"J (K1 = {k1:g})", res.base["J"]))
     x0, y0 = _base_xy(res)
     for i, (Z, zl, z0) in enumerate(surf, 1):
@@ -348,7 +349,7 @@ def _surfaces(res: SweepResult, path: Path, head: str, sub: str, dpi: int,
     fig.tight_layout(rect=(0, 0, 1, 0.92))
     written = [_save(fig, path, dpi, compact)]
     written.append(_sidecar(path, res, {
-        "driver_a_v_m_s2": res.driver_a_v.tolist(), "trailer_a_wz_m_s2": res.trailer_a_wz.tolist(),
+        A_V.study_key: res.driver_a_v.tolist(), TRAILER_A_WZ.study_key: res.trailer_a_wz.tolist(),
         "J": res.J.tolist(), "infeasible": infeasible.tolist(), "best_constrained": best}))
     return written
 
@@ -445,10 +446,8 @@ def _plot_1d(res: SweepResult, out: Path, title: str, weightings: Sequence[float
     path = out / f"{prefix}curves.png"
     written = [_save(fig, path, dpi, compact)]
     written.append(_sidecar(path, res, {
-        "driver_a_v_m_s2": res.driver_a_v[0].tolist(),
-        "driver_a_wz_m_s2": res.driver_a_wz[0].tolist(),
-        "driver_a_wx_m_s2": res.driver_a_wx[0].tolist(),
-        "trailer_a_wz_m_s2": res.trailer_a_wz[0].tolist(),
+        **{m.study_key: getattr(res, m.sim_key)[0].tolist()
+           for m in (A_V, A_WZ, A_WX, TRAILER_A_WZ)},
         "J_by_K1": {f"{k1:g}": res.j(k1)[0].tolist() for k1 in weightings},
         "fifth_wheel_stroke_rms_m": res.fifth_wheel_stroke_rms_m[0].tolist(),
         "ride_height_change_m": res.ride_height_change_m[0].tolist(),

@@ -58,7 +58,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.linalg.blas import dgemm as _dgemm
 
 from ride_env import iso2631
-from ride_env.analysis import RIDE_OUTPUTS
+from ride_env.metrics import RIDE_OUTPUTS
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
 from ride_env.sim.dampers import SemiActiveDamper
 from ride_env.sim.discretize import (

@@ -32,6 +32,7 @@ import yaml
 
 from ride_env.analysis import METHODS, ride_metrics
 from ride_env.config import ConfigError, VehicleConfig
+from ride_env.metrics import A_V, ISO_METRICS, SIM_KEYS, TRAILER_A_WZ
 from ride_env.model import assemble, build_model, resolve
 from ride_env.static import LOAD_LIMITS_LB, StaticResult, ride_height_change, static_analysis
 
@@ -421,8 +422,7 @@ class Constraints:
 #: Relative tolerance of the constraint checks: a slack ≥ −tol · limit counts as met.
 FEASIBILITY_TOL = 1e-6
 
-_POINT_ARRAYS = ("driver_a_wz", "driver_a_wx", "driver_a_v", "trailer_a_wz",
-                 "fifth_wheel_stroke_rms_m", "axle_load_lb", "ride_height_change_m",
+_POINT_ARRAYS = (*SIM_KEYS, "fifth_wheel_stroke_rms_m", "axle_load_lb", "ride_height_change_m",
                  "max_abs_ride_height_change_m", "J")
 
 
@@ -490,10 +490,7 @@ class PointMetrics:
     def row(self, i: int) -> dict[str, Any]:
         """JSON-ready metrics of point ``i``."""
         return {
-            "driver_a_wz_m_s2": float(self.driver_a_wz[i]),
-            "driver_a_wx_m_s2": float(self.driver_a_wx[i]),
-            "driver_a_v_m_s2": float(self.driver_a_v[i]),
-            "trailer_a_wz_m_s2": float(self.trailer_a_wz[i]),
+            **{m.study_key: float(getattr(self, m.sim_key)[i]) for m in ISO_METRICS},
             "fifth_wheel_stroke_rms_m": float(self.fifth_wheel_stroke_rms_m[i]),
             "axle_load_lb": [float(v) for v in self.axle_load_lb[i]],
             "group_load_lb": {k: float(v[i]) for k, v in self.group_load_lb.items()},
@@ -609,8 +606,8 @@ class Evaluator:
     def reference_info(self) -> dict[str, Any]:
         """The reference of J: its name, a_v and trailer a_wz (m/s²)."""
         assert self.reference is not None
-        return {"config": self.reference.name, "driver_a_v_m_s2": self.ref_driver_a_v,
-                "trailer_a_wz_m_s2": self.ref_trailer_a_wz}
+        return {"config": self.reference.name, A_V.study_key: self.ref_driver_a_v,
+                TRAILER_A_WZ.study_key: self.ref_trailer_a_wz}
 
     def base_info(self) -> dict[str, Any]:
         """The base configuration's name and metrics (J against the reference)."""

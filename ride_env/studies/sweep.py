@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from ride_env.config import VehicleConfig, load_config
+from ride_env.metrics import A_V, ISO_METRICS, SIM_KEYS, TRAILER_A_WZ
 from ride_env.studies.core import (
     THESIS_WEIGHTINGS,
     Constraints,
@@ -78,8 +79,7 @@ class Axis:
                 "values": vals, "base_value": self.info.base_value}
 
 
-_FIELDS = ("driver_a_wz", "driver_a_wx", "driver_a_v", "trailer_a_wz",
-           "fifth_wheel_stroke_rms_m", "max_abs_ride_height_change_m")
+_FIELDS = (*SIM_KEYS, "fifth_wheel_stroke_rms_m", "max_abs_ride_height_change_m")
 
 
 @dataclass(frozen=True)
@@ -178,8 +178,8 @@ class SweepResult:
     def j(self, weights: Sequence[float] | float) -> np.ndarray:
         """J at other weights (``K1`` or ``(K1, K2)``), (ny, nx)."""
         k1, k2 = parse_weights(weights)  # type: ignore[arg-type]
-        return (k1 * self.driver_a_v / self.reference["driver_a_v_m_s2"]
-                + k2 * self.trailer_a_wz / self.reference["trailer_a_wz_m_s2"])
+        return (k1 * self.driver_a_v / self.reference[A_V.study_key]
+                + k2 * self.trailer_a_wz / self.reference[TRAILER_A_WZ.study_key])
 
     @property
     def slack(self) -> dict[str, np.ndarray]:
@@ -241,10 +241,7 @@ class SweepResult:
             return a.tolist()
 
         grid: dict[str, Any] = {
-            "driver_a_wz_m_s2": lst(self.driver_a_wz),
-            "driver_a_wx_m_s2": lst(self.driver_a_wx),
-            "driver_a_v_m_s2": lst(self.driver_a_v),
-            "trailer_a_wz_m_s2": lst(self.trailer_a_wz),
+            **{m.study_key: lst(getattr(self, m.sim_key)) for m in ISO_METRICS},
             "fifth_wheel_stroke_rms_m": lst(self.fifth_wheel_stroke_rms_m),
             "axle_load_lb": lst(self.axle_load_lb),
             "group_load_lb": {k: lst(v) for k, v in self.group_load_lb.items()},

@@ -1,5 +1,7 @@
 """``ride-env train``: train a PPO, SAC or TD3 damper policy (needs the ``train`` extra).
 
+Registered through the ``ride_env.commands`` entry point (``pyproject.toml``).
+
 The training code (:mod:`agents.train`, torch, Stable-Baselines3) is imported only when
 the command runs, so the other commands never import torch.
 """
