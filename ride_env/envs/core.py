@@ -36,6 +36,7 @@ from ride_env.envs.scenarios import (  # the seed ranges live there; re-exported
     validation_scenarios,
 )
 from ride_env.envs.tasks import RideTask
+from ride_env.metrics import ISO_METRICS
 from ride_env.model import COORDINATES, N_AXLES, N_DOF, build_model
 from ride_env.road import ROAD_NAMES
 from ride_env.sim import RoadInput, RoadReader, SemiActiveDamper, Simulator, random_road
@@ -516,8 +517,7 @@ class RideBatch:
         info = {
             "reward_comfort": -comfort,
             "reward_stroke": -penalty,
-            "a_wz_m_s2": iso["driver_a_wz"], "a_wx_m_s2": iso["driver_a_wx"],
-            "a_v_m_s2": iso["driver_a_v"], "trailer_a_wz_m_s2": iso["trailer_a_wz"],
+            **{m.key: iso[m.sim_key] for m in ISO_METRICS},
             "damper_c_N_s_per_m": self.sim.damper_c,
             "stroke_m": strokes[:, :, -1],
             "stroke_over_limit": over.reshape(self.n, -1).max(axis=1) > 0.0,

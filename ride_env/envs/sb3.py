@@ -24,6 +24,107 @@ from ride_env.envs.tasks import RideTask, make_task
 __all__ = ["RideSB3VecEnv", "make_sb3_env"]
 
 
+class _MemberInfo(dict):  # type: ignore[type-arg]
+    """One member's ``info`` dict, filled from the batch's arrays on first use.
+
+    A batch of 1024 envs would otherwise build 1024 dicts of a dozen entries every step,
+    which costs more than the physics. Until it is read, the dict holds only what SB3 and
+    wrappers put in (``terminal_observation``, ``episode``, …); reading any of the env's
+    own keys (or iterating, copying, printing) fills it, and from then on it is a plain
+    dict. Keys set before the fill win over the batch's entries.
+    """
+
+    __slots__ = ("_i", "_src")
+
+    _src: dict[str, Any] | None
+    _i: int
+
+    @classmethod
+    def batch(cls, src: dict[str, Any], n: int) -> list[_MemberInfo]:
+        """One info per member 0 .. n − 1 over the batch arrays ``src`` (key → (n, ...))."""
+        new = dict.__new__
+        out = [new(cls) for _ in range(n)]
+        for i, d in enumerate(out):
+            d._src = src
+            d._i = i
+        return out
+
+    def _fill(self) -> None:
+        src = self._src
+        if src is not None:
+            self._src = None
+            i = self._i
+            for k, v in src.items():
+                if not dict.__contains__(self, k):
+                    dict.__setitem__(self, k, v[i])
+
+    def __missing__(self, key: str) -> Any:
+        if self._src is not None and key in self._src:
+            self._fill()
+            return dict.__getitem__(self, key)
+        raise KeyError(key)
+
+    def get(self, key: str, default: Any = None) -> Any:  # type: ignore[override]
+        if dict.__contains__(self, key):
+            return dict.__getitem__(self, key)
+        if self._src is not None and key in self._src:
+            self._fill()
+            return dict.__getitem__(self, key)
+        return default
+
+    def __contains__(self, key: object) -> bool:
+        return dict.__contains__(self, key) or (self._src is not None and key in self._src)
+
+    def __iter__(self) -> Any:
+        self._fill()
+        return dict.__iter__(self)
+
+    def __len__(self) -> int:
+        self._fill()
+        return dict.__len__(self)
+
+    def __eq__(self, other: object) -> bool:
+        self._fill()
+        return dict.__eq__(self, other)
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        self._fill()
+        return dict.__repr__(self)
+
+    def keys(self) -> Any:  # type: ignore[override]
+        self._fill()
+        return dict.keys(self)
+
+    def values(self) -> Any:  # type: ignore[override]
+        self._fill()
+        return dict.values(self)
+
+    def items(self) -> Any:  # type: ignore[override]
+        self._fill()
+        return dict.items(self)
+
+    def copy(self) -> dict[str, Any]:  # type: ignore[override]
+        self._fill()
+        return dict(dict.items(self))
+
+    def pop(self, key: str, *default: Any) -> Any:  # type: ignore[override]
+        self._fill()
+        return dict.pop(self, key, *default)
+
+    def setdefault(self, key: str, default: Any = None) -> Any:  # type: ignore[override]
+        self._fill()
+        return dict.setdefault(self, key, default)
+
+    def update(self, *args: Any, **kwargs: Any) -> None:  # type: ignore[override]
+        self._fill()
+        dict.update(self, *args, **kwargs)
+
+    def __reduce__(self) -> Any:
+        return (dict, (self.copy(),))
+
+
 class RideSB3VecEnv(VecEnv):
     """``num_envs`` ride environments in one batched simulation, for SB3.
 
@@ -70,11 +171,10 @@ class RideSB3VecEnv(VecEnv):
             raise RuntimeError("step_async must be called before step_wait")
         obs, rew, trunc, info = self.core.step(self._actions, self._rngs)
         self._actions = None
-        infos: list[dict[str, Any]] = []
-        for i in range(self.num_envs):
-            d = {k: v[i] for k, v in info.items()}
-            d.update(self.core.scenario_of(i))
-            infos.append(d)
+        src = dict(info)
+        for key in ("road", "speed_m_s", "trailer_load"):
+            src[key] = [s[key] for s in self.core.scenario]
+        infos: list[dict[str, Any]] = _MemberInfo.batch(src, self.num_envs)  # type: ignore[assignment]
         done = trunc.copy()
         idx = np.flatnonzero(done)
         if idx.size:

@@ -1,9 +1,12 @@
-"""The force recursion of :mod:`ride_env.sim.engine` compiled with numba (optional).
+"""The compiled parts of :mod:`ride_env.sim.engine` (numba, optional at run time).
 
-Part 2 of a lifted block, per member: the lagged coefficients, the implicit force of every
-step (closed form for one damper, Gaussian elimination with partial pivoting otherwise),
-the deflections, the deflection rates and the sample forces ``h``. The same arithmetic as
-:func:`ride_env.sim.engine._recursion_numpy`. ``cache=True`` keeps the compiled code next to
+* :func:`recursion`: part 2 of a lifted block (the lagged coefficients, the implicit force
+  of every step, the deflections, the deflection rates and the sample forces ``h``), with
+  the members on the last axis so the loops vectorise; the arithmetic of
+  :func:`ride_env.sim.engine._recursion_numpy`;
+* :func:`cascades`: the ISO weighting cascades, sosfilt's arithmetic;
+* :func:`road_heights`: the road under every axle, :meth:`RoadInput.heights_at`'s
+  arithmetic. ``cache=True`` keeps the compiled code next to
 this module, so only the first use on a machine pays the compile.
 """
 
@@ -12,107 +15,126 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["cascades", "recursion", "solve_small"]
+__all__ = ["cascades", "recursion", "road_heights"]
 
 
-@numba.njit(cache=True)
-def solve_small(A: np.ndarray, b: np.ndarray, n: int, f: np.ndarray) -> None:  # pragma: no cover
-    """Solve A f = b (n small) by Gaussian elimination with partial pivoting; A, b are
-    overwritten, the solution is written into f."""
-    for k in range(n):
-        p = k
-        best = abs(A[k, k])
-        for i in range(k + 1, n):
-            if abs(A[i, k]) > best:
-                best = abs(A[i, k])
-                p = i
-        if p != k:
-            for j in range(n):
-                t = A[k, j]
-                A[k, j] = A[p, j]
-                A[p, j] = t
-            t = b[k]
-            b[k] = b[p]
-            b[p] = t
-        for i in range(k + 1, n):
-            fac = A[i, k] / A[k, k]
-            for j in range(k, n):
-                A[i, j] -= fac * A[k, j]
-            b[i] -= fac * b[k]
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, n):
-            s -= A[i, j] * f[j]
-        f[i] = s / A[i, i]
+@numba.njit(cache=True, error_model="numpy")
+def recursion(P1T, E, KV, S, cnom, alpha, beta, inv_dt, cT, cmdT, m):  # pragma: no cover
+    """Part 2 for the members of one group, members last (the loops over them vectorise).
 
-
-@numba.njit(cache=True)
-def recursion(P1, E, KV, S, group, cnom, alpha, beta, inv_dt, c, cmds, m):  # pragma: no cover
-    """Part 2 of a block for every member; ``c`` (n, nd) is updated in place.
-
-    P1 (n, nd + 2 m nd): ``[Δ_0 | D | Vp]``; E, KV (G, m, nd, nd); S (G, nd, nd); group (n,);
-    cnom (G, nd); alpha, beta (nd,); cmds (mc, n, nd), step i uses ``cmds[min(i, mc − 1)]``.
-    Returns F, H (n, m nd) and Δ, vel, c at the samples (n, nd, m).
+    The arguments and results of :func:`ride_env.sim.engine._recursion_numpy`: P1T
+    (nd + 2 m nd, n); E, KV (m, nd, nd), S (nd, nd), cnom (nd,) the group's matrices; cT
+    (nd, n) updated in place; cmdT (mc, nd, n). The force solve is Gaussian elimination
+    without pivoting: the caller guarantees ``I + diag(δ) S`` diagonally dominant by a wide
+    margin (:attr:`BlockPlan.dominant`), where partial pivoting would never swap.
+    Returns F, H, Δ, vel, c at the samples, each (m, nd, n).
     """
-    n = P1.shape[0]
-    nd = c.shape[1]
-    mc = cmds.shape[0]
-    F = np.empty((n, m * nd))
-    H = np.empty((n, m * nd))
-    Dl = np.empty((n, nd, m))
-    Vl = np.empty((n, nd, m))
-    Cl = np.empty((n, nd, m))
-    r = np.empty(nd)
-    dl = np.empty(nd)
-    delta = np.empty(nd)
-    f = np.empty(nd)
-    A = np.empty((nd, nd))
-    rhs = np.empty(nd)
-    for b in range(n):
-        g = group[b]
+    nd, n = cT.shape
+    mc = cmdT.shape[0]
+    F = np.empty((m, nd, n))
+    H = np.empty((m, nd, n))
+    Dl = np.empty((m, nd, n))
+    Vl = np.empty((m, nd, n))
+    Cl = np.empty((m, nd, n))
+    r = np.empty((nd, n))
+    dl = np.empty((nd, n))
+    A = np.empty((nd, nd, n))
+    rhs = np.empty((nd, n))
+    tmp = np.empty(n)
+    delta = np.empty((nd, n))
+    for k in range(nd):
+        for b in range(n):
+            delta[k, b] = P1T[k, b]
+    for i in range(m):
+        ci = i if i < mc else mc - 1
         for k in range(nd):
-            delta[k] = P1[b, k]
-        for i in range(m):
-            ci = i if i < mc else mc - 1
-            for k in range(nd):
-                s = P1[b, nd + i * nd + k]
-                for j in range(i):
-                    for l in range(nd):
-                        s += E[g, i - j, k, l] * F[b, j * nd + l]
-                r[k] = s
-                cc = cmds[ci, b, k]
-                diff = c[b, k] - cc
-                c_bar = cc + diff * beta[k]
-                c[b, k] = cc + diff * alpha[k]
-                dl[k] = (c_bar - cnom[g, k]) * inv_dt
-            if nd == 1:
-                f[0] = -dl[0] * r[0] / (1.0 + dl[0] * S[g, 0, 0])
-            else:
-                for k in range(nd):
-                    for l in range(nd):
-                        A[k, l] = dl[k] * S[g, k, l]
-                    A[k, k] += 1.0
-                    rhs[k] = -dl[k] * r[k]
-                solve_small(A, rhs, nd, f)
-            for k in range(nd):
-                F[b, i * nd + k] = f[k]
-            for k in range(nd):
-                s = 0.0
+            rk = r[k]
+            row = P1T[nd + i * nd + k]
+            for b in range(n):
+                rk[b] = row[b]
+            for j in range(i):
                 for l in range(nd):
-                    s += S[g, k, l] * f[l]
-                delta[k] = delta[k] + r[k] + s
-                v = P1[b, nd + m * nd + i * nd + k]
-                for j in range(i + 1):
-                    for l in range(nd):
-                        v += KV[g, i - j, k, l] * F[b, j * nd + l]
-                H[b, i * nd + k] = -(c[b, k] - cnom[g, k]) * v
-                Dl[b, k, i] = delta[k]
-                Vl[b, k, i] = v
-                Cl[b, k, i] = c[b, k]
+                    e = E[i - j, k, l]
+                    fj = F[j, l]
+                    for b in range(n):
+                        rk[b] += e * fj[b]
+        for k in range(nd):
+            cc, ck, dk = cmdT[ci, k], cT[k], dl[k]
+            bk, ak, nk = beta[k], alpha[k], cnom[k]
+            for b in range(n):
+                diff = ck[b] - cc[b]
+                c_bar = cc[b] + diff * bk
+                ck[b] = cc[b] + diff * ak
+                dk[b] = (c_bar - nk) * inv_dt
+        if nd == 1:
+            s00 = S[0, 0]
+            f0, d0, r0 = F[i, 0], dl[0], r[0]
+            for b in range(n):
+                f0[b] = -d0[b] * r0[b] / (1.0 + d0[b] * s00)
+        else:
+            for k in range(nd):
+                for l in range(nd):
+                    skl = S[k, l]
+                    akl, dk = A[k, l], dl[k]
+                    for b in range(n):
+                        akl[b] = dk[b] * skl
+                akk, hk, dk, rk = A[k, k], rhs[k], dl[k], r[k]
+                for b in range(n):
+                    akk[b] += 1.0
+                    hk[b] = -dk[b] * rk[b]
+            for p in range(nd):
+                for q in range(p + 1, nd):
+                    aqp, app = A[q, p], A[p, p]
+                    for b in range(n):
+                        tmp[b] = aqp[b] / app[b]
+                    for c in range(p, nd):
+                        aqc, apc = A[q, c], A[p, c]
+                        for b in range(n):
+                            aqc[b] -= tmp[b] * apc[b]
+                    hq, hp = rhs[q], rhs[p]
+                    for b in range(n):
+                        hq[b] -= tmp[b] * hp[b]
+            for p in range(nd - 1, -1, -1):
+                hp = rhs[p]
+                for b in range(n):
+                    tmp[b] = hp[b]
+                for c in range(p + 1, nd):
+                    apc, fc = A[p, c], F[i, c]
+                    for b in range(n):
+                        tmp[b] -= apc[b] * fc[b]
+                fp, app = F[i, p], A[p, p]
+                for b in range(n):
+                    fp[b] = tmp[b] / app[b]
+        for k in range(nd):
+            for b in range(n):
+                tmp[b] = 0.0
+            for l in range(nd):
+                skl = S[k, l]
+                fl = F[i, l]
+                for b in range(n):
+                    tmp[b] += skl * fl[b]
+            dk, rk, out = delta[k], r[k], Dl[i, k]
+            for b in range(n):
+                dk[b] = dk[b] + rk[b] + tmp[b]
+                out[b] = dk[b]
+            vk = Vl[i, k]
+            row = P1T[nd + (m + i) * nd + k]
+            for b in range(n):
+                vk[b] = row[b]
+            for j in range(i + 1):
+                for l in range(nd):
+                    e = KV[i - j, k, l]
+                    fj = F[j, l]
+                    for b in range(n):
+                        vk[b] += e * fj[b]
+            ck, ok, hk, nk = cT[k], Cl[i, k], H[i, k], cnom[k]
+            for b in range(n):
+                ok[b] = ck[b]
+                hk[b] = -(ck[b] - nk) * vk[b]
     return F, H, Dl, Vl, Cl
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def cascades(src, sos, z, sum_sq):  # pragma: no cover - compiled
     """The ISO weighting cascades of a block, sample by sample, in sosfilt's arithmetic.
 
@@ -137,3 +159,53 @@ def cascades(src, sos, z, sum_sq):  # pragma: no cover - compiled
                 acc += y * y
             sum_sq[b, q] += acc
     return w
+
+
+@numba.njit(cache=True, error_model="numpy")
+def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps, dt,
+                 out):  # pragma: no cover - compiled
+    """Road heights under every axle at steps ``k0 + j`` (j < n_steps), interpolated on each
+    member's grid exactly as :meth:`RoadInput.heights_at`, into out (n, n_steps, 5).
+
+    Returns -1, or the first member whose finite profile does not cover a position (the
+    caller then raises the numpy path's error).
+    """
+    n = z.shape[0]
+    n_ax = axle_dist.shape[1]
+    for b in range(n):
+        nx = n_x[b]
+        fnx = float(nx)
+        inv_nx = 1.0 / fnx
+        per = periodic[b]
+        for j in range(n_steps):
+            t = (k0[b] + j) * dt
+            x1 = x_start[b] + speed[b] * t
+            for a in range(n_ax):
+                s = ((x1 - axle_dist[b, a]) - x_first[b]) / dx[b]
+                fl = np.floor(s)
+                frac = s - fl
+                if per:
+                    # fl mod nx without an integer division (exact: integers < 2^53)
+                    q = np.floor(fl * inv_nx)
+                    w = fl - q * fnx
+                    if w >= fnx:
+                        w -= fnx
+                    elif w < 0.0:
+                        w += fnx
+                    i = np.int64(w)
+                    i1 = i + 1
+                    if i1 >= nx:
+                        i1 = 0
+                else:
+                    i = np.int64(fl)
+                    if s < -1e-9 or s > nx - 1 + 1e-9:
+                        return b
+                    if i < 0:
+                        i = 0
+                    elif i > nx - 2:
+                        i = nx - 2
+                    frac = s - i
+                    i1 = i + 1
+                z0 = z[b, i]
+                out[b, j, a] = z0 + frac * (z[b, i1] - z0)
+    return -1

@@ -104,6 +104,7 @@ class GroupMatrices:
         gx, gv: (G, nd, 30) each damper's deflection (m) and deflection rate (m/s) rows.
         cnom: (G, nd) passive coefficients of the controlled elements (N s/m).
         alpha, beta: (nd,) lag factors over one step (new value, step mean).
+        c_min, c_max: (nd,) the dampers' coefficient ranges (N s/m).
         ox, ou, ov, of: (G, ny, ·) model outputs ``y = Ox x + Ou u + Ov u̇ + Of h``.
         iso_sos: second-order sections of each weighted signal's filter.
         iso_src: row of ``ox`` filtered by each weighted signal.
@@ -119,6 +120,8 @@ class GroupMatrices:
     cnom: FloatArray
     alpha: FloatArray
     beta: FloatArray
+    c_min: FloatArray
+    c_max: FloatArray
     ox: FloatArray
     ou: FloatArray
     ov: FloatArray
@@ -163,6 +166,10 @@ class BlockPlan:
         E: (G, m, nd, nd): ``E[l]`` for l ≥ 1 (``E[0]`` unused, zero).
         KV: (G, m, nd, nd): ``Gv Φ^l Γ_f``.
         S: (G, nd, nd): ``G Γ_f``.
+        M1T: ``M1`` transposed (G, nd + 2 m nd, 30 + 5(m+2)), contiguous.
+        dominant: ``I + diag(δ) S`` is diagonally dominant by a wide margin (every row's
+            off-diagonal and diagonal deviation sum below 1/4) for every coefficient in
+            the dampers' ranges, so the compiled recursion may solve without pivoting.
         M3: (G, 30 + 5(m+2) + 2 m nd, 30 + n_iso m + n_out n_s):
             ``[x_0, U, F, H] → [x_m, S, Y]`` (S the weighted signals' inputs, n_s = m or 1).
     """
@@ -175,6 +182,8 @@ class BlockPlan:
     KV: FloatArray
     S: FloatArray
     M3: FloatArray
+    M1T: FloatArray
+    dominant: bool = True
 
     @property
     def n_samples_out(self) -> int:
@@ -253,7 +262,11 @@ def build_plan(gm: GroupMatrices, m: int, out_rows: tuple[int, ...] = (),
                 for o, row in enumerate(rows):
                     M3[g, :, c_y + o] = Y[:, row]
         M3[g, :, :N_STATES] = X
-    return BlockPlan(m=m, out_rows=tuple(rows), per_sample=bool(per_sample), M1=M1, E=E,
+    # |δ| <= max |c − c_nom| / dt over the range; rows of |diag(δ) S| summed
+    dl_max = np.maximum(np.abs(gm.c_max - gm.cnom), np.abs(gm.c_min - gm.cnom)) / dt
+    dominant = bool(np.all((dl_max[:, :, None] * np.abs(S)).sum(axis=2) < 0.25)) if nd else True
+    return BlockPlan(m=m, out_rows=tuple(rows), per_sample=bool(per_sample), dominant=dominant,
+                     M1=M1, M1T=np.ascontiguousarray(np.swapaxes(M1, 1, 2)), E=E,
                      KV=KV, S=S, M3=M3)
 
 
@@ -329,53 +342,47 @@ class BlockResult:
     u: FloatArray
 
 
-def _recursion_numpy(P1: FloatArray, plan: BlockPlan, gm: GroupMatrices, group: NDArray[np.intp],
-                     single: int | None, c0: FloatArray, cmd: FloatArray, mc: int
-                     ) -> tuple[FloatArray, ...]:
-    """Part 2 vectorised over members. Returns F, H (n, m nd), Δ, vel, c (n, nd, m) and
-    the new coefficients (n, nd)."""
-    n = P1.shape[0]
-    m, nd = plan.m, gm.n_dampers
-    inv_dt = 1.0 / gm.dt_s
-    if single is not None:
-        E, KV, S, cnom = plan.E[single], plan.KV[single], plan.S[single], gm.cnom[single]
-        E, KV, S = E[None], KV[None], S[None]
-        cnom = np.broadcast_to(cnom, (n, nd))
-    else:
-        E, KV, S, cnom = plan.E[group], plan.KV[group], plan.S[group], gm.cnom[group]
-    F = np.empty((n, m, nd))
-    H = np.empty((n, m, nd))
-    Dl = np.empty((n, nd, m))
-    V = np.empty((n, nd, m))
-    C = np.empty((n, nd, m))
-    delta = P1[:, :nd].copy()
-    D = P1[:, nd:nd + m * nd].reshape(n, m, nd)
-    Vp = P1[:, nd + m * nd:].reshape(n, m, nd)
-    c = c0.copy()
+def _recursion_numpy(P1T: FloatArray, E: FloatArray, KV: FloatArray, S: FloatArray,
+                     cnom: FloatArray, alpha: FloatArray, beta: FloatArray, inv_dt: float,
+                     cT: FloatArray, cmdT: FloatArray, m: int) -> tuple[FloatArray, ...]:
+    """Part 2 for the members of one group, members last, vectorised over them in numpy
+    (the compiled twin is :func:`ride_env.sim._engine_numba.recursion`, same arguments).
+
+    P1T (nd + 2 m nd, n) ``[Δ_0 | D | Vp]`` rows; E, KV (m, nd, nd), S (nd, nd) and cnom
+    (nd,) the group's matrices; alpha, beta (nd,); cT (nd, n) the coefficients, updated in
+    place; cmdT (mc, nd, n), step i uses ``cmdT[min(i, mc − 1)]``. Returns F, H, Δ, vel
+    and c at the samples, each (m, nd, n).
+    """
+    nd, n = cT.shape
+    mc = cmdT.shape[0]
+    F, H, Dl, Vl, Cl = (np.empty((m, nd, n)) for _ in range(5))
+    delta = P1T[:nd].copy()
     eye = np.eye(nd)
+    cn = cnom[:, None]
     for i in range(m):
-        cc = cmd[min(i, mc - 1)]
-        r = D[:, i].copy()
+        cc = cmdT[min(i, mc - 1)]
+        r = P1T[nd + i * nd:nd + (i + 1) * nd].copy()
         for j in range(i):
-            r += np.einsum("bkl,bl->bk", E[:, i - j], F[:, j])
-        diff = c - cc
-        c_bar = cc + diff * gm.beta
-        c = cc + diff * gm.alpha
-        dl = (c_bar - cnom) * inv_dt
+            r += E[i - j] @ F[j]
+        diff = cT - cc
+        c_bar = cc + diff * beta[:, None]
+        cT[...] = cc + diff * alpha[:, None]
+        dl = (c_bar - cn) * inv_dt
         if nd == 1:
-            f = -dl * r / (1.0 + dl * S[:, :, 0])
+            f = -dl * r / (1.0 + dl * S[0, 0])
         else:
-            f = np.linalg.solve(eye + dl[:, :, None] * S, (-dl * r)[..., None])[..., 0]
-        F[:, i] = f
-        delta = delta + r + np.einsum("bkl,bl->bk", S, f)
-        vel = Vp[:, i].copy()
+            A = eye[None] + dl.T[:, :, None] * S[None]
+            f = np.linalg.solve(A, (-dl * r).T[:, :, None])[:, :, 0].T
+        F[i] = f
+        delta = delta + r + S @ f
+        Dl[i] = delta
+        vel = P1T[nd + (m + i) * nd:nd + (m + i + 1) * nd].copy()
         for j in range(i + 1):
-            vel += np.einsum("bkl,bl->bk", KV[:, i - j], F[:, j])
-        H[:, i] = -(c - cnom) * vel
-        Dl[:, :, i] = delta
-        V[:, :, i] = vel
-        C[:, :, i] = c
-    return F.reshape(n, m * nd), H.reshape(n, m * nd), Dl, V, C, c
+            vel += KV[i - j] @ F[j]
+        Vl[i] = vel
+        Cl[i] = cT
+        H[i] = -(cT - cn) * vel
+    return F, H, Dl, Vl, Cl
 
 
 def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArray,
@@ -393,52 +400,41 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
     n = state.x.shape[0]
     n_iso = len(gm.iso_sos)
     nu = N_AXLES * (m + 2)
-    runs = state.group_members()
-    single = runs[0][1] if len(runs) == 1 else None
+    n_in = N_STATES + nu
     held = cmd is None
     cmds = state.cmd[None] if held else cmd
-    mc = 1 if held else m
-    # part 1 and 2: the forces
-    if nd:
-        V1 = np.empty((n, N_STATES + nu))
-        V1[:, :N_STATES] = state.x
-        V1[:, N_STATES:] = U
-        if single is not None:
-            P1 = V1 @ plan.M1[single]
-        else:
-            P1 = np.empty((n, plan.M1.shape[2]))
-            for idx, g in runs:
-                P1[idx] = V1[idx] @ plan.M1[g]
-        nb = _load_numba() if backend == "numba" else None
-        if nb is not None:
-            F, H, Dl, Vl, Cl = nb.recursion(P1, plan.E, plan.KV, plan.S, state.group,
-                                            gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
-                                            state.c, np.ascontiguousarray(cmds), m)
-        else:
-            F, H, Dl, Vl, Cl, c_new = _recursion_numpy(P1, plan, gm, state.group, single,
-                                                       state.c, cmds, mc)
-            state.c[...] = c_new
-    else:
-        F = H = np.empty((n, 0))
-        Dl = Vl = Cl = np.empty((n, 0, m))
-    # part 3: the state, the weighted signals' inputs and the outputs
-    V3 = np.empty((n, plan.M3.shape[1]))
-    V3[:, :N_STATES] = state.x
-    V3[:, N_STATES:N_STATES + nu] = U
-    o = N_STATES + nu
-    V3[:, o:o + m * nd] = F
-    V3[:, o + m * nd:] = H
-    if single is not None:
-        out = V3 @ plan.M3[single]
-    else:
-        out = np.empty((n, plan.M3.shape[2]))
-        for idx, g in runs:
-            out[idx] = V3[idx] @ plan.M3[g]
-    state.x[...] = out[:, :N_STATES]
-    src = out[:, N_STATES:N_STATES + n_iso * m].reshape(n, n_iso, m)
-    y = out[:, N_STATES + n_iso * m:].reshape(n, len(plan.out_rows), plan.n_samples_out)
+    nb = _load_numba() if backend == "numba" else None
+    recursion = nb.recursion if nb is not None and plan.dominant else _recursion_numpy
+    inv_dt = 1.0 / gm.dt_s
+    n_out = len(plan.out_rows)
+    Dl, Vl, Cl = (np.empty((n, nd, m)) for _ in range(3))
+    src = np.empty((n, n_iso, m))
+    y = np.empty((n, n_out, plan.n_samples_out))
+    o = n_in + m * nd
+    for idx, g in state.group_members():
+        # the members of one configuration (all of them: a slice, no copies)
+        V = np.empty((state.x[idx].shape[0], plan.M3.shape[1]))
+        V[:, :N_STATES] = state.x[idx]
+        V[:, N_STATES:n_in] = U[idx]
+        if nd:
+            # part 1 members last: (nd + 2 m nd, n_g) = M1ᵀ Vᵀ
+            P1T = plan.M1T[g] @ V[:, :n_in].T
+            cT = np.ascontiguousarray(state.c[idx].T)
+            cmdT = np.ascontiguousarray(np.swapaxes(cmds[:, idx], 1, 2))
+            F, H, D3, V3, C3 = recursion(P1T, plan.E[g], plan.KV[g], plan.S[g], gm.cnom[g],
+                                         gm.alpha, gm.beta, inv_dt, cT, cmdT, m)
+            state.c[idx] = cT.T
+            V[:, n_in:o] = F.reshape(m * nd, -1).T
+            V[:, o:] = H.reshape(m * nd, -1).T
+            Dl[idx] = D3.transpose(2, 1, 0)
+            Vl[idx] = V3.transpose(2, 1, 0)
+            Cl[idx] = C3.transpose(2, 1, 0)
+        # part 3
+        out = V @ plan.M3[g]
+        state.x[idx] = out[:, :N_STATES]
+        src[idx] = out[:, N_STATES:N_STATES + n_iso * m].reshape(-1, n_iso, m)
+        y[idx] = out[:, N_STATES + n_iso * m:].reshape(-1, n_out, plan.n_samples_out)
     if n_iso:
-        nb = _load_numba() if backend == "numba" else None
         if nb is not None:
             w = nb.cascades(src, gm.sos_padded, state.z, state.sum_sq)
         else:
@@ -456,9 +452,3 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
         state.cmd[...] = cmd[-1]
     return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl,
                        u=U.reshape(n, m + 2, N_AXLES))
-
-
-def weighted_rms(sum_sq: FloatArray, count: NDArray[np.int64]) -> FloatArray:
-    """RMS (n, n_iso) from running sums (a member with no samples yet gives 0)."""
-    return np.sqrt(sum_sq / np.maximum(count, 1)[:, None])
-

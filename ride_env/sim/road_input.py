@@ -39,7 +39,7 @@ import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -477,6 +477,13 @@ class RoadInput:
             axle_n_t=n_t)
 
 
+def _compiled() -> Any:
+    """The compiled road interpolation (:mod:`ride_env.sim._engine_numba`), or None."""
+    from ride_env.sim.engine import _load_numba
+
+    return _load_numba()
+
+
 class RoadReader:
     """Reads a :class:`RoadInput` at the physics steps of one simulator.
 
@@ -521,6 +528,16 @@ class RoadReader:
         """Heights (m) at steps ``k_first + j``, j < n_steps, member-major (n_batch, n_steps, 5)."""
         road = self.road
         if not self.exact or n_steps > self.max_steps:
+            kern = _compiled()
+            if kern is not None:
+                out = np.empty((road.n_batch, n_steps, N_AXLES))
+                k = np.ascontiguousarray(np.broadcast_to(
+                    np.asarray(k_first, dtype=np.int64), (road.n_batch,)))
+                if kern.road_heights(road.z_m, road.x_first_m, road.dx_m, road.n_x_member,
+                                     road.periodic, road.x_start_m, road.speed_m_s,
+                                     road.axle_distance_m, k, n_steps, self.dt_s, out) < 0:
+                    return out
+            # without numba, or to raise the error of a finite profile's end
             return np.ascontiguousarray(np.moveaxis(road.heights(k_first, n_steps, self.dt_s),
                                                     0, 1))
         assert road.axle_n_t is not None

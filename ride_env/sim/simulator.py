@@ -58,7 +58,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ride_env import iso2631
-from ride_env.metrics import RIDE_OUTPUTS
+from ride_env.metrics import RIDE_OUTPUTS, iso_metrics
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
 from ride_env.sim.dampers import SemiActiveDamper
 from ride_env.sim.discretize import (
@@ -77,7 +77,6 @@ from ride_env.sim.engine import (
     advance,
     build_plan,
     resolve_backend,
-    weighted_rms,
 )
 from ride_env.sim.road_input import RoadInput, RoadReader
 
@@ -316,6 +315,7 @@ class Simulator:
         self._gm = GroupMatrices(
             dt_s=self.dt_s, phi=dm.phi, b0=dm.b0, b1=dm.b1, gamma_f=dm.gamma_f, gx=gx, gv=gv,
             cnom=self._cnom_g, alpha=self._alpha.astype(float), beta=self._beta.astype(float),
+            c_min=self._cmin.astype(float), c_max=self._cmax.astype(float),
             ox=ox, ou=ou, ov=ov, of=of, iso_sos=iso_sos,
             iso_src=tuple(self._iso_src.values()))
         self._rec_rows = tuple(i for kind, i in self._record_plan if kind == "model")
@@ -548,9 +548,9 @@ class Simulator:
         if not self.iso_filters:
             return {}
         st = self._state
-        wz, wx, wt = weighted_rms(st.sum_sq, st.count).T
-        return {"driver_a_wz": wz, "driver_a_wx": wx,
-                "driver_a_v": iso2631.combined(wx, wz), "trailer_a_wz": wt}
+        c = st.count
+        return iso_metrics(st.sum_sq[:, 0], c, st.sum_sq[:, 1], c, st.sum_sq[:, 2], c,
+                           names="sim_key")
 
     def reset_rms(self) -> None:
         """Restart the running weighted RMS accumulators (the filters keep their state)."""
