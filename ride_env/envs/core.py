@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ride_env import iso2631
 from ride_env.config import load_config
 from ride_env.envs.scenarios import (  # the seed ranges live there; re-exported
     EVAL_SEED_BASE,
@@ -36,7 +37,7 @@ from ride_env.envs.scenarios import (  # the seed ranges live there; re-exported
     validation_scenarios,
 )
 from ride_env.envs.tasks import RideTask
-from ride_env.metrics import ISO_METRICS
+from ride_env.metrics import A_V, A_WX, A_WZ, ISO_METRICS, TRAILER_A_WZ
 from ride_env.model import COORDINATES, N_AXLES, N_DOF, build_model
 from ride_env.road import ROAD_NAMES
 from ride_env.sim import RoadInput, RoadReader, SemiActiveDamper, Simulator, random_road
@@ -247,10 +248,39 @@ class RideBatch:
         self._inv_limit = (1.0 / (self.stroke_limit * task.stroke_penalty_start))[None, :, None]
         self._half_span = 0.5 * (self.c_max - self.c_min)
         self._speed = np.zeros(self.n)
+        self._compiled = self._obs_plan() if self.sim.backend == "numba" else None
         unit_weights = task.reward_weights == (1.0, 1.0)
         # None: the default a_v² reward (no per-step weighting on the hot path)
         self._w_zx = (None if unit_weights else
                       np.array(task.reward_weights, dtype=np.float64)[None, :, None])
+
+    def _obs_plan(self) -> Any:
+        """The compiled bookkeeping and its observation plan (source, index per entry; see
+        :data:`ride_env.envs._compiled.OBS_SOURCES`), or None without numba."""
+        try:
+            from ride_env.envs import _compiled
+        except ImportError:  # pragma: no cover - numba is a dependency
+            return None
+        t = self.task
+        src: list[tuple[int, int]] = []
+        if t.full_state:
+            src += [(0, i) for i in range(2 * N_DOF)]
+            if t.observation_version >= 1:
+                src += [(4, a) for a in range(N_AXLES)] + [(5, a) for a in range(N_AXLES)]
+                n_max = self.sim.engine_state.z.shape[1]
+                for q, (_, n_sec) in enumerate(_filter_sections(t).items()):
+                    src += [(6, (q * n_max + i) * 2 + j) for i in range(n_sec) for j in (0, 1)]
+        else:
+            src += [(1, int(i)) for i in self._i_sensor]
+            src += [(2, k) for k in range(self.n_act)] + [(3, k) for k in range(self.n_act)]
+            src += [(1, int(i)) for i in self._i_axle]
+        src += [(7, k) for k in range(self._n_preview)]
+        src += [(8, 0)] + [(9, k) for k in range(self.n_act)]
+        assert len(src) == self.obs_dim, (len(src), self.obs_dim)
+        weights = np.array(t.reward_weights, dtype=np.float64)
+        return (_compiled.bookkeeping, np.array([s_ for s_, _ in src], dtype=np.int64),
+                np.array([i for _, i in src], dtype=np.int64), weights,
+                np.ascontiguousarray(self._inv_limit[0, :, 0]))
 
     @property
     def sample_index(self) -> dict[str, int]:
@@ -485,6 +515,8 @@ class RideBatch:
         self._samples = None
         self.prev_action = a
         self.step_count += 1
+        if self._compiled is not None:
+            return self._step_compiled(res, a, clipped, rngs, active)
         t = self.task
         w = res.w[:, :2]  # Wk-weighted vertical, Wd-weighted longitudinal (n, 2, n_sub)
         ww = w if self._w_zx is None else w * self._w_zx
@@ -525,6 +557,45 @@ class RideBatch:
             "episode_time_s": self.step_count / t.control_hz,
         }
         return obs, reward, truncated, info
+
+    def _step_compiled(self, res: BlockResult, a: FloatArray, clipped: NDArray[np.bool_],
+                       rngs: Sequence[np.random.Generator],
+                       active: NDArray[np.bool_] | None
+                       ) -> tuple[NDArray[np.float32], FloatArray, NDArray[np.bool_],
+                                  dict[str, Any]]:
+        """The bookkeeping of :meth:`step` in one compiled call (the same arithmetic)."""
+        fn, src, idx, weights, inv_limit = self._compiled
+        t = self.task
+        n = self.n
+        st = self.sim.engine_state
+        extra = (self._preview(self.sim.road, st.k) if self._n_preview
+                 else np.zeros((n, 0)))
+        noisy = t.sensor_noise > 0 or t.preview_noise_m > 0
+        obs = np.empty((n, self.obs_dim))
+        comfort, penalty, rms = np.empty(n), np.empty(n), np.empty((n, 3))
+        over = np.empty(n, dtype=np.bool_)
+        fn(res.w, res.stroke, res.stroke_rate, res.y, st.x, st.z, res.u, self.dt_s,
+           self._speed, a, extra, src, idx, self._inv_scale, weights, self._comfort_scale,
+           inv_limit, self._penalty_scale, st.sum_sq, st.count,
+           0.0 if noisy else OBS_BOUND, obs, comfort, penalty, over, rms)
+        if noisy:
+            noise = np.zeros_like(obs)
+            for i, rng in enumerate(rngs):
+                if active is None or active[i]:
+                    noise[i] = rng.standard_normal(self.obs_dim)
+            obs = obs + noise * self._noise_scale
+            np.clip(obs, -OBS_BOUND, OBS_BOUND, out=obs)
+        out = obs.astype(np.float32)
+        self._last_obs = out.copy()
+        wz, wx, wt = rms[:, 0], rms[:, 1], rms[:, 2]
+        info = {
+            "reward_comfort": -comfort, "reward_stroke": -penalty,
+            A_WZ.key: wz, A_WX.key: wx, A_V.key: iso2631.combined(wx, wz), TRAILER_A_WZ.key: wt,
+            "damper_c_N_s_per_m": self.sim.damper_c, "stroke_m": res.stroke[:, :, -1],
+            "stroke_over_limit": over, "action_clipped": clipped,
+            "episode_time_s": self.step_count / t.control_hz,
+        }
+        return out, -comfort - penalty, self.step_count >= t.episode_steps, info
 
     @property
     def observations(self) -> NDArray[np.float32]:

@@ -5,6 +5,7 @@
   the members on the last axis so the loops vectorise; the arithmetic of
   :func:`ride_env.sim.engine._recursion_numpy`;
 * :func:`cascades`: the ISO weighting cascades, sosfilt's arithmetic;
+* :func:`advance_members`: a whole block of a small batch in one call (single envs);
 * :func:`road_heights`: the road under every axle, :meth:`RoadInput.heights_at`'s
   arithmetic. ``cache=True`` keeps the compiled code next to
 this module, so only the first use on a machine pays the compile.
@@ -15,7 +16,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["cascades", "recursion", "road_heights"]
+__all__ = ["advance_members", "cascades", "recursion", "road_heights"]
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -209,3 +210,90 @@ def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n
                 z0 = z[b, i]
                 out[b, j, a] = z0 + frac * (z[b, i1] - z0)
     return -1
+
+
+@numba.njit(cache=True, error_model="numpy")
+def advance_members(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, cmds, U,
+                    sos, z, sum_sq, m, n_iso, n_out, n_s):  # pragma: no cover
+    """A whole block for a small batch, member by member, in one call (the products as
+    loops, :func:`recursion` per member, the cascades): the arithmetic of
+    :func:`ride_env.sim.engine.advance` without its per-call overhead.
+
+    x (n, 30), c (n, nd), z (n_iso, n_sections, n, 2), sum_sq (n, n_iso) are updated;
+    cmds (mc, n, nd); U (n, 5 (m + 2)); the plan's M1T (G, r1, n_in), M3 (G, r3, c3), E,
+    KV, S and gm.cnom per group. Returns w (n, n_iso, m), y (n, n_out, n_s), and Δ, vel,
+    c at the samples (n, nd, m). Only for plans whose solve is diagonally dominant
+    (:attr:`BlockPlan.dominant`), as :func:`recursion`.
+    """
+    n = x.shape[0]
+    nd = c.shape[1]
+    ns = x.shape[1]
+    nu = U.shape[1]
+    n_in = ns + nu
+    mc = cmds.shape[0]
+    r1 = M1T.shape[1]
+    r3 = M3.shape[1]
+    c3 = M3.shape[2]
+    w = np.empty((n, n_iso, m))
+    y = np.empty((n, n_out, n_s))
+    Dl = np.empty((n, nd, m))
+    Vl = np.empty((n, nd, m))
+    Cl = np.empty((n, nd, m))
+    v = np.empty(r3)
+    out = np.empty(c3)
+    P1 = np.empty((r1, 1))
+    cT = np.empty((nd, 1))
+    cmdT = np.empty((mc, nd, 1))
+    for b in range(n):
+        g = group[b]
+        for k in range(ns):
+            v[k] = x[b, k]
+        for k in range(nu):
+            v[ns + k] = U[b, k]
+        if nd > 0:
+            for r in range(r1):
+                s = 0.0
+                row = M1T[g, r]
+                for k in range(n_in):
+                    s += row[k] * v[k]
+                P1[r, 0] = s
+            for k in range(nd):
+                cT[k, 0] = c[b, k]
+                for i in range(mc):
+                    cmdT[i, k, 0] = cmds[i, b, k]
+            F, H, D3, V3, C3 = recursion(P1, E[g], KV[g], S[g], cnom[g], alpha, beta,
+                                         inv_dt, cT, cmdT, m)
+            for k in range(nd):
+                c[b, k] = cT[k, 0]
+                for i in range(m):
+                    v[n_in + i * nd + k] = F[i, k, 0]
+                    v[n_in + m * nd + i * nd + k] = H[i, k, 0]
+                    Dl[b, k, i] = D3[i, k, 0]
+                    Vl[b, k, i] = V3[i, k, 0]
+                    Cl[b, k, i] = C3[i, k, 0]
+        for j in range(c3):
+            out[j] = 0.0
+        for r in range(r3):
+            vr = v[r]
+            row = M3[g, r]
+            for j in range(c3):
+                out[j] += vr * row[j]
+        for k in range(ns):
+            x[b, k] = out[k]
+        for q in range(n_iso):
+            acc = 0.0
+            for i in range(m):
+                val = out[ns + q * m + i]
+                for sec in range(sos.shape[1]):
+                    o = sos[q, sec, 0] * val + z[q, sec, b, 0]
+                    z[q, sec, b, 0] = sos[q, sec, 1] * val - sos[q, sec, 4] * o + z[q, sec, b, 1]
+                    z[q, sec, b, 1] = sos[q, sec, 2] * val - sos[q, sec, 5] * o
+                    val = o
+                w[b, q, i] = val
+                acc += val * val
+            sum_sq[b, q] += acc
+        base = ns + n_iso * m
+        for o_ in range(n_out):
+            for i in range(n_s):
+                y[b, o_, i] = out[base + o_ * n_s + i]
+    return w, y, Dl, Vl, Cl

@@ -38,8 +38,10 @@ with the step-by-step recursion to round-off (``tests/test_engine.py`` checks it
 independent step-by-step implementation, for every backend and path).
 
 **Backends.** ``"numpy"``: products by BLAS, the recursion vectorised over members in
-numpy. ``"numba"``: the same products, the recursion and the reductions compiled
-(:mod:`numba`, optional at run time). ``"auto"``: numba when importable.
+numpy, the cascades by ``scipy.signal.sosfilt``. ``"numba"``: the same products, the
+recursion and the cascades compiled (:mod:`numba`, optional at run time); batches of at
+most :data:`FUSED_MAX_BATCH` members (single environments) run the whole block in one
+compiled call. ``"auto"``: numba when importable.
 """
 
 from __future__ import annotations
@@ -62,6 +64,10 @@ N_STATES = 30
 #: Engine backends: ``auto`` (numba when importable, else numpy), ``numpy``, ``numba``.
 BACKENDS = ("auto", "numpy", "numba")
 Backend = Literal["auto", "numpy", "numba"]
+
+#: largest batch the numba backend advances member by member in one compiled call (the
+#: per-call overhead of the products dominates below it)
+FUSED_MAX_BATCH = 16
 
 _numba_module: Any = None  # the compiled helpers once loaded, False when unavailable
 
@@ -108,6 +114,9 @@ class GroupMatrices:
         ox, ou, ov, of: (G, ny, ·) model outputs ``y = Ox x + Ou u + Ov u̇ + Of h``.
         iso_sos: second-order sections of each weighted signal's filter.
         iso_src: row of ``ox`` filtered by each weighted signal.
+        sos_padded: (n_iso, max sections, 6) the cascades, shorter ones padded with
+            identity sections (``[1, 0, 0, 1, 0, 0]``: output = input exactly, state stays
+            zero); derived.
     """
 
     dt_s: float
@@ -128,6 +137,7 @@ class GroupMatrices:
     of: FloatArray
     iso_sos: tuple[FloatArray, ...]
     iso_src: tuple[int, ...]
+    sos_padded: FloatArray = field(init=False, repr=False)
 
     @property
     def n_groups(self) -> int:
@@ -142,16 +152,13 @@ class GroupMatrices:
         """Second-order sections of each weighted signal's cascade."""
         return tuple(int(s.shape[0]) for s in self.iso_sos)
 
-    @property
-    def sos_padded(self) -> FloatArray:
-        """(n_iso, max sections, 6) the cascades, shorter ones padded with identity
-        sections (``[1, 0, 0, 1, 0, 0]``: output = input exactly, state stays zero)."""
+    def __post_init__(self) -> None:
         n_max = max(self.iso_sections, default=0)
-        out = np.zeros((len(self.iso_sos), n_max, 6))
-        out[:, :, 0] = out[:, :, 3] = 1.0
+        pad = np.zeros((len(self.iso_sos), n_max, 6))
+        pad[:, :, 0] = pad[:, :, 3] = 1.0
         for q, sos in enumerate(self.iso_sos):
-            out[q, :sos.shape[0]] = sos
-        return out
+            pad[q, :sos.shape[0]] = sos
+        object.__setattr__(self, "sos_padded", pad)
 
 
 @dataclass(frozen=True, eq=False)
@@ -404,6 +411,19 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
     held = cmd is None
     cmds = state.cmd[None] if held else cmd
     nb = _load_numba() if backend == "numba" else None
+    if nb is not None and n <= FUSED_MAX_BATCH and plan.dominant:
+        # small batches: the whole block in one compiled call
+        w, y, Dl, Vl, Cl = nb.advance_members(
+            plan.M1T, plan.E, plan.KV, plan.S, gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
+            plan.M3, state.group, state.x, state.c, np.ascontiguousarray(cmds), U,
+            gm.sos_padded, state.z, state.sum_sq, m, n_iso, len(plan.out_rows),
+            plan.n_samples_out)
+        state.count += m if n_iso else 0
+        state.k += m
+        if nd and not held:
+            state.cmd[...] = cmd[-1]
+        return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl,
+                           u=U.reshape(n, m + 2, N_AXLES))
     recursion = nb.recursion if nb is not None and plan.dominant else _recursion_numpy
     inv_dt = 1.0 / gm.dt_s
     n_out = len(plan.out_rows)

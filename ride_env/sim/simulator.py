@@ -514,6 +514,12 @@ class Simulator:
         return self._state.c.copy()
 
     @property
+    def engine_state(self) -> EngineState:
+        """The engine's state itself (not a copy), for consumers fused with the engine
+        (the environments' compiled bookkeeping); read it, never write it."""
+        return self._state
+
+    @property
     def command_N_s_per_m(self) -> FloatArray:
         """(n_batch, n_dampers) the damper command held (N s/m)."""
         return self._state.cmd.copy()

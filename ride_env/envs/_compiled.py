@@ -1,0 +1,93 @@
+"""The environments' per-step bookkeeping compiled with numba (optional at run time).
+
+:func:`bookkeeping` is the arithmetic of the numpy path of
+:meth:`ride_env.envs.core.RideBatch.step` (reward, stroke penalty, the observation vector
+from its sources, the running weighted RMS) in one call: for a single environment the
+numpy path's two dozen small array operations cost more than the physics.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+__all__ = ["OBS_SOURCES", "bookkeeping"]
+
+#: Sources of observation entries (code: meaning, index): 0 state x[i]; 1 recorded model
+#: output i at the last sample; 2 damper stroke i; 3 damper stroke rate i (last sample);
+#: 4 road height under axle i at the last sample; 5 its backward-difference rate;
+#: 6 ISO filter state (flat index (q·n_sections + section)·2 + j); 7 extra column i
+#: (preview); 8 speed; 9 previous action i.
+OBS_SOURCES = ("state", "output", "stroke", "stroke_rate", "road", "road_rate",
+               "filter", "extra", "speed", "prev_action")
+
+
+@numba.njit(cache=True, error_model="numpy")
+def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src, idx,
+                inv_scale, weights, comfort_scale, inv_limit, penalty_scale, sum_sq, count,
+                clip_bound, obs, comfort, penalty, over, rms):  # pragma: no cover - compiled
+    """One step's reward terms, observations (scaled; clipped to ±clip_bound unless it is
+    0) and running RMS (m/s², driver Wk, driver Wd, trailer Wk), written into obs (n,
+    obs_dim), comfort, penalty (n,), over (n,) bool, rms (n, 3).
+
+    w (n, n_iso, m) weighted samples; stroke, stroke_rate (n, nd, m); y (n, n_out, n_s);
+    x (n, 30); z (n_iso, n_sections, n, 2); u (n, m + 2, 5); speed (n,); prev (n, nd);
+    extra (n, n_extra); src, idx (obs_dim,) the observation plan (:data:`OBS_SOURCES`);
+    weights (2,) of the comfort term; inv_limit (nd,) 1 / (penalty start × stroke limit).
+    """
+    n, _, m = w.shape
+    nd = stroke.shape[1]
+    n_s = y.shape[2]
+    n_sec = z.shape[1]
+    for b in range(n):
+        acc = 0.0
+        for q in range(2):
+            sq = 0.0
+            for i in range(m):
+                sq += w[b, q, i] * weights[q] * w[b, q, i]
+            acc += sq
+        comfort[b] = acc * comfort_scale
+        pen = 0.0
+        anyover = False
+        for k in range(nd):
+            for i in range(m):
+                e = abs(stroke[b, k, i]) * inv_limit[k] - 1.0
+                if e > 0.0:
+                    pen += e * e
+                    anyover = True
+        penalty[b] = pen * penalty_scale
+        over[b] = anyover
+        for q in range(3):
+            rms[b, q] = np.sqrt(sum_sq[b, q] / max(count[b], 1))
+        for j in range(src.shape[0]):
+            s = src[j]
+            i = idx[j]
+            if s == 0:
+                v = x[b, i]
+            elif s == 1:
+                v = y[b, i, n_s - 1]
+            elif s == 2:
+                v = stroke[b, i, m - 1]
+            elif s == 3:
+                v = stroke_rate[b, i, m - 1]
+            elif s == 4:
+                v = u[b, m, i]
+            elif s == 5:
+                v = (u[b, m, i] - u[b, m - 1, i]) / dt
+            elif s == 6:
+                q = i // (2 * n_sec)
+                sec = (i // 2) % n_sec
+                v = z[q, sec, b, i % 2]
+            elif s == 7:
+                v = extra[b, i]
+            elif s == 8:
+                v = speed[b]
+            else:
+                v = prev[b, i]
+            v *= inv_scale[j]
+            if clip_bound > 0.0:
+                if v > clip_bound:
+                    v = clip_bound
+                elif v < -clip_bound:
+                    v = -clip_bound
+            obs[b, j] = v
