@@ -25,10 +25,11 @@ OBS_SOURCES = ("state", "output", "stroke", "stroke_rate", "road", "road_rate",
 @numba.njit(cache=True, error_model="numpy")
 def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src, idx,
                 inv_scale, weights, comfort_scale, inv_limit, penalty_scale, sum_sq, count,
-                clip_bound, obs, comfort, penalty, over, rms):  # pragma: no cover - compiled
+                clip_bound, obs, comfort, penalty, reward, over, rms):  # pragma: no cover
     """One step's reward terms, observations (scaled; clipped to ±clip_bound unless it is
     0) and running RMS (m/s², driver Wk, driver Wd, trailer Wk), written into obs (n,
-    obs_dim), comfort, penalty (n,), over (n,) bool, rms (n, 3).
+    obs_dim), comfort, penalty, reward (n,) (the negated comfort cost, the negated stroke
+    penalty and their sum, as the reward is), over (n,) bool, rms (n, 3).
 
     w (n, n_iso, m) weighted samples; stroke, stroke_rate (n, nd, m); y (n, n_out, n_s);
     x (n, 30); z (n_iso, n_sections, n, 2); u (n, m + 2, 5); speed (n,); prev (n, nd);
@@ -46,7 +47,7 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
             for i in range(m):
                 sq += w[b, q, i] * weights[q] * w[b, q, i]
             acc += sq
-        comfort[b] = acc * comfort_scale
+        cost_c = acc * comfort_scale
         pen = 0.0
         anyover = False
         for k in range(nd):
@@ -55,7 +56,10 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
                 if e > 0.0:
                     pen += e * e
                     anyover = True
-        penalty[b] = pen * penalty_scale
+        cost_s = pen * penalty_scale
+        comfort[b] = -cost_c
+        penalty[b] = -cost_s
+        reward[b] = -cost_c - cost_s
         over[b] = anyover
         for q in range(3):
             rms[b, q] = np.sqrt(sum_sq[b, q] / max(count[b], 1))

@@ -220,7 +220,9 @@ class RideBatch:
         self._res: BlockResult | None = None
         self._samples: FloatArray | None = None
         self._warm_outputs = [*self._sensor_names, *strokes, *rates, *self._axle_names]
-        self.warm = Simulator(self.model, self.dt_s, outputs=self._warm_outputs)
+        # the passive warm-up in long blocks (its outputs are read once, at its end)
+        self.warm = Simulator(self.model, self.dt_s, outputs=self._warm_outputs,
+                              chunk_steps=64, backend=backend)
         # passive coefficients of the controlled elements, per trailer load
         self.c_passive = np.stack([np.array([self.model.elements[d.element].c_N_s_per_m[i]
                                              for d in task.dampers]) for i in range(2)])
@@ -249,6 +251,7 @@ class RideBatch:
         self._half_span = 0.5 * (self.c_max - self.c_min)
         self._speed = np.zeros(self.n)
         self._compiled = self._obs_plan() if self.sim.backend == "numba" else None
+        self._no_extra = np.zeros((self.n, 0))
         unit_weights = task.reward_weights == (1.0, 1.0)
         # None: the default a_v² reward (no per-step weighting on the hot path)
         self._w_zx = (None if unit_weights else
@@ -568,16 +571,15 @@ class RideBatch:
         t = self.task
         n = self.n
         st = self.sim.engine_state
-        extra = (self._preview(self.sim.road, st.k) if self._n_preview
-                 else np.zeros((n, 0)))
+        extra = self._preview(self.sim.road, st.k) if self._n_preview else self._no_extra
         noisy = t.sensor_noise > 0 or t.preview_noise_m > 0
         obs = np.empty((n, self.obs_dim))
-        comfort, penalty, rms = np.empty(n), np.empty(n), np.empty((n, 3))
+        comfort, penalty, reward, rms = np.empty(n), np.empty(n), np.empty(n), np.empty((n, 3))
         over = np.empty(n, dtype=np.bool_)
         fn(res.w, res.stroke, res.stroke_rate, res.y, st.x, st.z, res.u, self.dt_s,
            self._speed, a, extra, src, idx, self._inv_scale, weights, self._comfort_scale,
            inv_limit, self._penalty_scale, st.sum_sq, st.count,
-           0.0 if noisy else OBS_BOUND, obs, comfort, penalty, over, rms)
+           0.0 if noisy else OBS_BOUND, obs, comfort, penalty, reward, over, rms)
         if noisy:
             noise = np.zeros_like(obs)
             for i, rng in enumerate(rngs):
@@ -589,13 +591,13 @@ class RideBatch:
         self._last_obs = out.copy()
         wz, wx, wt = rms[:, 0], rms[:, 1], rms[:, 2]
         info = {
-            "reward_comfort": -comfort, "reward_stroke": -penalty,
+            "reward_comfort": comfort, "reward_stroke": penalty,
             A_WZ.key: wz, A_WX.key: wx, A_V.key: iso2631.combined(wx, wz), TRAILER_A_WZ.key: wt,
             "damper_c_N_s_per_m": self.sim.damper_c, "stroke_m": res.stroke[:, :, -1],
             "stroke_over_limit": over, "action_clipped": clipped,
             "episode_time_s": self.step_count / t.control_hz,
         }
-        return out, -comfort - penalty, self.step_count >= t.episode_steps, info
+        return out, reward, self.step_count >= t.episode_steps, info
 
     @property
     def observations(self) -> NDArray[np.float32]:

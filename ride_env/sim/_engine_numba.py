@@ -5,7 +5,8 @@
   the members on the last axis so the loops vectorise; the arithmetic of
   :func:`ride_env.sim.engine._recursion_numpy`;
 * :func:`cascades`: the ISO weighting cascades, sosfilt's arithmetic;
-* :func:`advance_members`: a whole block of a small batch in one call (single envs);
+* :func:`advance_members`: a whole block of a small batch in one call (single envs),
+  with :func:`recursion_member`, the recursion's scalar form for one member;
 * :func:`road_heights`: the road under every axle, :meth:`RoadInput.heights_at`'s
   arithmetic. ``cache=True`` keeps the compiled code next to
 this module, so only the first use on a machine pays the compile.
@@ -16,7 +17,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["advance_members", "cascades", "recursion", "road_heights"]
+__all__ = ["advance_members", "cascades", "recursion", "recursion_member", "road_heights",
+           "road_window"]
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -49,89 +51,71 @@ def recursion(P1T, E, KV, S, cnom, alpha, beta, inv_dt, cT, cmdT, m):  # pragma:
     for i in range(m):
         ci = i if i < mc else mc - 1
         for k in range(nd):
-            rk = r[k]
-            row = P1T[nd + i * nd + k]
             for b in range(n):
-                rk[b] = row[b]
+                r[k, b] = P1T[nd + i * nd + k, b]
             for j in range(i):
                 for l in range(nd):
                     e = E[i - j, k, l]
-                    fj = F[j, l]
                     for b in range(n):
-                        rk[b] += e * fj[b]
+                        r[k, b] += e * F[j, l, b]
         for k in range(nd):
-            cc, ck, dk = cmdT[ci, k], cT[k], dl[k]
             bk, ak, nk = beta[k], alpha[k], cnom[k]
             for b in range(n):
-                diff = ck[b] - cc[b]
-                c_bar = cc[b] + diff * bk
-                ck[b] = cc[b] + diff * ak
-                dk[b] = (c_bar - nk) * inv_dt
+                cc = cmdT[ci, k, b]
+                diff = cT[k, b] - cc
+                c_bar = cc + diff * bk
+                cT[k, b] = cc + diff * ak
+                dl[k, b] = (c_bar - nk) * inv_dt
         if nd == 1:
             s00 = S[0, 0]
-            f0, d0, r0 = F[i, 0], dl[0], r[0]
             for b in range(n):
-                f0[b] = -d0[b] * r0[b] / (1.0 + d0[b] * s00)
+                F[i, 0, b] = -dl[0, b] * r[0, b] / (1.0 + dl[0, b] * s00)
         else:
             for k in range(nd):
                 for l in range(nd):
                     skl = S[k, l]
-                    akl, dk = A[k, l], dl[k]
                     for b in range(n):
-                        akl[b] = dk[b] * skl
-                akk, hk, dk, rk = A[k, k], rhs[k], dl[k], r[k]
+                        A[k, l, b] = dl[k, b] * skl
                 for b in range(n):
-                    akk[b] += 1.0
-                    hk[b] = -dk[b] * rk[b]
+                    A[k, k, b] += 1.0
+                    rhs[k, b] = -dl[k, b] * r[k, b]
             for p in range(nd):
                 for q in range(p + 1, nd):
-                    aqp, app = A[q, p], A[p, p]
                     for b in range(n):
-                        tmp[b] = aqp[b] / app[b]
+                        tmp[b] = A[q, p, b] / A[p, p, b]
                     for c in range(p, nd):
-                        aqc, apc = A[q, c], A[p, c]
                         for b in range(n):
-                            aqc[b] -= tmp[b] * apc[b]
-                    hq, hp = rhs[q], rhs[p]
+                            A[q, c, b] -= tmp[b] * A[p, c, b]
                     for b in range(n):
-                        hq[b] -= tmp[b] * hp[b]
+                        rhs[q, b] -= tmp[b] * rhs[p, b]
             for p in range(nd - 1, -1, -1):
-                hp = rhs[p]
                 for b in range(n):
-                    tmp[b] = hp[b]
+                    tmp[b] = rhs[p, b]
                 for c in range(p + 1, nd):
-                    apc, fc = A[p, c], F[i, c]
                     for b in range(n):
-                        tmp[b] -= apc[b] * fc[b]
-                fp, app = F[i, p], A[p, p]
+                        tmp[b] -= A[p, c, b] * F[i, c, b]
                 for b in range(n):
-                    fp[b] = tmp[b] / app[b]
+                    F[i, p, b] = tmp[b] / A[p, p, b]
         for k in range(nd):
             for b in range(n):
                 tmp[b] = 0.0
             for l in range(nd):
                 skl = S[k, l]
-                fl = F[i, l]
                 for b in range(n):
-                    tmp[b] += skl * fl[b]
-            dk, rk, out = delta[k], r[k], Dl[i, k]
+                    tmp[b] += skl * F[i, l, b]
             for b in range(n):
-                dk[b] = dk[b] + rk[b] + tmp[b]
-                out[b] = dk[b]
-            vk = Vl[i, k]
-            row = P1T[nd + (m + i) * nd + k]
-            for b in range(n):
-                vk[b] = row[b]
+                delta[k, b] = delta[k, b] + r[k, b] + tmp[b]
+                Dl[i, k, b] = delta[k, b]
+                Vl[i, k, b] = P1T[nd + (m + i) * nd + k, b]
             for j in range(i + 1):
                 for l in range(nd):
                     e = KV[i - j, k, l]
-                    fj = F[j, l]
                     for b in range(n):
-                        vk[b] += e * fj[b]
-            ck, ok, hk, nk = cT[k], Cl[i, k], H[i, k], cnom[k]
+                        Vl[i, k, b] += e * F[j, l, b]
+            nk = cnom[k]
             for b in range(n):
-                ok[b] = ck[b]
-                hk[b] = -(ck[b] - nk) * vk[b]
+                Cl[i, k, b] = cT[k, b]
+                H[i, k, b] = -(cT[k, b] - nk) * Vl[i, k, b]
     return F, H, Dl, Vl, Cl
 
 
@@ -213,14 +197,71 @@ def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n
 
 
 @numba.njit(cache=True, error_model="numpy")
-def advance_members(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, cmds, U,
+def recursion_member(P1, E, KV, S, cnom, alpha, beta, inv_dt, c, cmd, m, F, H, Dl, Vl, Cl,
+                     A, rhs, r, dl):  # pragma: no cover - compiled
+    """:func:`recursion` for one member (scalar loops: no per-member loop overhead).
+
+    P1 (nd + 2 m nd,); c (nd,) updated; cmd (mc, nd); results into F, H, Dl, Vl, Cl
+    (m, nd); A (nd, nd), rhs, r, dl (nd,) work arrays.
+    """
+    nd = c.shape[0]
+    mc = cmd.shape[0]
+    for i in range(m):
+        ci = i if i < mc else mc - 1
+        for k in range(nd):
+            s = P1[nd + i * nd + k]
+            for j in range(i):
+                for l in range(nd):
+                    s += E[i - j, k, l] * F[j, l]
+            r[k] = s
+            cc = cmd[ci, k]
+            diff = c[k] - cc
+            c_bar = cc + diff * beta[k]
+            c[k] = cc + diff * alpha[k]
+            dl[k] = (c_bar - cnom[k]) * inv_dt
+        if nd == 1:
+            F[i, 0] = -dl[0] * r[0] / (1.0 + dl[0] * S[0, 0])
+        else:
+            for k in range(nd):
+                for l in range(nd):
+                    A[k, l] = dl[k] * S[k, l]
+                A[k, k] += 1.0
+                rhs[k] = -dl[k] * r[k]
+            for p in range(nd):
+                for q in range(p + 1, nd):
+                    fac = A[q, p] / A[p, p]
+                    for cc_ in range(p, nd):
+                        A[q, cc_] -= fac * A[p, cc_]
+                    rhs[q] -= fac * rhs[p]
+            for p in range(nd - 1, -1, -1):
+                t = rhs[p]
+                for cc_ in range(p + 1, nd):
+                    t -= A[p, cc_] * F[i, cc_]
+                F[i, p] = t / A[p, p]
+        for k in range(nd):
+            sf = 0.0
+            for l in range(nd):
+                sf += S[k, l] * F[i, l]
+            prev = P1[k] if i == 0 else Dl[i - 1, k]
+            Dl[i, k] = prev + r[k] + sf
+            v = P1[nd + (m + i) * nd + k]
+            for j in range(i + 1):
+                for l in range(nd):
+                    v += KV[i - j, k, l] * F[j, l]
+            Vl[i, k] = v
+            Cl[i, k] = c[k]
+            H[i, k] = -(c[k] - cnom[k]) * v
+
+
+@numba.njit(cache=True, error_model="numpy")
+def advance_members(M1, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, cmds, U,
                     sos, z, sum_sq, m, n_iso, n_out, n_s):  # pragma: no cover
     """A whole block for a small batch, member by member, in one call (the products as
-    loops, :func:`recursion` per member, the cascades): the arithmetic of
+    loops, :func:`recursion_member`, the cascades): the arithmetic of
     :func:`ride_env.sim.engine.advance` without its per-call overhead.
 
     x (n, 30), c (n, nd), z (n_iso, n_sections, n, 2), sum_sq (n, n_iso) are updated;
-    cmds (mc, n, nd); U (n, 5 (m + 2)); the plan's M1T (G, r1, n_in), M3 (G, r3, c3), E,
+    cmds (mc, n, nd); U (n, 5 (m + 2)); the plan's M1 (G, n_in, r1), M3 (G, r3, c3), E,
     KV, S and gm.cnom per group. Returns w (n, n_iso, m), y (n, n_out, n_s), and Δ, vel,
     c at the samples (n, nd, m). Only for plans whose solve is diagonally dominant
     (:attr:`BlockPlan.dominant`), as :func:`recursion`.
@@ -230,8 +271,7 @@ def advance_members(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, c
     ns = x.shape[1]
     nu = U.shape[1]
     n_in = ns + nu
-    mc = cmds.shape[0]
-    r1 = M1T.shape[1]
+    r1 = M1.shape[2]
     r3 = M3.shape[1]
     c3 = M3.shape[2]
     w = np.empty((n, n_iso, m))
@@ -241,9 +281,16 @@ def advance_members(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, c
     Cl = np.empty((n, nd, m))
     v = np.empty(r3)
     out = np.empty(c3)
-    P1 = np.empty((r1, 1))
-    cT = np.empty((nd, 1))
-    cmdT = np.empty((mc, nd, 1))
+    P1 = np.empty(r1)
+    F = np.empty((m, nd))
+    H = np.empty((m, nd))
+    D1 = np.empty((m, nd))
+    V1 = np.empty((m, nd))
+    C1 = np.empty((m, nd))
+    A = np.empty((nd, nd))
+    rhs = np.empty(nd)
+    rr = np.empty(nd)
+    dl = np.empty(nd)
     for b in range(n):
         g = group[b]
         for k in range(ns):
@@ -251,26 +298,23 @@ def advance_members(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, c
         for k in range(nu):
             v[ns + k] = U[b, k]
         if nd > 0:
+            # v @ M1 row by row (no dependency chain: the inner loop vectorises)
             for r in range(r1):
-                s = 0.0
-                row = M1T[g, r]
-                for k in range(n_in):
-                    s += row[k] * v[k]
-                P1[r, 0] = s
+                P1[r] = 0.0
+            for k in range(n_in):
+                vk = v[k]
+                row = M1[g, k]
+                for r in range(r1):
+                    P1[r] += vk * row[r]
+            recursion_member(P1, E[g], KV[g], S[g], cnom[g], alpha, beta, inv_dt, c[b],
+                             cmds[:, b], m, F, H, D1, V1, C1, A, rhs, rr, dl)
             for k in range(nd):
-                cT[k, 0] = c[b, k]
-                for i in range(mc):
-                    cmdT[i, k, 0] = cmds[i, b, k]
-            F, H, D3, V3, C3 = recursion(P1, E[g], KV[g], S[g], cnom[g], alpha, beta,
-                                         inv_dt, cT, cmdT, m)
-            for k in range(nd):
-                c[b, k] = cT[k, 0]
                 for i in range(m):
-                    v[n_in + i * nd + k] = F[i, k, 0]
-                    v[n_in + m * nd + i * nd + k] = H[i, k, 0]
-                    Dl[b, k, i] = D3[i, k, 0]
-                    Vl[b, k, i] = V3[i, k, 0]
-                    Cl[b, k, i] = C3[i, k, 0]
+                    v[n_in + i * nd + k] = F[i, k]
+                    v[n_in + m * nd + i * nd + k] = H[i, k]
+                    Dl[b, k, i] = D1[i, k]
+                    Vl[b, k, i] = V1[i, k]
+                    Cl[b, k, i] = C1[i, k]
         for j in range(c3):
             out[j] = 0.0
         for r in range(r3):
@@ -297,3 +341,12 @@ def advance_members(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, c
             for i in range(n_s):
                 y[b, o_, i] = out[base + o_ * n_s + i]
     return w, y, Dl, Vl, Cl
+
+
+@numba.njit(cache=True, error_model="numpy")
+def road_window(flat, start, width, out):  # pragma: no cover - compiled
+    """``out[b] = flat[b, start[b]:start[b] + width]`` (the exact axle series' window)."""
+    for b in range(out.shape[0]):
+        s = start[b]
+        for j in range(width):
+            out[b, j] = flat[b, s + j]

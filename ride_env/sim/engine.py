@@ -328,7 +328,7 @@ class EngineState:
         return self._runs
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(eq=False, slots=True)
 class BlockResult:
     """What one block produced (arrays owned by the caller; sample ``i`` is step ``i+1``).
 
@@ -414,7 +414,7 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
     if nb is not None and n <= FUSED_MAX_BATCH and plan.dominant:
         # small batches: the whole block in one compiled call
         w, y, Dl, Vl, Cl = nb.advance_members(
-            plan.M1T, plan.E, plan.KV, plan.S, gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
+            plan.M1, plan.E, plan.KV, plan.S, gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
             plan.M3, state.group, state.x, state.c, np.ascontiguousarray(cmds), U,
             gm.sos_padded, state.z, state.sum_sq, m, n_iso, len(plan.out_rows),
             plan.n_samples_out)

@@ -478,10 +478,16 @@ class RoadInput:
 
 
 def _compiled() -> Any:
-    """The compiled road interpolation (:mod:`ride_env.sim._engine_numba`), or None."""
-    from ride_env.sim.engine import _load_numba
+    """The compiled road reading (:mod:`ride_env.sim._engine_numba`), or None."""
+    global _COMPILED
+    if _COMPILED is None:
+        from ride_env.sim.engine import _load_numba
 
-    return _load_numba()
+        _COMPILED = _load_numba() or False
+    return _COMPILED or None
+
+
+_COMPILED: Any = None
 
 
 class RoadReader:
@@ -542,6 +548,12 @@ class RoadReader:
                                                     0, 1))
         assert road.axle_n_t is not None
         start = np.mod(np.asarray(k_first, dtype=np.int64), road.axle_n_t) * N_AXLES
+        kern = _compiled()
+        if kern is not None:
+            out = np.empty((road.n_batch, n_steps, N_AXLES))
+            kern.road_window(self._flat, start, n_steps * N_AXLES,
+                             out.reshape(road.n_batch, n_steps * N_AXLES))
+            return out
         win = np.lib.stride_tricks.sliding_window_view(self._flat, n_steps * N_AXLES, axis=1)
         return win[self._bi, start].reshape(road.n_batch, n_steps, N_AXLES)
 

@@ -705,7 +705,7 @@ class Simulator:
         done = 0
         while done < n_steps:
             m = min(self._block, n_steps - done)
-            res = self._block_step(self.plan(m, True), None if cmd is None
+            res = self._block_step(self.plan(m, record), None if cmd is None
                                    else cmd[done:done + m])
             if record and n_out:
                 sink = y_all[:, :, done:done + m]
