@@ -20,6 +20,7 @@ from ride_env.sim import (
     SemiActiveDamper,
     Simulator,
     discretize,
+    engine,
     output_matrices,
     random_road,
 )
@@ -171,11 +172,19 @@ def _assert_close(got, want, names, rel=1e-9):
     assert not bad, bad
 
 
-@pytest.mark.parametrize("backend", ["numpy", "numba"])
+# numpy; numba by configuration groups (BLAS products, compiled recursion); numba member by
+# member in one call (small batches)
+PATHS = [("numpy", None), ("numba", 0), ("numba", 64)]
+
+
+@pytest.mark.parametrize(("backend", "fused_max"), PATHS)
 @pytest.mark.parametrize("nd", [0, 1, 4])
 @pytest.mark.parametrize(("groups", "per_step"), [((0,), False), ((1, 0, 1), True),
                                                   ((0, 0, 1, 1), False)])
-def test_engine_equals_the_step_by_step_reference(model, backend, nd, groups, per_step):
+def test_engine_equals_the_step_by_step_reference(model, backend, fused_max, nd, groups,
+                                                  per_step, monkeypatch):
+    if fused_max is not None:
+        monkeypatch.setattr(engine, "FUSED_MAX_BATCH", fused_max)
     blocks = (10, 1, 7, 33, 10, 10) if not per_step else (10, 23, 5)
     sim, refs, got, want, names = _run_pair(model, nd, backend, groups, per_step, blocks,
                                             chunk=16 if per_step else None)
@@ -195,10 +204,12 @@ def test_engine_equals_the_step_by_step_reference(model, backend, nd, groups, pe
         assert rms["driver_a_v"][b] == pytest.approx(np.hypot(wz, wx), rel=1e-9)
 
 
-@pytest.mark.parametrize("backend", ["numpy", "numba"])
-def test_advance_last_sample_equals_the_recorded_block(model, backend):
+@pytest.mark.parametrize(("backend", "fused_max"), PATHS)
+def test_advance_last_sample_equals_the_recorded_block(model, backend, fused_max, monkeypatch):
     """The environments' lean path (outputs at the last sample only) and the recording
     path give the same numbers; strokes and rates come from the force recursion."""
+    if fused_max is not None:
+        monkeypatch.setattr(engine, "FUSED_MAX_BATCH", fused_max)
     dampers = DAMPERS[4]
     outs = ["driver_vertical_acc", "seat_stroke", "fifth_wheel_stroke_rate", "zt_acc"]
     road = random_road(model.select([0]), "iso_d", 2.0, DT, np.random.default_rng(1),
@@ -229,3 +240,21 @@ def test_backend_names():
         resolve_backend("cuda")
     with pytest.raises(ValueError, match="chunk_steps must be in"):
         Simulator(ride_env.build_model(ride_env.load_config("nominal")), chunk_steps=100)
+
+
+def test_the_compiled_solve_needs_a_dominant_system(model):
+    """Without pivoting the compiled recursion needs I + diag(δ) S diagonally dominant;
+    the plans of the package's dampers are, a damper range far beyond them is not (and
+    then the engine solves with pivoting)."""
+    sim = Simulator(model, DT, dampers=DAMPERS[4])
+    assert sim.plan(10).dominant
+    huge = [SemiActiveDamper("seat", 0.0, 5e7, 0.015)]
+    sim2 = Simulator(model, DT, dampers=huge, outputs=["seat_stroke"], backend="numba")
+    assert not sim2.plan(10).dominant
+    ref = Simulator(model, DT, dampers=huge, outputs=["seat_stroke"], backend="numpy")
+    road = random_road(model.select([0]), "iso_c", 1.0, DT, np.random.default_rng(0), n_batch=2)
+    for s in (sim2, ref):
+        s.reset(road, config_index=[0, 1])
+    for c in (1e3, 4e7, 2e5):
+        a, b = sim2.step([c], n_steps=10), ref.step([c], n_steps=10)
+        np.testing.assert_allclose(a.y, b.y, rtol=1e-9, atol=1e-15)

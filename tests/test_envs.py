@@ -289,3 +289,22 @@ def test_backends_give_the_same_env(task, kw):
         if x[3]:
             fast.reset()
             slow.reset()
+
+
+def test_env_pickles_without_duplicating_its_road():
+    """The road is pickled once (no reading tables, no warm-up copy) and the copy steps
+    exactly as the original."""
+    import pickle
+
+    env = RideEnv("SeatDamper", observation_version=1)
+    env.reset(seed=3)
+    road = env.core.sim.road
+    road_bytes = road.z_m.nbytes + (road.axle_z_m.nbytes if road.axle_z_m is not None else 0)
+    blob = pickle.dumps(env)
+    assert len(blob) < road_bytes + 600_000, (len(blob), road_bytes)
+    other = pickle.loads(blob)
+    a = np.array([0.3], np.float32)
+    for _ in range(3):
+        x, y = env.step(a), other.step(a)
+        np.testing.assert_array_equal(x[0], y[0])
+        assert x[1] == y[1]

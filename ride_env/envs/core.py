@@ -403,6 +403,7 @@ class RideBatch:
         y_last = self.warm.step(n_steps=1).y[:, :, -1] if n_warm >= 1 else None
         x0 = self.warm.state
         fstate = self.warm.filter_state
+        self.warm.release_road()
         ahead = road.advanced(n_warm, self.dt_s)
         c0 = self.c_passive[cidx_a]
         if not self._bound:

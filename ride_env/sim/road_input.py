@@ -518,6 +518,15 @@ class RoadReader:
         self._flat = tiled.reshape(n_b, total * N_AXLES)
         self._bi = np.arange(n_b)
 
+    def __getstate__(self) -> dict[str, Any]:
+        # the tiled window table is derived from the road: rebuilt on unpickling
+        state = dict(self.__dict__)
+        state.pop("_flat", None)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(state["road"], state["dt_s"], state["max_steps"])  # type: ignore[misc]
+
     def refresh_members(self, mask: ArrayLike) -> None:
         """Re-read the members where ``mask`` is True after an in-place change of the road."""
         if not self.exact:

@@ -482,6 +482,18 @@ class Simulator:
                         raise ValueError(f"filter_state[{key!r}] must be finite")
                     st.z[q, :n_sec, idx] = np.transpose(given, (1, 0, 2))
 
+    def release_road(self) -> None:
+        """Drop the road (and its reading tables) until the next full :meth:`reset`: for a
+        simulator used only now and then (the environments' warm-up), so that it neither
+        holds memory nor duplicates the road in pickles."""
+        self._road = None
+        self._reader = None  # type: ignore[assignment]
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state["_plans"] = {}  # derived from the group matrices: rebuilt on use
+        return state
+
     # ------------------------------------------------------------------ state access
     def _require_reset(self) -> RoadInput:
         if self._road is None:
