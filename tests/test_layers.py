@@ -4,8 +4,9 @@ included) of the packages ``ride_env`` and ``agents``:
 * ``ride_env`` never imports ``agents`` (the agents register their ``ride-env`` commands
   through the ``ride_env.commands`` entry point);
 * ``ride_env.sim`` imports neither the frequency-domain analysis (``ride_env.analysis``,
-  ``ride_env.frequency``) nor the studies, directly or through other modules — except
-  :data:`SIM_EXCEPTIONS`;
+  ``ride_env.frequency``) nor the studies, directly or through other modules (the
+  time- against frequency-domain regression suite lives outside it, in
+  ``ride_env.spectral_check``);
 * the model, analysis, simulator and studies never import gymnasium, matplotlib or torch,
   and work with those packages missing;
 * no import cycle among the modules: neither among the module-level imports nor with the
@@ -29,10 +30,6 @@ CORE = [*PKG.glob("*.py"), *(PKG / "sim").glob("*.py"), *(PKG / "studies").glob(
 FORBIDDEN = ("gymnasium", "matplotlib", "torch", "stable_baselines3")
 #: What ride_env.sim must not reach.
 FREQUENCY_DOMAIN = ("ride_env.analysis", "ride_env.frequency", "ride_env.studies")
-#: Modules of ride_env.sim allowed to import the frequency domain: the time- against
-#: frequency-domain regression suite compares the two by design (it belongs outside
-#: ride_env.sim; moving it is left to the rewrite of the simulator).
-SIM_EXCEPTIONS = ("ride_env.sim.spectral",)
 
 
 # --------------------------------------------------------------------------- the graph
@@ -223,7 +220,7 @@ def test_ride_env_never_imports_agents(imports):
 
 def test_sim_does_not_import_the_frequency_domain(imports):
     mods = _modules()
-    sim = [m for m in mods if _within(m, ["ride_env.sim"]) and m not in SIM_EXCEPTIONS]
+    sim = [m for m in mods if _within(m, ["ride_env.sim"])]
     assert "ride_env.sim.simulator" in sim
     bad = [i for i in imports if i.source in sim and _within(i.target, FREQUENCY_DOMAIN)]
     assert not bad, "\n".join(f"{i.source}:{i.line} imports {i.target}" for i in bad)
@@ -233,8 +230,6 @@ def test_sim_does_not_import_the_frequency_domain(imports):
         via = reachable(graph, m)
         hit = sorted(t for t in via if _within(t, FREQUENCY_DOMAIN))
         assert not hit, f"{m} reaches {hit[0]} through {via[hit[0]]}"
-    for m in SIM_EXCEPTIONS:  # an exception that is no longer needed goes
-        assert any(i.source == m and _within(i.target, FREQUENCY_DOMAIN) for i in imports), m
 
 
 def test_core_modules_do_not_import_gym_plotting_or_torch(imports):

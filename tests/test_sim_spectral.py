@@ -16,7 +16,7 @@ import pytest
 
 from ride_env.cli import main
 from ride_env.config import load_config
-from ride_env.sim.spectral import (
+from ride_env.spectral_check import (
     SpectralCase,
     allowed_outside,
     expected_welch,

@@ -49,7 +49,7 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sub-command; 0 when every check passes, 1 otherwise."""
-    from ride_env.sim.spectral import SpectralCase, spectral_check, standard_cases
+    from ride_env.spectral_check import SpectralCase, spectral_check, standard_cases
 
     if args.config is None:
         cases = standard_cases(config_from_args(args, "nominal"))

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 from ride_env.plots import new_figure, save_figure
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ride_env.sim.spectral import CaseResult, SpectralCheckResult
+    from ride_env.spectral_check import CaseResult, SpectralCheckResult
 
 __all__ = ["plot_case", "plot_spectral_check"]
 

@@ -5,7 +5,8 @@
 * :class:`RoadInput`, :func:`random_road`: road profiles read under every axle.
 * :class:`SemiActiveDamper`: a controllable damper's range and lag.
 * :func:`discretize`: the exact discrete matrices.
-* :func:`ride_env.sim.spectral.spectral_check`: the time-domain vs frequency-domain
+* :func:`ride_env.spectral_check.spectral_check` (outside this package: it needs the
+  frequency-domain analysis): the time-domain vs frequency-domain
   regression suite (not imported here: it pulls in scipy.stats).
 
 See ``docs/SIMULATOR.md``.
