@@ -408,7 +408,9 @@ class RideBatch:
         c0 = self.c_passive[cidx_a]
         if not self._bound:
             order = np.argsort(idx)
-            self.sim.reset(ahead.select(order), x0=x0[order], c0=c0[order],
+            sorted_ = bool(np.all(order == np.arange(order.size)))
+            self.sim.reset(ahead if sorted_ else ahead.select(order), x0=x0[order],
+                           c0=c0[order],
                            config_index=cidx_a[order],
                            filter_state={k: v[:, order] for k, v in fstate.items()})
             self._bound = True
@@ -416,7 +418,9 @@ class RideBatch:
             mask = np.zeros(self.n, dtype=bool)
             mask[idx] = True
             order = np.argsort(idx)  # mask order = ascending member index
-            self.sim.reset(ahead.select(order), mask=mask, x0=x0[order], c0=c0[order],
+            sorted_ = bool(np.all(order == np.arange(order.size)))
+            self.sim.reset(ahead if sorted_ else ahead.select(order), mask=mask,
+                           x0=x0[order], c0=c0[order],
                            config_index=cidx_a[order],
                            filter_state={k: v[:, order] for k, v in fstate.items()})
         self.config_index[idx] = cidx_a

@@ -303,9 +303,8 @@ def advance_members(M1, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, cm
                 P1[r] = 0.0
             for k in range(n_in):
                 vk = v[k]
-                row = M1[g, k]
                 for r in range(r1):
-                    P1[r] += vk * row[r]
+                    P1[r] += vk * M1[g, k, r]
             recursion_member(P1, E[g], KV[g], S[g], cnom[g], alpha, beta, inv_dt, c[b],
                              cmds[:, b], m, F, H, D1, V1, C1, A, rhs, rr, dl)
             for k in range(nd):
@@ -319,9 +318,8 @@ def advance_members(M1, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, cm
             out[j] = 0.0
         for r in range(r3):
             vr = v[r]
-            row = M3[g, r]
             for j in range(c3):
-                out[j] += vr * row[j]
+                out[j] += vr * M3[g, r, j]
         for k in range(ns):
             x[b, k] = out[k]
         for q in range(n_iso):
@@ -344,9 +342,16 @@ def advance_members(M1, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, cm
 
 
 @numba.njit(cache=True, error_model="numpy")
-def road_window(flat, start, width, out):  # pragma: no cover - compiled
-    """``out[b] = flat[b, start[b]:start[b] + width]`` (the exact axle series' window)."""
-    for b in range(out.shape[0]):
-        s = start[b]
-        for j in range(width):
-            out[b, j] = flat[b, s + j]
+def road_window(axle, n_t, k0, out):  # pragma: no cover - compiled
+    """``out[b, j] = axle[b, (k0[b] + j) mod n_t[b]]``: a window of each member's periodic
+    exact axle series (axle (n, n_t_max, 5), out (n, n_steps, 5)), read in place."""
+    n, n_steps, n_ax = out.shape
+    for b in range(n):
+        period = n_t[b]
+        k = k0[b] % period
+        for j in range(n_steps):
+            for a in range(n_ax):
+                out[b, j, a] = axle[b, k, a]
+            k += 1
+            if k == period:
+                k = 0

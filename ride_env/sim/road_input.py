@@ -494,8 +494,9 @@ class RoadReader:
     """Reads a :class:`RoadInput` at the physics steps of one simulator.
 
     With exact axle series for this step (``road.axle_dt_s == dt_s``) a block of steps is
-    one contiguous window per member (the series tiled to cover the wrap); otherwise every
-    height is interpolated on the grid (:meth:`RoadInput.heights`).
+    one window per member of the periodic series (compiled: read in place, wrapping;
+    without numba: a table of the series tiled to cover the wrap, built on first use);
+    otherwise every height is interpolated on the grid (:meth:`RoadInput.heights`).
     """
 
     def __init__(self, road: RoadInput, dt_s: float, max_steps: int) -> None:
@@ -505,31 +506,34 @@ class RoadReader:
         a = road.axle_z_m
         self.exact = (a is not None and road.axle_dt_s is not None
                       and abs(road.axle_dt_s - self.dt_s) <= 1e-12 * self.dt_s)
-        if not self.exact:
-            return
-        assert a is not None and road.axle_n_t is not None
-        n_b, width = a.shape[0], a.shape[1]
-        total = width + self.max_steps
-        tiled = np.empty((n_b, total, N_AXLES))
-        for b in range(n_b):
-            n = int(road.axle_n_t[b])
-            reps = -(-total // n)
-            tiled[b] = np.tile(a[b, :n], (reps, 1))[:total]
-        self._flat = tiled.reshape(n_b, total * N_AXLES)
-        self._bi = np.arange(n_b)
+        self._flat: FloatArray | None = None
+        self._bi = np.arange(road.n_batch)
+
+    def _table(self) -> FloatArray:
+        """The series tiled to cover the wrap, (n, (n_t + max_steps)·5) (numpy reading)."""
+        if self._flat is None:
+            road = self.road
+            a = road.axle_z_m
+            assert a is not None and road.axle_n_t is not None
+            n_b, width = a.shape[0], a.shape[1]
+            total = width + self.max_steps
+            tiled = np.empty((n_b, total, N_AXLES))
+            for b in range(n_b):
+                n = int(road.axle_n_t[b])
+                reps = -(-total // n)
+                tiled[b] = np.tile(a[b, :n], (reps, 1))[:total]
+            self._flat = tiled.reshape(n_b, total * N_AXLES)
+        return self._flat
 
     def __getstate__(self) -> dict[str, Any]:
-        # the tiled window table is derived from the road: rebuilt on unpickling
+        # the tiled table is derived from the road: rebuilt when needed
         state = dict(self.__dict__)
-        state.pop("_flat", None)
+        state["_flat"] = None
         return state
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__init__(state["road"], state["dt_s"], state["max_steps"])  # type: ignore[misc]
 
     def refresh_members(self, mask: ArrayLike) -> None:
         """Re-read the members where ``mask`` is True after an in-place change of the road."""
-        if not self.exact:
+        if not self.exact or self._flat is None:
             return
         road = self.road
         assert road.axle_z_m is not None and road.axle_n_t is not None
@@ -542,8 +546,8 @@ class RoadReader:
     def heights(self, k_first: NDArray[np.int64], n_steps: int) -> FloatArray:
         """Heights (m) at steps ``k_first + j``, j < n_steps, member-major (n_batch, n_steps, 5)."""
         road = self.road
+        kern = _compiled()
         if not self.exact or n_steps > self.max_steps:
-            kern = _compiled()
             if kern is not None:
                 out = np.empty((road.n_batch, n_steps, N_AXLES))
                 k = np.ascontiguousarray(np.broadcast_to(
@@ -555,15 +559,15 @@ class RoadReader:
             # without numba, or to raise the error of a finite profile's end
             return np.ascontiguousarray(np.moveaxis(road.heights(k_first, n_steps, self.dt_s),
                                                     0, 1))
-        assert road.axle_n_t is not None
-        start = np.mod(np.asarray(k_first, dtype=np.int64), road.axle_n_t) * N_AXLES
-        kern = _compiled()
+        assert road.axle_n_t is not None and road.axle_z_m is not None
         if kern is not None:
             out = np.empty((road.n_batch, n_steps, N_AXLES))
-            kern.road_window(self._flat, start, n_steps * N_AXLES,
-                             out.reshape(road.n_batch, n_steps * N_AXLES))
+            k = np.ascontiguousarray(np.broadcast_to(np.asarray(k_first, dtype=np.int64),
+                                                     (road.n_batch,)))
+            kern.road_window(road.axle_z_m, road.axle_n_t, k, out)
             return out
-        win = np.lib.stride_tricks.sliding_window_view(self._flat, n_steps * N_AXLES, axis=1)
+        start = np.mod(np.asarray(k_first, dtype=np.int64), road.axle_n_t) * N_AXLES
+        win = np.lib.stride_tricks.sliding_window_view(self._table(), n_steps * N_AXLES, axis=1)
         return win[self._bi, start].reshape(road.n_batch, n_steps, N_AXLES)
 
 
