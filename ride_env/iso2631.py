@@ -560,7 +560,8 @@ def combined(
     ax, az = np.asarray(a_wx, dtype=float), np.asarray(a_wz, dtype=float)
     sx, sz = (ax * ax if kx == 1.0 else (kx * ax) ** 2), (az * az if kz == 1.0 else
                                                          (kz * az) ** 2)
-    if np.ndim(a_wy) == 0 and float(a_wy) == 0.0:  # no lateral axis: the same sum, faster
+    if (type(a_wy) is float and a_wy == 0.0) or (np.ndim(a_wy) == 0 and float(a_wy) == 0.0):
+        # no lateral axis: the same sum, faster
         return np.sqrt(sx + sz)
     ay = np.asarray(a_wy, dtype=float)
     return np.sqrt(sx + (ky * ay) ** 2 + sz)

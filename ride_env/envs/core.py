@@ -579,7 +579,9 @@ class RideBatch:
         extra = self._preview(self.sim.road, st.k) if self._n_preview else self._no_extra
         noisy = t.sensor_noise > 0 or t.preview_noise_m > 0
         obs = np.empty((n, self.obs_dim))
-        comfort, penalty, reward, rms = np.empty(n), np.empty(n), np.empty(n), np.empty((n, 3))
+        buf = np.empty((6, n))  # comfort, penalty, reward, three RMS values: fresh arrays
+        comfort, penalty, reward = buf[0], buf[1], buf[2]
+        rms = buf[3:].T
         over = np.empty(n, dtype=np.bool_)
         fn(res.w, res.stroke, res.stroke_rate, res.y, st.x, st.z, res.u, self.dt_s,
            self._speed, a, extra, src, idx, self._inv_scale, weights, self._comfort_scale,
@@ -594,7 +596,7 @@ class RideBatch:
             np.clip(obs, -OBS_BOUND, OBS_BOUND, out=obs)
         out = obs.astype(np.float32)
         self._last_obs = out.copy()
-        wz, wx, wt = rms[:, 0], rms[:, 1], rms[:, 2]
+        wz, wx, wt = buf[3], buf[4], buf[5]
         info = {
             "reward_comfort": comfort, "reward_stroke": penalty,
             A_WZ.key: wz, A_WX.key: wx, A_V.key: iso2631.combined(wx, wz), TRAILER_A_WZ.key: wt,

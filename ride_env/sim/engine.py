@@ -418,7 +418,8 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
             plan.M3, state.group, state.x, state.c, np.ascontiguousarray(cmds), U,
             gm.sos_padded, state.z, state.sum_sq, m, n_iso, len(plan.out_rows),
             plan.n_samples_out)
-        state.count += m if n_iso else 0
+        if n_iso:
+            state.count += m
         state.k += m
         if nd and not held:
             state.cmd[...] = cmd[-1]

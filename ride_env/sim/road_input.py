@@ -562,8 +562,11 @@ class RoadReader:
         assert road.axle_n_t is not None and road.axle_z_m is not None
         if kern is not None:
             out = np.empty((road.n_batch, n_steps, N_AXLES))
-            k = np.ascontiguousarray(np.broadcast_to(np.asarray(k_first, dtype=np.int64),
-                                                     (road.n_batch,)))
+            k = k_first
+            if not (type(k) is np.ndarray and k.dtype == np.int64
+                    and k.shape == (road.n_batch,)):
+                k = np.ascontiguousarray(np.broadcast_to(np.asarray(k_first, dtype=np.int64),
+                                                         (road.n_batch,)))
             kern.road_window(road.axle_z_m, road.axle_n_t, k, out)
             return out
         start = np.mod(np.asarray(k_first, dtype=np.int64), road.axle_n_t) * N_AXLES
