@@ -355,7 +355,7 @@ class FitHistory:
     best_epoch: int
 
 
-def _loss(pred: Any, target: Any, base: Any, weight: Any, scale: float) -> Any:
+def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, scale: float) -> Any:
     import torch
 
     a_hat = base + scale * pred
@@ -367,15 +367,16 @@ def _loss(pred: Any, target: Any, base: Any, weight: Any, scale: float) -> Any:
     return (weight * err * err + over * over).mean()
 
 
-def _force_loss(pred: Any, target: Any, side: Any, weight: Any, scale: float) -> Any:
+def _force_loss(pred: Any, target: Any, side: Any, weight: Any, sw: Any, _scale: float
+                ) -> Any:
     """Force-space loss: (f̂ − f*)² with f̂ = ``weight`` (a residual base's force) +
     ``pred``, one-sided (only f̂ short of f* on ``side``) where the target coefficient
-    is saturated (``side`` = ±1; 0: interior)."""
+    is saturated (``side`` = ±1; 0: interior), times the sample weights ``sw``."""
     import torch
 
     err = pred + weight - target  # weight: the residual base's force (0 without)
     short = torch.relu(-side * err)
-    return torch.where(side == 0, err * err, short * short).mean()
+    return (sw * torch.where(side == 0, err * err, short * short)).mean()
 
 
 def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike, *,
@@ -383,7 +384,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
                scale: float = 1.0, epochs: int = 30,
                batch_size: int = 1024, learning_rate: float = 1e-3,
                holdout_episodes: int = 0, seed: int = 0,
-               task: RideTask | str | None = None,
+               task: RideTask | str | None = None, stroke_weight: float = 0.0,
                log: Callable[[str], None] | None = None) -> FitHistory:
     """Regress the deterministic action of ``model``'s policy on ``target``.
 
@@ -404,6 +405,8 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
             each damper's RMS target force, so that every damper counts alike),
             one-sided where the target is saturated; ``weights`` are not used; with
             ``base``, the network learns the force beyond the base action's.
+        stroke_weight: force policies only: sample weight 1 + k·(|Δ|/limit)² per damper
+            (Δ its stroke), so that the oracle's behaviour near the end stops counts more.
     """
     import torch
 
@@ -427,12 +430,8 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
     rms.count = float(flat.shape[0])
     vecnormalize.training = False
 
-    def tensors(sl: slice) -> tuple[Any, Any, Any, Any]:
-        x = vecnormalize.normalize_obs(o[sl].reshape(-1, o.shape[2])).astype(np.float32)
-        return (torch.as_tensor(x), torch.as_tensor(t[sl].reshape(-1, t.shape[2])),
-                torch.as_tensor(b[sl].reshape(-1, t.shape[2])),
-                torch.as_tensor(w[sl].reshape(-1, t.shape[2])))
 
+    sw = np.ones_like(t)  # sample weights of the force loss
     pol = model.policy
     force = isinstance(pol, force_policy_class())
     loss_fn = _loss
@@ -473,13 +472,22 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
             w = (c_b * rate / f_scale).astype(np.float32)  # the base force, added to f̂
         else:
             w = np.zeros_like(t)
+        if stroke_weight > 0.0:
+            lim = np.array([d.stroke_limit_m for d in task.dampers])
+            u = np.abs(o.astype(np.float64) @ S.T) / lim
+            sw = (1.0 + stroke_weight * u * u).astype(np.float32)
         sgn = np.sign(rate)
         side = np.where(t >= _SATURATED, sgn, np.where(t <= -_SATURATED, -sgn, 0.0))
         t = f_star.astype(np.float32)  # the targets become forces
         b = side.astype(np.float32)    # ... and "base" the saturation side
         loss_fn = _force_loss
 
-    x_tr, y_tr, b_tr, w_tr = tensors(slice(0, n_tr))
+    def tensors(sl: slice) -> tuple[Any, ...]:
+        x = vecnormalize.normalize_obs(o[sl].reshape(-1, o.shape[2])).astype(np.float32)
+        return (torch.as_tensor(x), *(torch.as_tensor(v[sl].reshape(-1, t.shape[2]))
+                                      for v in (t, b, w, sw)))
+
+    x_tr, y_tr, b_tr, w_tr, sw_tr = tensors(slice(0, n_tr))
     val = tensors(slice(n_tr, n_ep)) if holdout_episodes else None
     pol.set_training_mode(True)
 
@@ -503,7 +511,8 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
         tot = 0.0
         for i in range(0, x_tr.shape[0], int(batch_size)):
             idx = perm[i:i + int(batch_size)]
-            loss = loss_fn(actor(x_tr[idx]), y_tr[idx], b_tr[idx], w_tr[idx], scale)
+            loss = loss_fn(actor(x_tr[idx]), y_tr[idx], b_tr[idx], w_tr[idx], sw_tr[idx],
+                           scale)
             opt.zero_grad()
             loss.backward()
             opt.step()

@@ -39,6 +39,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed-base", type=int, default=20_000)
     ap.add_argument("--maxiter", type=int, default=300)
     ap.add_argument("--init", default="adaptive_iso_lqr")
+    ap.add_argument("--margin", type=float, default=0.9,
+                    help="the stroke penalty starts at this fraction of each usable stroke")
     ap.add_argument("--out", default="data/oracle_train")
     args = ap.parse_args(argv)
     task = make_task(args.task)
@@ -53,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{path} exists; skipped", flush=True)
             continue
         t0 = time.perf_counter()
-        res = compute_oracle(task, part, init=init, maxiter=args.maxiter,
+        res = compute_oracle(task, part, init=init, maxiter=args.maxiter, margin=args.margin,
                              log=lambda s: print(s, flush=True))
         wall = time.perf_counter() - t0
         tmp = path.with_suffix(".tmp.npz")
@@ -63,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
             options=np.array(json.dumps([o for _, o in part])),
             passive=res["passive"], init=res["init"], oracle=res["oracle"],
             exceedance=res["exceedance"], wall_s=np.array(wall),
-            maxiter=np.array(args.maxiter))
+            maxiter=np.array(args.maxiter), margin=np.array(args.margin))
         tmp.replace(path)
         print(f"{path}: passive {res['passive'].mean():.4f} init {res['init'].mean():.4f} "
               f"oracle {res['oracle'].mean():.4f} exceedance max {res['exceedance'].max():.4f}"

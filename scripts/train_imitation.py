@@ -66,6 +66,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--force", action="store_true",
                     help="the force-feedback policy (agents.imitation.force_policy_class)")
+    ap.add_argument("--stroke-weight", type=float, default=0.0,
+                    help="force policy: sample weight 1 + k (|stroke|/limit)^2")
+    ap.add_argument("--alphas", default="1",
+                    help="comma-separated alphas (share of the network's force) tried on "
+                         "the validation roads; the best within --select-limit is kept")
+    ap.add_argument("--select-limit", type=float, default=0.004,
+                    help="model selection: the largest validation exceedance allowed")
     ap.add_argument("--unweighted", action="store_true",
                     help="plain command MSE instead of the force-weighted loss")
     ap.add_argument("--out", required=True)
@@ -106,6 +113,7 @@ def main(argv: list[str] | None = None) -> int:
                       scale=args.scale if residual else 1.0, epochs=args.epochs,
                       batch_size=args.batch_size, learning_rate=args.lr,
                       holdout_episodes=args.holdout_episodes, seed=args.seed, task=task,
+                      stroke_weight=args.stroke_weight,
                       log=lambda s: print(s, flush=True))
     out = Path(args.out)
     meta = {"policy_class": "ForcePolicy" if args.force else cfg.policy,
@@ -121,10 +129,32 @@ def main(argv: list[str] | None = None) -> int:
           f"{hist.val_loss[hist.best_epoch] if hist.val_loss else float('nan'):.4f}); "
           f"wrote {out}; "
           f"training wall clock {train_wall:.0f} s", flush=True)
-    res, vals = _validate(args.task, policy_spec(out, "bc"), args.eval_episodes)
-    meta["validation"] = {"bc": res}
-    print(f"validation bc: {m} {res['target_mean']:.4f} ± {res['target_ci']:.4f}, "
-          f"exceedance {res['exceedance']}", flush=True)
+    alphas = [float(a) for a in args.alphas.split(",")]
+    if len(alphas) > 1 and not args.force:
+        ap.error("--alphas needs --force (the force policy's alpha)")
+    tried = []
+    for alpha in alphas:
+        if args.force:
+            with torch.no_grad():
+                model.policy.alpha.fill_(alpha)
+            model.save(out / "model.zip")
+        res, vals = _validate(args.task, policy_spec(out, "bc"), args.eval_episodes)
+        res["alpha"] = alpha
+        tried.append((res, vals))
+        print(f"validation bc (alpha {alpha:g}): {m} {res['target_mean']:.4f} ± "
+              f"{res['target_ci']:.4f}, exceedance {res['exceedance']}", flush=True)
+    ok = [i for i, (r, _) in enumerate(tried) if r["max_exceedance"] <= args.select_limit]
+    pick = (min(ok, key=lambda i: tried[i][0]["target_mean"]) if ok
+            else min(range(len(tried)), key=lambda i: tried[i][0]["max_exceedance"]))
+    res, vals = tried[pick]
+    if args.force:
+        with torch.no_grad():
+            model.policy.alpha.fill_(res["alpha"])
+        model.save(out / "model.zip")
+    meta["validation"] = {"bc": res, "alphas": [r for r, _ in tried],
+                          "select_limit": args.select_limit}
+    print(f"selected alpha {res['alpha']:g}: {m} {res['target_mean']:.4f}, max exceedance "
+          f"{res['max_exceedance']:.4f}", flush=True)
     for fam in [f for f in args.compare.split(",") if f]:
         r2, v2 = _validate(args.task, make_spec(fam, tuned[fam]["params"]), args.eval_episodes)
         ch = paired_change(vals, v2)
