@@ -56,6 +56,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--data", nargs="+", required=True, help="oracle chunk files (globs)")
     ap.add_argument("--residual", default=None, help="base family (tuned parameters)")
     ap.add_argument("--scale", type=float, default=2.0, help="residual scale")
+    ap.add_argument("--residual-params", default=None,
+                    help="JSON: base parameters replacing some tuned ones (e.g. a larger "
+                         "stroke weight, so that the clone has stroke to spend)")
     ap.add_argument("--net-arch", type=int, nargs="+", default=[256, 256])
     ap.add_argument("--epochs", type=int, default=40)
     ap.add_argument("--batch-size", type=int, default=1024)
@@ -88,8 +91,9 @@ def main(argv: list[str] | None = None) -> int:
     tuned = load_tuned().get(args.task, {}).get("controllers", {})
     residual = None
     if args.residual:
-        residual = {"family": args.residual, "params": tuned[args.residual]["params"],
-                    "scale": args.scale}
+        params = {**tuned[args.residual]["params"],
+                  **json.loads(args.residual_params or "{}")}
+        residual = {"family": args.residual, "params": params, "scale": args.scale}
     base_cfg = load_train_config(default_config_path(args.task))
     raw = base_cfg.to_dict()
     raw["env_kwargs"] = {**raw["env_kwargs"], "full_state": True, "observation_version": 1}
