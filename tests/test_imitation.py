@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.evaluation import ControllerSpec, rollout
+from agents.evaluation import ControllerSpec
 from agents.imitation import (
     build_model,
     fit_policy,
@@ -79,7 +79,6 @@ def test_cloning_a_linear_law_reproduces_it(tmp_path, force: bool) -> None:
     x = vn.normalize_obs(on_law.obs.reshape(-1, on_law.obs.shape[2]))
     a_clone = np.clip(model.predict(x, deterministic=True)[0], -1, 1).reshape(a_law.shape)
     err_bc = np.sum(w * np.abs(a_clone - a_law)) / np.sum(w)
-    print(err_bc, r_bc.metrics["a_wz_m_s2"], r_law.metrics["a_wz_m_s2"])
     assert err_bc < (0.03 if force else 0.12)
     if force:  # the plain MLP's small command errors change the closed loop (+5 … 25 %)
         np.testing.assert_allclose(r_bc.metrics["a_wz_m_s2"], r_law.metrics["a_wz_m_s2"],
@@ -119,4 +118,3 @@ def test_residual_data_appends_the_base_action() -> None:
     # the base action on the passive run's observations is the law's feedback there,
     # which differs from the law's own closed-loop run, but not in its range
     assert np.all(np.abs(data.base) <= 1.0)
-    _ = rollout  # the evaluation path is exercised through record_actions

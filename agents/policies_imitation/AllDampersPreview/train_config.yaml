@@ -1,0 +1,42 @@
+algo: ppo
+env: AllDampersPreview
+n_envs: 16
+timesteps: 1600000
+seed: 0
+env_kwargs:
+  observation_version: 1
+  full_state: true
+  stroke_penalty_weight: 500.0
+  stroke_penalty_start: 0.8
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+  gamma: 0.9
+eval:
+  freq_steps: 200000
+  episodes: 30
+  exceedance_limit: 0.004
+checkpoint_freq_steps: 100000
+policy: MlpPolicy
+policy_kwargs:
+  net_arch: [256, 256]
+  activation_fn: tanh
+  log_std_init: -2.0
+hyperparams:
+  learning_rate: 0.0001
+  n_steps: 1024
+  batch_size: 2048
+  n_epochs: 10
+  gamma: 0.9
+  gae_lambda: 0.8
+  clip_range: 0.2
+  ent_coef: 0.0
+residual:
+  family: preview_iso_lqr
+  params:
+    rho: 0.1778279410038923
+    q_stroke: [0.2, 0.5, 0.3, 1.0]
+    w_x: 2.0
+    road_pole_hz: 0.02
+  scale: 2.0
