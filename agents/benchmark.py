@@ -49,7 +49,7 @@ from agents.evaluation import (
     summarize,
     within_stroke_limits,
 )
-from agents.policies import policy_spec, shipped_policies
+from agents.policies import IMITATION_LABEL, imitation_policies, policy_spec, shipped_policies
 from agents.tuning import controller_specs, load_tuned, make_spec
 from ride_env import iso2631
 from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
@@ -146,11 +146,13 @@ def _evaluate(task: RideTask, spec: ControllerSpec, scen: list, cache: Path | No
     return res
 
 
-def _specs(task: str, tuned: Mapping[str, Any], policies: Mapping[str, Path]
-           ) -> list[ControllerSpec]:
+def _specs(task: str, tuned: Mapping[str, Any], policies: Mapping[str, Path],
+           imitation: Mapping[str, Path] | None = None) -> list[ControllerSpec]:
     specs = controller_specs(task, tuned)
     if task in policies:
         specs.append(policy_spec(policies[task]))
+    if imitation and task in imitation:
+        specs.append(policy_spec(imitation[task], label=IMITATION_LABEL))
     if TASKS[task].overrides or TASKS[task].config != "nominal":
         specs.append(ControllerSpec("thesis nominal passive", make_spec("passive").build,
                                     full_state=False, kind="reference",
@@ -162,14 +164,22 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
              policies: Mapping[str, Path] | None = None, cache: Path | None = None,
              fresh: bool = False, task_changes: Mapping[str, Any] | None = None,
              held_out_set: int = 1, oracle_dir: str | Path | None = None,
+             imitation: Mapping[str, Path] | None = None,
              progress: Callable[[str], None] | None = None) -> dict[str, Any]:
-    """Evaluate every controller of one task (module docstring); a JSON-ready dict."""
+    """Evaluate every controller of one task (module docstring); a JSON-ready dict.
+
+    ``policies`` (default: the shipped ``agents/policies``) and ``imitation`` (default:
+    ``agents/policies_imitation``) map tasks to policy directories. The verdict is about the
+    imitation policy where there is one (it was chosen over the PPO residual on the
+    validation roads), else the PPO policy.
+    """
     task = make_task(task_name, **dict(task_changes or {}))
     tuned = load_tuned() if tuned is None else tuned
     policies = shipped_policies() if policies is None else policies
+    imitation = imitation_policies() if imitation is None else imitation
     scen = evaluation_scenarios(episodes, task, held_out_set)
     rows: list[dict[str, Any]] = []
-    specs = _specs(task_name, tuned, policies)
+    specs = _specs(task_name, tuned, policies, imitation)
     from agents.oracle import oracle_spec
 
     oracle = oracle_spec(task, scen, oracle_dir)
@@ -212,7 +222,8 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
             gap = p_mean - oracle_row["summary"][target]["mean"]
             row["headroom_share"] = ((p_mean - row["summary"][target]["mean"]) / gap
                                      if gap > 0 else None)
-    learned = next((r for r in rows if r["kind"] == "learned"), None)
+    learned = next((r for r in rows if r["label"] == IMITATION_LABEL),
+                   next((r for r in rows if r["kind"] == "learned"), None))
     verdict = None
     if learned is not None and best is not None:
         ch = learned["vs_best_classical"]
@@ -314,8 +325,8 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
               out_dir: str | Path = "results/benchmark", tuned_path: str | Path | None = None,
               policies: Mapping[str, Path] | None = None, plots: bool = True,
               fresh: bool = False, task_changes: Mapping[str, Any] | None = None,
-              held_out_set: int = 1, command: str = "", progress: bool = True
-              ) -> dict[str, Any]:
+              held_out_set: int = 1, command: str = "", progress: bool = True,
+              imitation: Mapping[str, Path] | None = None) -> dict[str, Any]:
     """Run the benchmark and write ``benchmark.json``, ``benchmark.md`` and the plots."""
     from tqdm import tqdm
 
@@ -327,13 +338,14 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
     out = Path(out_dir)
     tuned = load_tuned(tuned_path)
     policies = shipped_policies() if policies is None else policies
+    imitation = imitation_policies() if imitation is None else imitation
     t0 = time.perf_counter()
     bar = tqdm(total=len(tasks), desc="benchmark", unit="task", disable=not progress)
     results = []
     for name in tasks:
         results.append(run_task(name, episodes=int(episodes), tuned=tuned, policies=policies,
                                 cache=out / "cache", fresh=fresh, task_changes=task_changes,
-                                held_out_set=held_out_set,
+                                held_out_set=held_out_set, imitation=imitation,
                                 progress=lambda m: bar.set_postfix_str(m[:60])))
         bar.update(1)
     bar.close()
@@ -341,7 +353,8 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
             "held_out_set": int(held_out_set),
             "wall_clock_s": round(time.perf_counter() - t0, 1),
             "tuned_parameters": str(tuned_path or "configs/baselines/tuned.yaml"),
-            "policies": {k: str(v) for k, v in policies.items()}}
+            "policies": {k: str(v) for k, v in policies.items()},
+            "imitation_policies": {k: str(v) for k, v in imitation.items()}}
     doc = {"meta": meta, "tasks": results}
     atomic_write_json(out / "benchmark.json", doc)
     atomic_write_text(out / "benchmark.md", markdown_report(results, meta))

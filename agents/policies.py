@@ -31,6 +31,11 @@ __all__ = ["LearnedPolicy", "ModelPolicy", "PolicyFiles", "load_policy", "policy
            "shipped_policies", "shipped_policy_dir"]
 
 SHIPPED_DIR = Path(__file__).resolve().parent / "policies"
+#: Policies cloned from the clairvoyant oracle (:mod:`agents.imitation`,
+#: ``scripts/train_imitation.py``; their ``meta.json`` has the reproducing command).
+IMITATION_DIR = Path(__file__).resolve().parent / "policies_imitation"
+#: Benchmark label of the imitation policies.
+IMITATION_LABEL = "learned (oracle imitation)"
 
 #: Task fields a policy may have been trained with differently from the task itself: the
 #: reward and the training distribution. They do not change what the policy observes or
@@ -172,8 +177,18 @@ def shipped_policy_dir(task: str) -> Path:
 
 
 def shipped_policies() -> dict[str, Path]:
-    """Task -> directory of every shipped policy."""
-    if not SHIPPED_DIR.is_dir():
+    """Task -> directory of every shipped policy (trained by ``ride-env train``)."""
+    return policy_dirs(SHIPPED_DIR)
+
+
+def imitation_policies() -> dict[str, Path]:
+    """Task -> directory of every shipped oracle-imitation policy."""
+    return policy_dirs(IMITATION_DIR)
+
+
+def policy_dirs(root: str | Path) -> dict[str, Path]:
+    """Task -> policy directory (one with a ``model.zip``) of a folder named by task."""
+    root = Path(root)
+    if not root.is_dir():
         return {}
-    return {p.name: p for p in sorted(SHIPPED_DIR.iterdir())
-            if (p / "model.zip").exists()}
+    return {p.name: p for p in sorted(root.iterdir()) if (p / "model.zip").exists()}

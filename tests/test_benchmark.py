@@ -107,6 +107,13 @@ def test_benchmark_tiny(tmp_path, cli):
     seat, fw = doc["tasks"]
     labels = [r["label"] for r in seat["rows"]]
     assert labels[0] == "passive" and "clipped_lqr" in labels and "learned" in labels
+    # the shipped oracle-imitation policy is a row too, and the verdict is about it
+    from agents.policies import IMITATION_LABEL
+
+    assert IMITATION_LABEL in labels
+    imit = next(r for r in seat["rows"] if r["label"] == IMITATION_LABEL)
+    assert imit["kind"] == "learned" and imit["observation_version"] == 1
+    assert seat["verdict"]["change"] == imit["vs_best_classical"]
     assert "thesis nominal passive" not in labels
     assert [r["label"] for r in fw["rows"]][-1] == "thesis nominal passive"
     rows = {r["label"]: r for r in seat["rows"]}
@@ -118,7 +125,7 @@ def test_benchmark_tiny(tmp_path, cli):
              and r["label"] != "passive" and r["within_stroke_limits"]]
     best = min(cands, key=lambda r: r["summary"][tgt]["mean"])
     assert seat["best_classical"] == best["label"]
-    ch = paired_change(rows["learned"]["per_episode"][tgt], best["per_episode"][tgt])
+    ch = paired_change(rows[IMITATION_LABEL]["per_episode"][tgt], best["per_episode"][tgt])
     assert seat["verdict"]["change"]["mean"] == pytest.approx(ch["mean"])
     # the table's numbers are the JSON's
     md = (out / "benchmark.md").read_text()
@@ -175,7 +182,7 @@ def test_further_held_out_sets_have_other_seeds_and_speeds():
 
 
 def test_run_task_without_policy_has_no_verdict():
-    res = run_task("SeatDamper", episodes=2, policies={}, task_changes=TINY)
+    res = run_task("SeatDamper", episodes=2, policies={}, imitation={}, task_changes=TINY)
     assert res["verdict"] is None
 
 
@@ -219,7 +226,7 @@ def test_oracle_row_and_headroom_share(tmp_path):
     acts, _ = record_actions(task, make_spec("clipped_lqr", {"rho": 3.16, "q_stroke": 0.1}),
                              scen)
     save_oracle(task, scen, acts, cache_dir=tmp_path)
-    res = run_task("SeatDamper", episodes=2, policies={}, task_changes=TINY,
+    res = run_task("SeatDamper", episodes=2, policies={}, imitation={}, task_changes=TINY,
                    oracle_dir=tmp_path)
     rows = {r["label"]: r for r in res["rows"]}
     assert res["oracle"] == "oracle (clairvoyant)"
@@ -236,6 +243,6 @@ def test_oracle_row_and_headroom_share(tmp_path):
     # the oracle is never the best classical controller
     assert res["best_classical"] != o["label"]
     # another episode set: no cached ceiling, no row
-    res2 = run_task("SeatDamper", episodes=2, policies={}, task_changes=TINY,
+    res2 = run_task("SeatDamper", episodes=2, policies={}, imitation={}, task_changes=TINY,
                     oracle_dir=tmp_path, held_out_set=2)
     assert res2["oracle"] is None and res2["seeds"] != res["seeds"]

@@ -28,6 +28,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--policies", default=None, metavar="DIR",
                    help="folder of policy directories named by task (default: the shipped "
                         "agents/policies)")
+    p.add_argument("--imitation-policies", default=None, metavar="DIR",
+                   help="folder of oracle-imitation policy directories named by task "
+                        "(default: the shipped agents/policies_imitation; 'none': no such "
+                        "rows)")
     p.add_argument("--episode-s", type=float, default=None,
                    help="episode length (s) instead of the task's (for quick looks)")
     p.add_argument("--held-out-set", type=int, default=1, metavar="K",
@@ -54,6 +58,17 @@ def run(args: argparse.Namespace) -> int:
         if not root.is_dir():
             raise ValueError(f"--policies {args.policies!r} is not a directory")
         policies = {p.name: p for p in root.iterdir() if (p / "model.zip").exists()}
+    imitation = None
+    if args.imitation_policies is not None:
+        if args.imitation_policies == "none":
+            imitation = {}
+        else:
+            from agents.policies import policy_dirs
+
+            if not Path(args.imitation_policies).is_dir():
+                raise ValueError(f"--imitation-policies {args.imitation_policies!r} is not a "
+                                 "directory (or 'none')")
+            imitation = policy_dirs(args.imitation_policies)
     if args.held_out_set < 1:
         raise ValueError(f"--held-out-set must be >= 1, got {args.held_out_set}")
     if args.episode_s is not None and not args.episode_s > 0:
@@ -64,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
                     tuned_path=args.tuned, policies=policies, plots=not args.no_plots,
                     fresh=args.fresh, task_changes=changes,
                     held_out_set=args.held_out_set, command=cmd or
-                    "ride-env benchmark", progress=not args.no_progress)
+                    "ride-env benchmark", progress=not args.no_progress, imitation=imitation)
     print(markdown_report(doc["tasks"], doc["meta"]))
     print(f"wrote {args.out}/benchmark.md, benchmark.json"
           + ("" if args.no_plots else " and plots"))
