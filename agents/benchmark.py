@@ -32,8 +32,10 @@ the cache.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
+import os
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -321,13 +323,42 @@ def _plots(results: Sequence[Mapping[str, Any]], out: Path) -> list[Path]:
     return paths
 
 
+def available_cpus() -> int:
+    """CPUs this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
+
+
+@contextlib.contextmanager
+def _single_threaded_blas() -> Any:
+    """One BLAS/OpenMP thread in processes started inside (the variables are inherited)."""
+    keys = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+    old = {k: os.environ.get(k) for k in keys}
+    os.environ.update({k: "1" for k in keys})
+    try:
+        yield
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
 def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
               out_dir: str | Path = "results/benchmark", tuned_path: str | Path | None = None,
               policies: Mapping[str, Path] | None = None, plots: bool = True,
               fresh: bool = False, task_changes: Mapping[str, Any] | None = None,
               held_out_set: int = 1, command: str = "", progress: bool = True,
-              imitation: Mapping[str, Path] | None = None) -> dict[str, Any]:
-    """Run the benchmark and write ``benchmark.json``, ``benchmark.md`` and the plots."""
+              imitation: Mapping[str, Path] | None = None, jobs: int | None = None
+              ) -> dict[str, Any]:
+    """Run the benchmark and write ``benchmark.json``, ``benchmark.md`` and the plots.
+
+    ``jobs``: tasks evaluated in parallel processes (default: the CPUs this process may
+    use; 1: in this process). The numbers do not depend on it.
+    """
     from tqdm import tqdm
 
     bad = [t for t in tasks if t not in TASKS]
@@ -339,19 +370,41 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
     tuned = load_tuned(tuned_path)
     policies = shipped_policies() if policies is None else policies
     imitation = imitation_policies() if imitation is None else imitation
+    n_jobs = available_cpus() if jobs is None else int(jobs)
+    if n_jobs < 1:
+        raise ValueError(f"jobs must be >= 1, got {jobs!r}")
+    n_jobs = min(n_jobs, len(tasks))
+    kw = {"episodes": int(episodes), "tuned": tuned, "policies": policies,
+          "cache": out / "cache", "fresh": fresh, "task_changes": task_changes,
+          "held_out_set": held_out_set, "imitation": imitation}
     t0 = time.perf_counter()
     bar = tqdm(total=len(tasks), desc="benchmark", unit="task", disable=not progress)
-    results = []
-    for name in tasks:
-        results.append(run_task(name, episodes=int(episodes), tuned=tuned, policies=policies,
-                                cache=out / "cache", fresh=fresh, task_changes=task_changes,
-                                held_out_set=held_out_set, imitation=imitation,
-                                progress=lambda m: bar.set_postfix_str(m[:60])))
-        bar.update(1)
+    if n_jobs == 1:
+        results = []
+        for name in tasks:
+            results.append(run_task(name, **kw,
+                                    progress=lambda m: bar.set_postfix_str(m[:60])))
+            bar.update(1)
+    else:
+        # tasks in parallel processes (spawned: no state shared but the rollout cache
+        # files, which are per task), one BLAS thread each; results in the tasks' order
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        ctx = multiprocessing.get_context("spawn")
+        with _single_threaded_blas(), ProcessPoolExecutor(n_jobs, mp_context=ctx) as pool:
+            futures = {pool.submit(run_task, name, **kw): i for i, name in enumerate(tasks)}
+            done: dict[int, dict[str, Any]] = {}
+            for fut in as_completed(futures):
+                i = futures[fut]
+                done[i] = fut.result()
+                bar.set_postfix_str(f"{tasks[i]} done")
+                bar.update(1)
+        results = [done[i] for i in range(len(tasks))]
     bar.close()
     meta = {"command": command or "ride-env benchmark", "episodes": int(episodes),
             "held_out_set": int(held_out_set),
-            "wall_clock_s": round(time.perf_counter() - t0, 1),
+            "wall_clock_s": round(time.perf_counter() - t0, 1), "jobs": n_jobs,
             "tuned_parameters": str(tuned_path or "configs/baselines/tuned.yaml"),
             "policies": {k: str(v) for k, v in policies.items()},
             "imitation_policies": {k: str(v) for k, v in imitation.items()}}

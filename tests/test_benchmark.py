@@ -98,13 +98,22 @@ def test_benchmark_tiny(tmp_path, cli):
     out = tmp_path / "bench"
     argv = ["benchmark", "--tasks", "SeatDamper", "FifthWheelDamper", "--episodes", "2",
             "--episode-s", "0.5", "--out", str(out), "--policies", str(pol_root),
-            "--no-progress"]
+            "--no-progress", "--jobs", "2"]
     assert cli(argv) == 0
     for f in ("benchmark.md", "benchmark.json", "bars_SeatDamper.png",
               "spectra_SeatDamper.png", "bump_FifthWheelDamper.png"):
         assert (out / f).stat().st_size > 0
     doc = json.loads((out / "benchmark.json").read_text())
     seat, fw = doc["tasks"]
+    assert doc["meta"]["jobs"] == 2
+    # the two tasks ran in parallel processes: the same numbers as in this process
+    alone = run_task("FifthWheelDamper", episodes=2, policies={}, imitation={},
+                     task_changes={"episode_s": 0.5})
+    by_label = {r["label"]: r for r in fw["rows"]}
+    for r in alone["rows"]:
+        for k, v in r["per_episode"].items():
+            np.testing.assert_allclose(by_label[r["label"]]["per_episode"][k], v,
+                                       rtol=1e-12, atol=0.0)
     labels = [r["label"] for r in seat["rows"]]
     assert labels[0] == "passive" and "clipped_lqr" in labels and "learned" in labels
     # the shipped oracle-imitation policy is a row too, and the verdict is about it

@@ -37,6 +37,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--held-out-set", type=int, default=1, metavar="K",
                    help="which held-out road set (default 1; 2, 3, …: other seeds and speeds, "
                         "to check that the conclusions hold)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="tasks evaluated in parallel processes (default: the CPUs available; "
+                        "the numbers do not depend on it)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNGs")
     p.add_argument("--fresh", action="store_true", help="ignore cached rollouts in OUT/cache")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -69,6 +72,8 @@ def run(args: argparse.Namespace) -> int:
                 raise ValueError(f"--imitation-policies {args.imitation_policies!r} is not a "
                                  "directory (or 'none')")
             imitation = policy_dirs(args.imitation_policies)
+    if args.jobs is not None and args.jobs < 1:
+        raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
     if args.held_out_set < 1:
         raise ValueError(f"--held-out-set must be >= 1, got {args.held_out_set}")
     if args.episode_s is not None and not args.episode_s > 0:
@@ -79,7 +84,8 @@ def run(args: argparse.Namespace) -> int:
                     tuned_path=args.tuned, policies=policies, plots=not args.no_plots,
                     fresh=args.fresh, task_changes=changes,
                     held_out_set=args.held_out_set, command=cmd or
-                    "ride-env benchmark", progress=not args.no_progress, imitation=imitation)
+                    "ride-env benchmark", progress=not args.no_progress, imitation=imitation,
+                    jobs=args.jobs)
     print(markdown_report(doc["tasks"], doc["meta"]))
     print(f"wrote {args.out}/benchmark.md, benchmark.json"
           + ("" if args.no_plots else " and plots"))
