@@ -258,7 +258,8 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
              "(the PPO residual of `agents/policies` and, where there is one, the policy "
              "cloned from the oracle on training roads, `agents/policies_imitation`; the "
              "verdict is about the latter), the clairvoyant ceiling (oracle: commands "
-             "optimised per episode with the whole road known; a reference, not a controller) and, for tasks on another vehicle, "
+             "optimised per episode with the whole road known; a reference, not a "
+             "controller) and, for tasks on another vehicle, "
              "the thesis's nominal passive vehicle on the same roads (its power column is its "
              "seat damper's). 'Headroom': the share of the passive-to-oracle gap of the "
              "target metric a row closes.", "",
