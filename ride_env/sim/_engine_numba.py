@@ -128,22 +128,28 @@ def cascades(src, sos, z, sum_sq):  # pragma: no cover - compiled
     Returns the weighted samples (n, n_iso, m).
     """
     n, n_iso, m = src.shape
-    n_sec = sos.shape[1]
     w = np.empty((n, n_iso, m))
     for b in range(n):
         for q in range(n_iso):
-            acc = 0.0
-            for i in range(m):
-                y = src[b, q, i]
-                for k in range(n_sec):
-                    out = sos[q, k, 0] * y + z[q, k, b, 0]
-                    z[q, k, b, 0] = sos[q, k, 1] * y - sos[q, k, 4] * out + z[q, k, b, 1]
-                    z[q, k, b, 1] = sos[q, k, 2] * y - sos[q, k, 5] * out
-                    y = out
-                w[b, q, i] = y
-                acc += y * y
-            sum_sq[b, q] += acc
+            sum_sq[b, q] += _cascade_one(sos, z, q, b, src[b, q], w[b, q])
     return w
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _cascade_one(sos, z, q, b, x, w):  # pragma: no cover - compiled
+    """Cascade q of member b over the samples x (m,) into w (m,), sosfilt's arithmetic on
+    the states z[q, :, b]; returns the sum of the squared outputs."""
+    acc = 0.0
+    for i in range(x.shape[0]):
+        y = x[i]
+        for k in range(sos.shape[1]):
+            out = sos[q, k, 0] * y + z[q, k, b, 0]
+            z[q, k, b, 0] = sos[q, k, 1] * y - sos[q, k, 4] * out + z[q, k, b, 1]
+            z[q, k, b, 1] = sos[q, k, 2] * y - sos[q, k, 5] * out
+            y = out
+        w[i] = y
+        acc += y * y
+    return acc
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -323,17 +329,8 @@ def advance_members(M1, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, cm
         for k in range(ns):
             x[b, k] = out[k]
         for q in range(n_iso):
-            acc = 0.0
-            for i in range(m):
-                val = out[ns + q * m + i]
-                for sec in range(sos.shape[1]):
-                    o = sos[q, sec, 0] * val + z[q, sec, b, 0]
-                    z[q, sec, b, 0] = sos[q, sec, 1] * val - sos[q, sec, 4] * o + z[q, sec, b, 1]
-                    z[q, sec, b, 1] = sos[q, sec, 2] * val - sos[q, sec, 5] * o
-                    val = o
-                w[b, q, i] = val
-                acc += val * val
-            sum_sq[b, q] += acc
+            sum_sq[b, q] += _cascade_one(sos, z, q, b, out[ns + q * m:ns + (q + 1) * m],
+                                         w[b, q])
         base = ns + n_iso * m
         for o_ in range(n_out):
             for i in range(n_s):
