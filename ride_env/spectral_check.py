@@ -43,6 +43,7 @@ from ride_env import iso2631
 from ride_env.analysis import RIDE_OUTPUTS, ride_metrics
 from ride_env.config import VehicleConfig, load_config
 from ride_env.frequency import frequency_response
+from ride_env.metrics import A_WX, A_WZ, TRAILER_A_WZ
 from ride_env.model import VehicleModel, build_model
 from ride_env.sim.road_input import DEFAULT_BAND_HZ, RoadInput, random_road
 from ride_env.sim.simulator import Simulator
@@ -61,12 +62,9 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-#: Weighted quantities: name -> (output, weighting, unit).
+#: Weighted quantities: simulator key -> (output, weighting) (:mod:`ride_env.metrics`).
 WEIGHTED: dict[str, tuple[str, str]] = {
-    "driver_a_wz": ("driver_vertical_acc", "Wk"),
-    "driver_a_wx": ("driver_longitudinal_acc", "Wd"),
-    "trailer_a_wz": ("trailer_vertical_acc", "Wk"),
-}
+    str(m.sim_key): (str(m.source), str(m.weighting)) for m in (A_WZ, A_WX, TRAILER_A_WZ)}
 
 #: False-alarm probability of the whole-output PSD test (for a correct model).
 OUTPUT_FALSE_ALARM = 1e-4

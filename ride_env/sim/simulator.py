@@ -58,7 +58,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ride_env import iso2631
-from ride_env.metrics import RIDE_OUTPUTS, iso_metrics
+from ride_env.metrics import A_WX, A_WZ, RIDE_OUTPUTS, TRAILER_A_WZ, iso_metrics
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
 from ride_env.sim.dampers import SemiActiveDamper
 from ride_env.sim.discretize import (
@@ -87,12 +87,12 @@ FloatArray = NDArray[np.float64]
 #: Outputs recorded by default (those of the frequency-domain ride analysis).
 DEFAULT_OUTPUTS: tuple[str, ...] = RIDE_OUTPUTS
 
-#: ISO 2631-1 weighted signals: name -> (source output, weighting).
+#: ISO 2631-1 weighted signals: name -> (source output, weighting), in the order of the
+#: running sums (the driver's Wk vertical, Wd longitudinal, the trailer's Wk vertical; from
+#: :mod:`ride_env.metrics`).
 ISO_OUTPUTS: dict[str, tuple[str, str]] = {
-    "driver_vertical_acc_wk": ("driver_vertical_acc", "Wk"),
-    "driver_longitudinal_acc_wd": ("driver_longitudinal_acc", "Wd"),
-    "trailer_vertical_acc_wk": ("trailer_vertical_acc", "Wk"),
-}
+    f"{m.source}_{m.weighting.lower()}": (m.source, m.weighting)  # type: ignore[union-attr]
+    for m in (A_WZ, A_WX, TRAILER_A_WZ)}
 
 #: default physics steps per engine block (one lifted block, see ride_env.sim.engine)
 DEFAULT_BLOCK_STEPS = 10
