@@ -1,16 +1,46 @@
-"""Small I/O helpers: atomic file writes and JSON of numpy values."""
+"""Small I/O helpers: atomic file writes, JSON of numpy values and safe output file names."""
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-__all__ = ["atomic_write_bytes", "atomic_write_json", "atomic_write_text", "to_jsonable"]
+__all__ = ["atomic_write_bytes", "atomic_write_json", "atomic_write_text", "path_inside",
+           "safe_filename", "to_jsonable"]
+
+_UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
+
+
+def safe_filename(s: object, default: str = "unnamed") -> str:
+    """A file-name component made of ``[A-Za-z0-9._-]`` only, from any user-derived string.
+
+    Every other run of characters (path separators, spaces, ``..`` segments' slashes,
+    non-ASCII) becomes one ``_``; leading dots are removed, so the result is never ``.``,
+    ``..`` or a hidden file; an empty result is ``default``. Use it for config names, case
+    names, task names and labels that end up in output file names.
+    """
+    out = _UNSAFE.sub("_", str(s)).lstrip(".")
+    return out[:200] or default
+
+
+def path_inside(root: str | Path, name: str | Path) -> Path:
+    """``root / name``, refusing (``ValueError``) any path that resolves outside ``root``.
+
+    ``name`` may contain sub-folders; absolute names, ``..`` escapes and symbolic links
+    that lead out of ``root`` are refused, naming the path.
+    """
+    base = Path(root).resolve()
+    target = (base / name).resolve()
+    if target != base and not target.is_relative_to(base):
+        raise ValueError(f"output file name {str(name)!r} resolves to {target}, outside the "
+                         f"output folder {base}")
+    return Path(root) / name
 
 
 def to_jsonable(obj: Any) -> Any:

@@ -25,6 +25,7 @@ import dataclasses
 import difflib
 import itertools
 import math
+import numbers
 import types
 import typing
 from collections.abc import Mapping, Sequence
@@ -165,9 +166,38 @@ def _parse_param(raw: Any, path: str, meta: Mapping[str, Any]) -> Param:
     return Param(value=value, unit=unit, provenance=prov, source=source, range=rng)
 
 
+#: Sane range of every numeric parameter by its unit (kind): ``(smallest magnitude of a
+#: non-zero value or None, largest magnitude)``. It applies on top of a field's own bounds
+#: and refuses numbers no vehicle has (``seat_k_N_per_m = 1e300`` returned finite but
+#: meaningless metrics and negative axle loads). The upper limits are generous: the
+#: rigid-element penalty stiffness of the shipped configs is 1.6e12 N/m, the heaviest
+#: body 26 t.
+SANE_RANGE: dict[str, tuple[float | None, float]] = {
+    "N/m": (1.0, 1e14),           # springs, including the penalty stiffness of rigid elements
+    "N s/m": (None, 1e8),         # dampers (zero allowed)
+    "kg": (0.1, 1e6),             # masses
+    "kg m^2": (0.01, 1e8),        # pitch inertias
+    "m": (None, 100.0),           # stations and heights
+    "Hz": (0.01, 1000.0),         # beaming frequencies
+    "m/s": (0.1, 100.0),          # speed (100 m/s = 360 km/h)
+    "1": (None, 100.0),           # scale factors and ratios
+    "psi": (None, 200.0),         # tire pressures
+}
+
+
 def _check_bounds(value: float, path: str, meta: Mapping[str, Any]) -> None:
+    if isinstance(value, bool):
+        raise ConfigError(f"{path}: expected a number, got {value!r}")
     if not math.isfinite(value):
         raise ConfigError(f"{path}: {value!r} is not a finite number")
+    sane = SANE_RANGE.get(str(meta.get("unit")))
+    if sane is not None:
+        small, big = sane
+        if abs(value) > big or (small is not None and value != 0.0 and abs(value) < small):
+            span = (f"{small:g} to {big:g}" if small is not None else f"up to {big:g}")
+            raise ConfigError(f"{path}: {value!r} is not allowed; parameters in "
+                              f"{meta['unit']} must have a magnitude of {span} (the sane "
+                              "range of ride_env.config.SANE_RANGE)")
     lo, hi = meta.get("lo"), meta.get("hi")
     if lo is not None:
         bad = value <= lo if meta.get("lo_open", True) else value < lo
@@ -376,6 +406,9 @@ class VehicleConfig:
         """
         cfg: Any = self
         for key, value in updates.items():
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
+                raise ConfigError(f"{key}: expected a number, got {value!r}; use replace() "
+                                  "for options and names")
             cfg = _replace_path(cfg, key.split("."), float(value), key)
         _validate_vehicle(cfg, load_tire_catalogue())
         return cfg
@@ -626,10 +659,37 @@ def list_configs() -> list[str]:
     return sorted(p.stem for p in (config_dir() / "vehicle").glob("*.yaml"))
 
 
+class StrictLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` that refuses a mapping with a duplicated key (PyYAML keeps the
+    last one silently), naming the key and its line."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            line = key_node.start_mark.line + 1
+            try:
+                first = seen.get(key)
+                seen.setdefault(key, line)
+            except TypeError:  # unhashable key: SafeLoader reports it below
+                continue
+            if first is not None:
+                src = key_node.start_mark.name
+                where = f"{src}, " if src and not src.startswith("<") else ""
+                raise ConfigError(f"{where}line {line}: duplicated key {key!r} (first at line "
+                                  f"{first}); each key may appear only once")
+        return super().construct_mapping(node, deep=deep)
+
+
+def yaml_load(stream: Any) -> Any:
+    """Parse YAML like ``yaml.safe_load`` but refuse duplicated keys (:class:`StrictLoader`)."""
+    return yaml.load(stream, Loader=StrictLoader)  # a SafeLoader subclass: no object tags
+
+
 def _read_yaml(path: Path) -> Any:
     try:
         with path.open(encoding="utf-8") as fh:
-            return yaml.safe_load(fh)
+            return yaml_load(fh)
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
 
@@ -728,7 +788,7 @@ def parse_set_option(text: str) -> tuple[str, Any]:
         raise ConfigError(f"--set {text!r}: expected KEY=VALUE, e.g. mass.cab_kg=1300")
     key, _, val = text.partition("=")
     try:
-        value = yaml.safe_load(val)
+        value = yaml_load(val)
     except yaml.YAMLError as exc:
         raise ConfigError(f"--set {text!r}: value is not valid: {exc}") from exc
     return key.strip(), value

@@ -18,7 +18,8 @@ import numpy as np
 
 from ride_env.model import GRAVITY_M_S2, IDX, N_AXLES, VehicleModel
 
-__all__ = ["LB_PER_N", "LOAD_LIMITS_LB", "StaticResult", "ride_height_change", "static_analysis"]
+__all__ = ["LB_PER_N", "LOAD_LIMITS_LB", "StaticResult", "check_equilibrium", "ride_height_change",
+           "static_analysis"]
 
 LB_PER_N = 1.0 / 4.4482216152605  # pound-force per newton (exact definition of lbf)
 
@@ -84,8 +85,35 @@ def _frame_rows(model: VehicleModel) -> np.ndarray:
     return np.stack(rows, axis=1)
 
 
-def static_analysis(model: VehicleModel) -> StaticResult:
-    """Static deflections, axle loads and frame deflections under gravity."""
+def check_equilibrium(st: StaticResult, names: tuple[str, ...] = (), rtol: float = 1e-6) -> None:
+    """Refuse (``ValueError``) a static equilibrium that no vehicle has.
+
+    Every axle load must be positive and finite and the axle loads must sum to the gross
+    weight (within ``rtol``); otherwise the stiffness matrix is ill-conditioned or a
+    parameter is far outside any physical range, and every later number would be
+    meaningless.
+    """
+    loads = st.axle_load_N
+    total = loads.sum(axis=1)
+    gross = st.gross_weight_N
+    bad_sum = ~np.isclose(total, gross, rtol=rtol, atol=0.0)
+    bad = ~np.all(np.isfinite(loads), axis=1) | np.any(loads <= 0.0, axis=1) | bad_sum
+    if np.any(bad):
+        b = int(np.flatnonzero(bad)[0])
+        who = f"config {names[b]!r}" if b < len(names) else f"batch member {b}"
+        raise ValueError(
+            f"{who}: the static equilibrium is not physical (axle loads "
+            + ", ".join(f"{v:.4g}" for v in loads[b]) + f" N sum to {total[b]:.6g} N, gross "
+            f"weight {gross[b]:.6g} N; every load must be positive and they must sum to the "
+            "gross weight): a stiffness, mass or station is outside any physical range")
+
+
+def static_analysis(model: VehicleModel, check: bool = True) -> StaticResult:
+    """Static deflections, axle loads and frame deflections under gravity.
+
+    With ``check`` (default) a non-physical equilibrium raises ``ValueError``
+    (:func:`check_equilibrium`).
+    """
     X = np.linalg.solve(model.K, model.gravity_N[..., None])[..., 0]
     kt = np.stack([model.elements[f"tire{k}"].k_N_per_m for k in range(1, 6)], axis=1)
     z = X[:, [IDX[f"z{k}"] for k in range(1, 6)]]
@@ -94,8 +122,11 @@ def static_analysis(model: VehicleModel) -> StaticResult:
         u[IDX[name]] = 1.0
     gross = GRAVITY_M_S2 * np.einsum("i,bij,j->b", u, model.M, u)
     frame = np.einsum("bki,bi->bk", _frame_rows(model), X)
-    return StaticResult(X_m=X, axle_load_N=kt * z, gross_weight_N=gross,
-                        frame_deflection_at_axle_m=frame)
+    res = StaticResult(X_m=X, axle_load_N=kt * z, gross_weight_N=gross,
+                       frame_deflection_at_axle_m=frame)
+    if check:
+        check_equilibrium(res, tuple(model.names))
+    return res
 
 
 def ride_height_change(base: StaticResult, other: StaticResult) -> np.ndarray:

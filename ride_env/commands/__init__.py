@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import math
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from ride_env.config import VehicleConfig
 
-__all__ = ["add_config_arguments", "config_from_args"]
+__all__ = ["add_config_arguments", "check_option", "config_from_args"]
 
 
 def add_config_arguments(p: argparse.ArgumentParser, default: str | None = "nominal",
@@ -26,3 +27,28 @@ def config_from_args(args: argparse.Namespace, name: str | None = None) -> Vehic
     from ride_env.config import load_config, parse_set_options
 
     return load_config(name or args.config, overrides=parse_set_options(args.sets))
+
+
+def check_option(option: str, value: float | None, *, lo: float | None = None,
+                 lo_open: bool = False, hi: float | None = None, hi_open: bool = False) -> None:
+    """Refuse a numeric CLI option outside its allowed range (``ValueError``, one line that
+    names the option, the value and what is allowed; the CLI exits with code 2).
+
+    ``None`` (an option not given) passes; NaN and infinities never do.
+    """
+    if value is None:
+        return
+    ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    if ok and lo is not None:
+        ok = value > lo if lo_open else value >= lo
+    if ok and hi is not None:
+        ok = value < hi if hi_open else value <= hi
+    if not ok:
+        parts = []
+        if lo is not None:
+            parts.append(f"{'>' if lo_open else '>='} {lo:g}")
+        if hi is not None:
+            parts.append(f"{'<' if hi_open else '<='} {hi:g}")
+        allowed = " and ".join(parts)
+        raise ValueError(f"{option} {value!r} is not allowed; must be a finite number"
+                         + (f" {allowed}" if allowed else ""))

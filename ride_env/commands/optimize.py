@@ -7,6 +7,7 @@ import json
 from typing import Any
 
 from ride_env._io import atomic_write_json, to_jsonable
+from ride_env.commands import check_option
 from ride_env.commands.sweep import add_common_arguments, constraints_from, load_base
 from ride_env.metrics import A_V, A_WX, A_WZ, TRAILER_A_WZ
 
@@ -88,6 +89,9 @@ def run(args: argparse.Namespace) -> int:
     """Run the sub-command."""
     from ride_env.studies import optimize
 
+    check_option("--maxiter", args.maxiter, lo=1)
+    check_option("--samples", args.samples, lo=1)
+    check_option("--starts", args.starts, lo=1)
     base = load_base(args)
     res = optimize(base, args.vary, links=args.links, weights=args.weights,
                    constraints=constraints_from(args), reference=args.reference,

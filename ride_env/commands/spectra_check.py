@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ride_env._io import atomic_write_json, to_jsonable
-from ride_env.commands import add_config_arguments, config_from_args
+from ride_env.commands import add_config_arguments, check_option, config_from_args
 
 
 def register(sub: Any) -> None:
@@ -51,6 +51,10 @@ def run(args: argparse.Namespace) -> int:
     """Run the sub-command; 0 when every check passes, 1 otherwise."""
     from ride_env.spectral_check import SpectralCase, spectral_check, standard_cases
 
+    check_option("--duration", args.duration, lo=20.0)
+    check_option("--dt", args.dt, lo=0.0, lo_open=True, hi=0.1)
+    check_option("--confidence", args.confidence, lo=0.5, lo_open=True, hi=1.0, hi_open=True)
+    check_option("--tolerance", args.tolerance, lo=0.0, lo_open=True, hi=1.0, hi_open=True)
     if args.config is None:
         cases = standard_cases(config_from_args(args, "nominal"))
     else:

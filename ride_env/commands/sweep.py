@@ -10,7 +10,7 @@ from typing import Any
 
 from ride_env._io import atomic_write_json, to_jsonable
 from ride_env.analysis import METHODS
-from ride_env.commands import add_config_arguments, config_from_args
+from ride_env.commands import add_config_arguments, check_option, config_from_args
 from ride_env.config import VehicleConfig
 from ride_env.metrics import A_V, A_WX, A_WZ, TRAILER_A_WZ
 from ride_env.static import LOAD_LIMITS_LB
@@ -61,7 +61,10 @@ def add_common_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def load_base(args: argparse.Namespace) -> VehicleConfig:
-    """The base config with ``--set`` overrides."""
+    """The base config with ``--set`` overrides (the common numeric options checked first)."""
+    check_option("--n-exact", args.n_exact, lo=10)
+    check_option("--max-ride-height-change", args.max_ride_height_change, lo=0.0, lo_open=True)
+    check_option("--max-stroke-rms", args.max_stroke_rms, lo=0.0, lo_open=True)
     return config_from_args(args)
 
 

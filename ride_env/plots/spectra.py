@@ -47,5 +47,8 @@ def plot_case(case: CaseResult, path: str | Path) -> Path:
 
 def plot_spectral_check(result: SpectralCheckResult, out_dir: str | Path) -> list[Path]:
     """Write ``spectra_<case>.png`` for every case into ``out_dir``; returns the paths."""
+    from ride_env._io import path_inside, safe_filename
+
     out = Path(out_dir)
-    return [plot_case(c, out / f"spectra_{c.name}.png") for c in result.cases]
+    return [plot_case(c, path_inside(out, f"spectra_{safe_filename(c.name)}.png"))
+            for c in result.cases]

@@ -250,7 +250,10 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
     ``curves.png``. ``prefix`` is prepended to the file names; ``compact`` writes
     palette PNGs (smaller files, for the repository's docs).
     """
+    from ride_env._io import safe_filename
+
     out = Path(out_dir)
+    prefix = safe_filename(prefix, default="") if prefix else ""
     if res.y is None:
         return _plot_1d(res, out, title, weightings, dpi, prefix, compact)
     written: list[Path] = []
