@@ -158,7 +158,7 @@ def test_reset_options_fix_the_scenario_and_bad_options_are_named():
         env.reset(options={"speed": 3})
     with pytest.raises(ValueError, match="road='mud' is not allowed"):
         env.reset(options={"road": "mud"})
-    with pytest.raises(ValueError, match=r"unknown environment argument 'episode_len'.*Did you "
+    with pytest.raises(TypeError, match=r"unknown environment argument 'episode_len'.*Did you "
                                          "mean 'episode_s'"):
         RideEnv("SeatDamper", episode_len=3)
     scen = evaluation_scenarios(12)

@@ -65,6 +65,10 @@ def register_envs() -> None:
             kwargs: dict[str, object] = {"task": name}
             if version:
                 kwargs["observation_version"] = version
+            # max_episode_steps: the env truncates itself after task.episode_steps (2000 at
+            # the defaults); registering the same number sets spec.max_episode_steps (for
+            # TimeAwareObservation and other clients) and gym.make's TimeLimit agrees
             gym.register(id=env_id, entry_point="ride_env.envs.gym_env:RideEnv",
                          vector_entry_point="ride_env.envs.gym_env:RideVectorEnv",
-                         kwargs=kwargs, disable_env_checker=False)
+                         kwargs=kwargs, disable_env_checker=False,
+                         max_episode_steps=task.episode_steps)

@@ -7,6 +7,7 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.error import ResetNeeded
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 
@@ -132,7 +133,13 @@ _MANUAL = """
 
     ## Episode End
 
-    Never terminated; truncated after ``episode_s`` = 20 s (2,000 control steps).
+    Never terminated; truncated after ``episode_s`` = 20 s (2,000 control steps). The ids
+    are registered with ``max_episode_steps`` = the task's control steps per episode (2,000
+    at the defaults), so ``spec.max_episode_steps`` is set and ``gym.make``'s ``TimeLimit``
+    truncates at the same step as the env itself; an episode ends at the earlier of the two
+    (pass ``max_episode_steps`` to ``gym.make`` along with a changed ``episode_s``).
+    ``RideVectorEnv(max_episode_steps=N)`` shortens its episodes to N steps likewise.
+    ``step`` or ``render`` before the first ``reset`` raise ``gymnasium.error.ResetNeeded``.
 
     ## Arguments
 
@@ -176,6 +183,7 @@ class RideEnv(gym.Env[np.ndarray, np.ndarray]):
                                             np.float32)
         self.observation_table = self.core.obs_table
         self._history: list[dict[str, Any]] = []
+        self._rng_list: list[np.random.Generator] | None = None  # set by reset()
 
     def passive_action(self) -> np.ndarray:
         """The action commanding the passive damper coefficients of the current episode."""
@@ -191,6 +199,9 @@ class RideEnv(gym.Env[np.ndarray, np.ndarray]):
         return obs, dict(self.core.scenario_of(0))
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if self._rng_list is None:
+            raise ResetNeeded("RideEnv.step() was called before reset(); call "
+                              "env.reset(seed=...) first")
         obs, rew, trunc, info = self.core.step(action, self._rng_list)
         # per-member arrays -> this env's entry, as plain Python numbers where scalar
         out: dict[str, Any] = {k: (v.item() if v.ndim == 1 else v[0]) for k, v in info.items()}
@@ -204,6 +215,9 @@ class RideEnv(gym.Env[np.ndarray, np.ndarray]):
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":
             return None
+        if self._rng_list is None:
+            raise ResetNeeded("RideEnv.render() was called before reset(); call "
+                              "env.reset(seed=...) first")
         from ride_env.plots.render import render_side_view
 
         return render_side_view(self.core, 0, self._history)
@@ -217,12 +231,30 @@ class RideVectorEnv(VectorEnv):
     metadata: ClassVar[dict[str, Any]] = {"render_modes": [],
                                           "autoreset_mode": AutoresetMode.NEXT_STEP}
 
+    #: Gymnasium's autoreset convention of this env (also in ``metadata``), as an attribute
+    #: for clients that read it there (torchrl).
+    autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP
+
     def __init__(self, num_envs: int = 1, task: str | RideTask = "SeatDamper",
                  render_mode: str | None = None, *, backend: str = "auto",
-                 **kwargs: Any) -> None:
+                 max_episode_steps: int | None = None, **kwargs: Any) -> None:
         if render_mode is not None:
             raise ValueError("RideVectorEnv does not render; render a single RideEnv")
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer) \
+                or num_envs < 1:
+            raise ValueError(f"num_envs must be a whole number >= 1, got {num_envs!r}")
         self.task = make_task(task, **kwargs)
+        if max_episode_steps is not None:
+            # gym.make_vec passes the registered max_episode_steps; as TimeLimit around a
+            # single env, the earlier of it and the task's own episode end wins
+            if isinstance(max_episode_steps, bool) or not isinstance(
+                    max_episode_steps, int | np.integer) or max_episode_steps < 1:
+                raise ValueError(f"max_episode_steps must be a whole number >= 1, got "
+                                 f"{max_episode_steps!r}")
+            if max_episode_steps < self.task.episode_steps:
+                self.task = make_task(self.task,
+                                      episode_s=int(max_episode_steps) / self.task.control_hz)
+        self.autoreset_mode = AutoresetMode.NEXT_STEP
         self.num_envs = int(num_envs)
         self.core = RideBatch(self.task, self.num_envs, backend=backend)
         n = self.core.n_act
@@ -235,6 +267,7 @@ class RideVectorEnv(VectorEnv):
         self.render_mode = None
         self._rngs = [seeding.np_random()[0] for _ in range(self.num_envs)]
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._needs_reset = True
 
     def reset(self, *, seed: int | list[int | None] | None = None,
               options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
@@ -259,6 +292,7 @@ class RideVectorEnv(VectorEnv):
         obs = self.core.reset(members, [self._rngs[i] for i in members],
                               [options] * len(members))
         self._autoreset[members] = False
+        self._needs_reset = False
         full = self.core.observations
         full[members] = obs
         info: dict[str, Any] = {}
@@ -268,6 +302,9 @@ class RideVectorEnv(VectorEnv):
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           dict[str, Any]]:
+        if self._needs_reset:
+            raise ResetNeeded("RideVectorEnv.step() was called before reset(); call "
+                              "envs.reset(seed=...) first")
         a = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, -1).copy()
         resetting = np.flatnonzero(self._autoreset)
         if resetting.size:  # next-step autoreset: these members' actions are ignored

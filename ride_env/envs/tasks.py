@@ -24,6 +24,8 @@ seat ±50 mm (a 100 mm seat suspension travel), cab mounts ±30 mm, fifth wheel 
 from __future__ import annotations
 
 import dataclasses
+import math
+import numbers
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -65,6 +67,12 @@ DEFAULT_DAMPERS: dict[str, DamperSpec] = {
     "cab_rear": DamperSpec("cab_rear", 1500.0, 20000.0, 0.020, 0.03),
     "fifth_wheel": DamperSpec("fifth_wheel", 2000.0, 40000.0, 0.020, 0.04),
 }
+
+
+#: Fields of :class:`RideTask` that must be finite real numbers.
+_NUMERIC_FIELDS = ("control_hz", "physics_hz", "episode_s", "warmup_s", "reward_reference_m_s2",
+                   "stroke_penalty_weight", "stroke_penalty_start", "sensor_noise", "preview_s",
+                   "preview_step_s", "preview_noise_m")
 
 
 @dataclass(frozen=True)
@@ -142,6 +150,19 @@ class RideTask:
     description: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
+        for key in _NUMERIC_FIELDS:
+            v = getattr(self, key)
+            if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+                raise ValueError(f"{key} must be a finite number, got {v!r}")
+        for key in ("control_hz", "physics_hz"):
+            if not getattr(self, key) > 0:
+                raise ValueError(f"{key} must be > 0 (Hz), got {getattr(self, key)!r}")
+        rw = self.reward_weights
+        if (not isinstance(rw, tuple | list) or len(rw) != 2
+                or not all(isinstance(w, numbers.Real) and not isinstance(w, bool)
+                           and math.isfinite(w) for w in rw)):
+            raise ValueError(f"reward_weights must be two finite weights (w_z, w_x), got "
+                             f"{rw!r}")
         ratio = self.physics_hz / self.control_hz
         if not (self.control_hz > 0 and self.physics_hz > 0 and abs(ratio - round(ratio)) < 1e-9
                 and round(ratio) >= 1):
@@ -246,7 +267,13 @@ TASKS: dict[str, RideTask] = {
 
 
 def make_task(task: str | RideTask, **changes: Any) -> RideTask:
-    """A task by name (or as given) with fields changed by keyword."""
+    """A task by name (or as given) with fields changed by keyword.
+
+    Raises:
+        TypeError: an unknown keyword (Python's and Gymnasium's convention for unexpected
+            arguments), naming the allowed ones and a close match.
+        ValueError: an unknown task name or a field value that is not allowed.
+    """
     if isinstance(task, str):
         if task not in TASKS:
             import difflib
@@ -262,7 +289,7 @@ def make_task(task: str | RideTask, **changes: Any) -> RideTask:
             import difflib
 
             hint = difflib.get_close_matches(bad[0], sorted(names), n=1)
-            raise ValueError(f"unknown environment argument {bad[0]!r}; allowed: "
+            raise TypeError(f"unknown environment argument {bad[0]!r}; allowed: "
                              f"{', '.join(sorted(names))}"
                              + (f". Did you mean {hint[0]!r}?" if hint else ""))
         for key in ("roads", "loads", "dampers", "speed_range_m_s", "overrides", "events",
