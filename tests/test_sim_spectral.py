@@ -100,4 +100,4 @@ def test_cli_json_and_plots(tmp_path, capsys):
 
 def test_cli_usage_errors_exit_2(capsys):
     assert main(["spectra-check", "--config", "nominal", "--duration", "5"]) == 2
-    assert "duration_s must be >= 20 s" in capsys.readouterr().err
+    assert "--duration 5.0 is not allowed; must be a finite number >= 20" in capsys.readouterr().err

@@ -242,7 +242,7 @@ class RideVectorEnv(VectorEnv):
             raise ValueError("RideVectorEnv does not render; render a single RideEnv")
         if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer) \
                 or num_envs < 1:
-            raise ValueError(f"num_envs must be a whole number >= 1, got {num_envs!r}")
+            raise ValueError(f"num_envs must be >= 1 (a whole number), got {num_envs!r}")
         self.task = make_task(task, **kwargs)
         if max_episode_steps is not None:
             # gym.make_vec passes the registered max_episode_steps; as TimeLimit around a

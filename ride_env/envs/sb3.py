@@ -6,20 +6,28 @@ a member whose episode ends is reset within the same ``step``; its last observat
 ``info["terminal_observation"]`` and ``info["TimeLimit.truncated"]`` is True (these
 episodes are always truncated, never terminated). Seeds set by :meth:`seed` apply at the
 next :meth:`reset`, member i getting ``seed + i``, as in ``DummyVecEnv``.
+
+At each episode end ``info["episode"]`` = ``{"r": return, "l": length, "t": seconds since
+the env was made}``, as SB3's ``Monitor``/``VecMonitor`` write it, so SB3 logs
+``rollout/ep_rew_mean`` and ``evaluate_policy`` counts whole episodes without a further
+wrapper (``env_is_wrapped(Monitor)`` is True for that reason). A ``VecMonitor`` around it
+still works: it overwrites ``info["episode"]`` with the same numbers.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
+from gymnasium.envs.registration import EnvSpec
 from gymnasium.utils import seeding
 from stable_baselines3.common.vec_env import VecEnv
 
 from ride_env.envs.core import OBS_BOUND, RideBatch
-from ride_env.envs.tasks import RideTask, make_task
+from ride_env.envs.tasks import TASKS, RideTask, make_task
 
 __all__ = ["RideSB3VecEnv", "make_sb3_env"]
 
@@ -148,6 +156,9 @@ class RideSB3VecEnv(VecEnv):
         super().__init__(int(num_envs), obs_space, act_space)
         self._rngs = [seeding.np_random()[0] for _ in range(self.num_envs)]
         self._actions: np.ndarray | None = None
+        self._ep_return = np.zeros(self.num_envs, dtype=np.float64)
+        self._ep_length = np.zeros(self.num_envs, dtype=np.int64)
+        self._t_start = time.time()
         if seed is not None:
             self.seed(seed)
 
@@ -159,6 +170,8 @@ class RideSB3VecEnv(VecEnv):
         opts = [dict(o) if o else None for o in self._options]
         obs = self.core.reset(list(range(self.num_envs)), self._rngs, opts)
         self.reset_infos = [dict(self.core.scenario_of(i)) for i in range(self.num_envs)]
+        self._ep_return[:] = 0.0
+        self._ep_length[:] = 0
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -176,11 +189,18 @@ class RideSB3VecEnv(VecEnv):
             src[key] = [s[key] for s in self.core.scenario]
         infos: list[dict[str, Any]] = _MemberInfo.batch(src, self.num_envs)  # type: ignore[assignment]
         done = trunc.copy()
+        self._ep_return += rew
+        self._ep_length += 1
         idx = np.flatnonzero(done)
         if idx.size:
+            t = round(time.time() - self._t_start, 6)
             for i in idx:
                 infos[i]["terminal_observation"] = obs[i].copy()
                 infos[i]["TimeLimit.truncated"] = True
+                infos[i]["episode"] = {"r": round(float(self._ep_return[i]), 6),
+                                       "l": int(self._ep_length[i]), "t": t}
+            self._ep_return[idx] = 0.0
+            self._ep_length[idx] = 0
             new = self.core.reset(list(idx), [self._rngs[i] for i in idx], [None] * idx.size)
             obs[idx] = new
             for i in idx:
@@ -190,9 +210,26 @@ class RideSB3VecEnv(VecEnv):
     def close(self) -> None:
         return None
 
+    @property
+    def spec(self) -> EnvSpec:
+        """The Gymnasium spec of one member: its id and this task (``gym.make(spec)`` makes
+        the single env of the same task)."""
+        preset = TASKS.get(self.task.name)
+        v1 = (preset is not None and preset.observation_version == 0
+              and self.task.observation_version == 1)
+        return EnvSpec(id=f"ride_env/{self.task.name}-v{int(v1)}",
+                       entry_point="ride_env.envs.gym_env:RideEnv",
+                       vector_entry_point="ride_env.envs.gym_env:RideVectorEnv",
+                       max_episode_steps=self.task.episode_steps,
+                       kwargs={"task": self.task})
+
     def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-        if attr_name == "render_mode":
-            return [None for _ in self._indices(indices)]
+        members = self._indices(indices)
+        public = {"render_mode": lambda: None, "spec": lambda: self.spec,
+                  "observation_space": lambda: self.observation_space,
+                  "action_space": lambda: self.action_space}
+        if attr_name in public:
+            return [public[attr_name]() for _ in members]
         target = self.task if hasattr(self.task, attr_name) else self.core
         return [getattr(target, attr_name) for _ in self._indices(indices)]
 
@@ -209,7 +246,11 @@ class RideSB3VecEnv(VecEnv):
         raise AttributeError(f"RideSB3VecEnv has no per-env method {method_name!r}")
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
-        return [False for _ in self._indices(indices)]
+        # the members write Monitor's info["episode"] themselves (see the module docstring)
+        from stable_baselines3.common.monitor import Monitor
+
+        wrapped = wrapper_class is Monitor
+        return [wrapped for _ in self._indices(indices)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         return [None for _ in range(self.num_envs)]
