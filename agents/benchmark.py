@@ -114,7 +114,9 @@ def _spec_key(task: RideTask, spec: ControllerSpec, episodes: int) -> str:
     path = spec.params.get("path") if spec.kind == "learned" else None
     if path:  # a retrained or re-normalised policy must not hit an old rollout
         h = hashlib.sha256()
-        for name in ("model.zip", "vecnormalize.pkl", "train_config.yaml"):
+        from agents.policies import POLICY_FILES
+
+        for name in POLICY_FILES:
             h.update((Path(path) / name).read_bytes())
         extra = h.hexdigest()[:16]
     if spec.kind == "oracle" and spec.params.get("cache"):  # recomputed commands: a new key

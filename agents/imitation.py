@@ -13,10 +13,10 @@ targets a causal (or preview) policy can be taught to reproduce from what it obs
 3. :func:`build_model` + :func:`fit_policy`: an SB3 PPO ``MlpPolicy`` whose deterministic
    action is regressed on the oracle's command (torch, one thread), the observations
    normalised by a frozen ``VecNormalize`` whose statistics are the data's.
-4. :func:`save_policy`: a policy directory of the shipped format (``model.zip``,
-   ``vecnormalize.pkl``, ``train_config.yaml``), evaluated with
-   :func:`agents.policies.policy_spec` like any learned policy, and a valid start for PPO
-   fine-tuning.
+4. :func:`save_policy`: a policy directory of the shipped, pickle-free format
+   (:mod:`agents.policies`: ``policy.json``, ``policy.safetensors``,
+   ``vecnormalize.json``, with ``train_config.yaml`` and ``meta.json``), evaluated with
+   :func:`agents.policies.policy_spec` like any learned policy.
 
 Loss. A semi-active command sets a damping coefficient c, and the damper force is
 c·Δ̇: where the stroke rate Δ̇ is small the command hardly matters, and laws that are
@@ -39,7 +39,6 @@ from __future__ import annotations
 import copy
 import dataclasses
 import json
-import pickle
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -536,14 +535,18 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
 
 def save_policy(out_dir: str | Path, model: Any, vecnormalize: Any, config: Any,
                 meta: Mapping[str, Any] | None = None) -> Path:
-    """Write a policy directory (``model.zip``, ``vecnormalize.pkl``, ``train_config.yaml``
-    and ``meta.json``) that :func:`agents.policies.policy_spec` loads."""
-    from ride_env._io import atomic_write_bytes, atomic_write_json, atomic_write_text
+    """Write a policy directory (``policy.json``, ``policy.safetensors``,
+    ``vecnormalize.json``: :mod:`agents.policies`' format, nothing pickled; with
+    ``train_config.yaml`` and ``meta.json``) that :func:`agents.policies.policy_spec`
+    loads. Call it again after changing the policy (e.g. its ``alpha``)."""
+    from agents.policies import save_policy_files
+    from ride_env._io import atomic_write_json, atomic_write_text
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    model.save(out / "model.zip")
-    atomic_write_bytes(out / "vecnormalize.pkl", pickle.dumps(vecnormalize))
+    save_policy_files(out, model.policy, vecnormalize, algo=config.algo,
+                      env_kwargs=config.env_kwargs, residual=config.residual)
     atomic_write_text(out / "train_config.yaml", config.to_yaml())
-    atomic_write_json(out / "meta.json", dict(meta or {}))
+    if meta is not None or not (out / "meta.json").exists():
+        atomic_write_json(out / "meta.json", dict(meta or {}))
     return out

@@ -1,22 +1,59 @@
-"""Learned policies as batched controllers: an SB3 model, its VecNormalize statistics and
-the training config, evaluated deterministically.
+"""Learned policies as batched controllers: network weights, normalisation statistics and
+metadata in files that cannot execute code, evaluated deterministically.
 
-A policy directory (written by ``ride-env train``; the shipped ones are under
-``agents/policies/<Task>/``) holds ``model.zip``, ``vecnormalize.pkl`` and
-``train_config.yaml``. :func:`load_policy` reads it; :class:`LearnedPolicy` maps
-observations (n, obs_dim) to actions (n, n_act) in one forward pass:
+Policy format
+-------------
+A policy directory (the shipped ones are ``agents/policies/<Task>/`` and
+``agents/policies_imitation/<Task>/``; ``ride-env train`` writes one into its output
+folder) holds:
+
+``policy.json``
+    the metadata (:data:`FORMAT`): ``algo`` (``ppo``, ``sac``, ``td3``), ``policy_class``
+    from an allow-list (:data:`POLICY_CLASSES`: SB3's ``MlpPolicy`` of the algo, and for PPO
+    the oracle-imitation ``ForcePolicy`` of :func:`agents.imitation.force_policy_class`),
+    ``policy_kwargs`` (the class's constructor parameters: ``net_arch``, ``activation_fn``
+    by name from :data:`ACTIVATIONS`, ``log_std_init``, ... ; classes only by allow-listed
+    name), ``observation_space`` / ``action_space`` (Box: shape, dtype, low, high),
+    ``env_kwargs`` and ``residual`` (the training config's; :mod:`agents.residual`).
+``policy.safetensors``
+    the policy's ``state_dict`` (weights and buffers) in the safetensors format (a header
+    of names, dtypes and shapes and raw tensor bytes: reading it cannot run code).
+``vecnormalize.json``
+    the frozen VecNormalize statistics: ``norm_obs``, ``norm_reward``, ``clip_obs``,
+    ``clip_reward``, ``epsilon``, ``gamma``, ``obs_mean``, ``obs_var``, ``obs_count``,
+    ``ret_mean``, ``ret_var``, ``ret_count`` (float64 values, which JSON round-trips
+    exactly).
+``train_config.yaml``, ``meta.json``, ``evaluations.json``, ``README.md``
+    for people (read with ``yaml.safe_load`` if at all).
+
+:func:`load_policy` reads these with ``json``, ``yaml.safe_load`` and
+``safetensors.torch.load_file``, constructs the allow-listed class with the recorded
+kwargs and loads the state dict: **nothing is unpickled**, so a policy folder from
+anywhere (``ride-env benchmark --policies DIR``) cannot run code; an unknown class or a
+malformed file is a ``ValueError`` naming the file and what is allowed. A folder that only
+holds SB3's ``model.zip`` / ``vecnormalize.pkl`` (pickles) is not a policy directory here.
+Those pickle-based files remain inside a user's own training runs (``--resume``,
+:func:`agents.train.load_run`): trusted files only. ``scripts/convert_policy.py`` converts
+such a (trusted) folder to this format and checks that the actions agree.
+
+Evaluation
+----------
+:class:`LearnedPolicy` maps observations (n, obs_dim) to actions (n, n_act) in one
+forward pass:
 
     a = π_det((clip((o − μ)/√(σ² + ε), ±clip_obs))
 
-(the saved VecNormalize's own ``normalize_obs``, statistics frozen), and for a
-residual policy (:mod:`agents.residual`) the base action is appended to ``o`` first and
-added to the output. Evaluation is deterministic: the same observations give the same
-actions, bit for bit (CPU torch, one thread).
+(the frozen VecNormalize's ``normalize_obs``, same arithmetic), and for a residual policy
+(:mod:`agents.residual`) the base action is appended to ``o`` first and added to the
+output. Evaluation is deterministic: the same observations give the same actions, bit for
+bit (CPU torch, one thread).
 """
 
 from __future__ import annotations
 
-import pickle
+import inspect
+import json
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -27,8 +64,10 @@ from numpy.typing import ArrayLike, NDArray
 from agents.evaluation import ControllerSpec
 from ride_env.envs.core import RideBatch
 
-__all__ = ["LearnedPolicy", "ModelPolicy", "PolicyFiles", "load_policy", "policy_spec",
-           "shipped_policies", "shipped_policy_dir"]
+__all__ = ["ACTIVATIONS", "FORMAT", "POLICY_CLASSES", "POLICY_FILES", "FrozenNormalize",
+           "LearnedPolicy", "ModelPolicy", "PolicyFiles", "files_spec", "load_policy",
+           "policy_spec",
+           "save_policy_files", "shipped_policies", "shipped_policy_dir"]
 
 SHIPPED_DIR = Path(__file__).resolve().parent / "policies"
 #: Policies cloned from the clairvoyant oracle (:mod:`agents.imitation`,
@@ -36,6 +75,22 @@ SHIPPED_DIR = Path(__file__).resolve().parent / "policies"
 IMITATION_DIR = Path(__file__).resolve().parent / "policies_imitation"
 #: Benchmark label of the imitation policies.
 IMITATION_LABEL = "learned (oracle imitation)"
+
+#: ``policy.json``'s ``format``.
+FORMAT = "ride_env.policy/1"
+META_FILE, WEIGHTS_FILE, NORM_FILE = "policy.json", "policy.safetensors", "vecnormalize.json"
+#: The files a policy directory needs (and the ones a benchmark cache key hashes).
+POLICY_FILES = (META_FILE, WEIGHTS_FILE, NORM_FILE)
+#: (algo, policy_class) allowed in ``policy.json``.
+POLICY_CLASSES = (("ppo", "MlpPolicy"), ("ppo", "ForcePolicy"), ("sac", "MlpPolicy"),
+                  ("td3", "MlpPolicy"))
+#: ``activation_fn`` names allowed (torch.nn classes).
+ACTIVATIONS = ("Tanh", "ReLU", "ELU", "LeakyReLU", "GELU", "SiLU", "Sigmoid", "Identity")
+#: ``features_extractor_class`` names allowed.
+FEATURE_EXTRACTORS = ("FlattenExtractor",)
+#: Constructor parameters not recorded (training only, or given by the spaces).
+_NOT_RECORDED = ("observation_space", "action_space", "lr_schedule", "optimizer_class",
+                 "optimizer_kwargs")
 
 #: Task fields a policy may have been trained with differently from the task itself: the
 #: reward and the training distribution. They do not change what the policy observes or
@@ -45,43 +100,345 @@ TRAINING_ONLY_FIELDS = ("reward_reference_m_s2", "reward_weights", "stroke_penal
                         "speed_range_m_s", "loads", "exact_road")
 
 
+class _Stats:
+    """Running mean/var/count (the fields of SB3's ``RunningMeanStd`` that are read)."""
+
+    def __init__(self, mean: NDArray[np.float64], var: NDArray[np.float64],
+                 count: float) -> None:
+        self.mean, self.var, self.count = mean, var, count
+
+
+class FrozenNormalize:
+    """Frozen VecNormalize statistics (``vecnormalize.json``): ``normalize_obs`` is SB3's
+    ``VecNormalize.normalize_obs`` (same arithmetic, so the same float32 result)."""
+
+    FIELDS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "epsilon", "gamma",
+              "obs_mean", "obs_var", "obs_count", "ret_mean", "ret_var", "ret_count")
+
+    def __init__(self, d: Mapping[str, Any], source: str = NORM_FILE) -> None:
+        missing = [k for k in self.FIELDS if k not in d]
+        unknown = sorted(set(d) - set(self.FIELDS))
+        if missing or unknown:
+            raise ValueError(f"{source}: " + (f"lacks {', '.join(missing)}" if missing else
+                                              f"unknown keys {unknown}")
+                             + f" (allowed: {', '.join(self.FIELDS)})")
+        try:
+            for k in ("norm_obs", "norm_reward"):
+                if not isinstance(d[k], bool):
+                    raise ValueError(f"{k} must be true or false")
+            self.norm_obs, self.norm_reward = d["norm_obs"], d["norm_reward"]
+            self.clip_obs, self.clip_reward, self.epsilon, self.gamma = (
+                _finite(d[k], k) for k in ("clip_obs", "clip_reward", "epsilon", "gamma"))
+            mean = _vector(d["obs_mean"], "obs_mean")
+            var = _vector(d["obs_var"], "obs_var")
+            if mean.shape != var.shape or (var < 0).any():
+                raise ValueError("obs_mean and obs_var must have one length, obs_var >= 0")
+            self.obs_rms = _Stats(mean, var, _finite(d["obs_count"], "obs_count"))
+            self.ret_rms = _Stats(np.float64(_finite(d["ret_mean"], "ret_mean")),
+                                  np.float64(_finite(d["ret_var"], "ret_var")),
+                                  _finite(d["ret_count"], "ret_count"))
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"{source}: {e}") from None
+        self.training = False
+
+    @classmethod
+    def from_vecnormalize(cls, vn: Any) -> FrozenNormalize:
+        """The statistics of an SB3 ``VecNormalize`` (Box observations only)."""
+        if isinstance(vn.obs_rms, dict):
+            raise ValueError("VecNormalize of dict observations is not supported")
+        return cls(cls.to_dict(vn))
+
+    @staticmethod
+    def to_dict(vn: Any) -> dict[str, Any]:
+        """The ``vecnormalize.json`` content of a VecNormalize (or FrozenNormalize)."""
+        return {"norm_obs": bool(vn.norm_obs), "norm_reward": bool(vn.norm_reward),
+                "clip_obs": float(vn.clip_obs), "clip_reward": float(vn.clip_reward),
+                "epsilon": float(vn.epsilon), "gamma": float(vn.gamma),
+                "obs_mean": np.asarray(vn.obs_rms.mean, np.float64).tolist(),
+                "obs_var": np.asarray(vn.obs_rms.var, np.float64).tolist(),
+                "obs_count": float(vn.obs_rms.count),
+                "ret_mean": float(np.asarray(vn.ret_rms.mean)),
+                "ret_var": float(np.asarray(vn.ret_rms.var)),
+                "ret_count": float(vn.ret_rms.count)}
+
+    def normalize_obs(self, obs: NDArray[Any]) -> NDArray[Any]:
+        if not self.norm_obs:
+            return np.array(obs, copy=True)
+        r = self.obs_rms
+        return np.clip((obs - r.mean) / np.sqrt(r.var + self.epsilon), -self.clip_obs,
+                       self.clip_obs).astype(np.float32)
+
+
+def _finite(v: Any, name: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise ValueError(f"{name} must be a finite number, got {v!r}")
+    return float(v)
+
+
+def _vector(v: Any, name: str) -> NDArray[np.float64]:
+    if not isinstance(v, list) or not v or not all(
+            isinstance(x, int | float) and not isinstance(x, bool) for x in v):
+        raise ValueError(f"{name} must be a non-empty list of numbers")
+    a = np.asarray(v, dtype=np.float64)
+    if not np.isfinite(a).all():
+        raise ValueError(f"{name} must be finite")
+    return a
+
+
+def _encode_bound(a: NDArray[Any]) -> list[Any]:
+    return [x if math.isfinite(x) else ("inf" if x > 0 else "-inf")
+            for x in np.asarray(a, np.float64).ravel().tolist()]
+
+
+def _space_to_json(space: Any) -> dict[str, Any]:
+    from gymnasium import spaces
+
+    if type(space) is not spaces.Box:
+        raise ValueError(f"only Box spaces can be saved, got {space}")
+    return {"type": "Box", "shape": list(space.shape), "dtype": str(space.dtype),
+            "low": _encode_bound(space.low), "high": _encode_bound(space.high)}
+
+
+def _space_from_json(d: Any, name: str) -> Any:
+    from gymnasium import spaces
+
+    keys = {"type", "shape", "dtype", "low", "high"}
+    if not isinstance(d, dict) or set(d) != keys or d["type"] != "Box":
+        raise ValueError(f"{name} must be {{type: Box, shape, dtype, low, high}}")
+    if d["dtype"] not in ("float32", "float64"):
+        raise ValueError(f"{name}.dtype must be float32 or float64, got {d['dtype']!r}")
+    shape = d["shape"]
+    if (not isinstance(shape, list) or len(shape) != 1 or not isinstance(shape[0], int)
+            or isinstance(shape[0], bool) or not 0 < shape[0] <= 100_000):
+        raise ValueError(f"{name}.shape must be [n] with 0 < n <= 100000, got {shape!r}")
+
+    def bound(v: Any, key: str) -> NDArray[Any]:
+        ok = isinstance(v, list) and len(v) == shape[0] and all(
+            x in ("inf", "-inf") or (isinstance(x, int | float) and not isinstance(x, bool)
+                                     and math.isfinite(x)) for x in v)
+        if not ok:
+            raise ValueError(f"{name}.{key} must be {shape[0]} numbers (or 'inf', '-inf')")
+        return np.array([float(x) for x in v], dtype=d["dtype"])
+
+    low, high = bound(d["low"], "low"), bound(d["high"], "high")
+    if not (low <= high).all():
+        raise ValueError(f"{name}: low must be <= high")
+    return spaces.Box(low, high, dtype=d["dtype"])
+
+
+def _policy_class(algo: str, name: str, source: str) -> type:
+    if (algo, name) not in POLICY_CLASSES:
+        allowed = ", ".join(f"{a}/{c}" for a, c in POLICY_CLASSES)
+        raise ValueError(f"{source}: algo {algo!r} with policy_class {name!r} is not allowed; "
+                         f"allowed: {allowed}")
+    if name == "ForcePolicy":
+        from agents.imitation import force_policy_class
+
+        return force_policy_class()
+    from stable_baselines3 import PPO, SAC, TD3
+
+    return {"ppo": PPO, "sac": SAC, "td3": TD3}[algo].policy_aliases[name]
+
+
+def _class_name(algo: str, policy: Any) -> str:
+    """The allow-listed name of an SB3 policy object's class."""
+    for a, name in POLICY_CLASSES:
+        if a == algo and type(policy) is _policy_class(a, name, "policy"):
+            return name
+    raise ValueError(f"cannot save a {type(policy).__name__} of algo {algo!r}; allowed: "
+                     + ", ".join(f"{a}/{c}" for a, c in POLICY_CLASSES))
+
+
+def _encode_kwargs(params: Mapping[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in params.items():
+        if k in _NOT_RECORDED:
+            continue
+        if k == "activation_fn":
+            v = v.__name__
+            if v not in ACTIVATIONS:
+                raise ValueError(f"activation_fn {v!r} is not allowed; allowed: "
+                                 f"{', '.join(ACTIVATIONS)}")
+        elif k == "features_extractor_class":
+            v = v.__name__
+            if v not in FEATURE_EXTRACTORS:
+                raise ValueError(f"features_extractor_class {v!r} is not allowed; allowed: "
+                                 f"{', '.join(FEATURE_EXTRACTORS)}")
+        out[k] = v
+    json.dumps(out, allow_nan=False)  # only JSON values
+    return out
+
+
+def _plain(v: Any) -> bool:
+    """A JSON value without classes (numbers, strings, bools, None, lists, dicts)."""
+    if v is None or isinstance(v, bool | int | str):
+        return True
+    if isinstance(v, float):
+        return math.isfinite(v)
+    if isinstance(v, list):
+        return all(_plain(x) for x in v)
+    if isinstance(v, dict):
+        return all(isinstance(k, str) and _plain(x) for k, x in v.items())
+    return False
+
+
+def _decode_kwargs(cls: type, kw: Any, source: str) -> dict[str, Any]:
+    import torch.nn as nn
+    from stable_baselines3.common import torch_layers
+
+    if not isinstance(kw, dict):
+        raise ValueError(f"{source}: policy_kwargs must be a mapping")
+    allowed = [p for p in inspect.signature(cls.__init__).parameters
+               if p not in ("self", "args", "kwargs", *_NOT_RECORDED)]
+    if cls.__name__ == "ForcePolicy":  # its (*args, **kwargs) are ActorCriticPolicy's
+        allowed = [p for p in inspect.signature(cls.__mro__[1].__init__).parameters
+                   if p not in ("self", *_NOT_RECORDED)]
+    out: dict[str, Any] = {}
+    for k, v in kw.items():
+        if k not in allowed:
+            raise ValueError(f"{source}: policy_kwargs {k!r} is not allowed for "
+                             f"{cls.__name__}; allowed: {', '.join(allowed)}")
+        if k == "activation_fn":
+            if v not in ACTIVATIONS:
+                raise ValueError(f"{source}: activation_fn {v!r} is not allowed; allowed: "
+                                 f"{', '.join(ACTIVATIONS)}")
+            v = getattr(nn, v)
+        elif k == "features_extractor_class":
+            if v not in FEATURE_EXTRACTORS:
+                raise ValueError(f"{source}: features_extractor_class {v!r} is not allowed; "
+                                 f"allowed: {', '.join(FEATURE_EXTRACTORS)}")
+            v = getattr(torch_layers, v)
+        elif not _plain(v):
+            raise ValueError(f"{source}: policy_kwargs {k!r} must be a plain JSON value")
+        out[k] = v
+    return out
+
+
+def save_policy_files(out_dir: str | Path, policy: Any, vecnormalize: Any, *, algo: str,
+                      env_kwargs: Mapping[str, Any] | None = None,
+                      residual: Mapping[str, Any] | None = None) -> Path:
+    """Write ``policy.json``, ``policy.safetensors`` and ``vecnormalize.json`` (the module
+    docstring's format) of an SB3 policy (``model.policy``) and its VecNormalize (or
+    :class:`FrozenNormalize`) into ``out_dir``; returns ``out_dir``."""
+    from safetensors.torch import save
+
+    from ride_env._io import atomic_write_bytes, atomic_write_json, to_jsonable
+
+    algo = str(algo).lower()
+    meta = {"format": FORMAT, "algo": algo, "policy_class": _class_name(algo, policy),
+            "policy_kwargs": _encode_kwargs(policy._get_constructor_parameters()),
+            "observation_space": _space_to_json(policy.observation_space),
+            "action_space": _space_to_json(policy.action_space),
+            "env_kwargs": to_jsonable(dict(env_kwargs or {})),
+            "residual": to_jsonable(dict(residual)) if residual else None}
+    tensors = {k: v.detach().cpu().contiguous().clone()
+               for k, v in policy.state_dict().items()}
+    out = Path(out_dir)
+    atomic_write_bytes(out / WEIGHTS_FILE, save(tensors, metadata={"format": FORMAT}))
+    atomic_write_json(out / NORM_FILE, FrozenNormalize.to_dict(vecnormalize))
+    atomic_write_json(out / META_FILE, meta)
+    return out
+
+
+def _no_constant(c: str) -> Any:
+    raise ValueError(f"{c} is not allowed")
+
+
+def _read_json(path: Path) -> Any:
+    try:
+        return json.loads(path.read_text(encoding="utf-8"), parse_constant=_no_constant)
+    except (ValueError, UnicodeDecodeError) as e:
+        raise ValueError(f"{path}: not valid JSON ({e})") from None
+
+
 class PolicyFiles:
-    """The files of a policy directory, loaded once (model, normalisation, config)."""
+    """The files of a policy directory (module docstring), read once; the network is built
+    on first use of :attr:`model`."""
+
+    META_KEYS = ("format", "algo", "policy_class", "policy_kwargs", "observation_space",
+                 "action_space", "env_kwargs", "residual")
 
     def __init__(self, path: str | Path) -> None:
         import yaml
 
         self.path = Path(path)
-        need = ["model.zip", "vecnormalize.pkl", "train_config.yaml"]
-        missing = [f for f in need if not (self.path / f).exists()]
+        missing = [f for f in POLICY_FILES if not (self.path / f).is_file()]
         if missing:
-            raise ValueError(f"policy directory {str(self.path)!r} lacks {', '.join(missing)}"
-                             f" (a policy needs {', '.join(need)})")
-        self.config: dict[str, Any] = yaml.safe_load((self.path / "train_config.yaml")
-                                                     .read_text()) or {}
-        with open(self.path / "vecnormalize.pkl", "rb") as fh:
-            #: the frozen VecNormalize (SB3 pickles it without its venv); its
-            #: ``normalize_obs`` is pure: it never updates the statistics
-            self.vecnormalize: Any = pickle.load(fh)
-        self.obs_dim = int(np.shape(self.vecnormalize.obs_rms.mean)[0])
-        self.algo = str(self.config.get("algo", "ppo")).lower()
-        self.env_kwargs: dict[str, Any] = dict(self.config.get("env_kwargs") or {})
-        self.residual: Mapping[str, Any] | None = self.config.get("residual")
+            old = [f for f in ("model.zip", "vecnormalize.pkl") if (self.path / f).exists()]
+            raise ValueError(
+                f"policy directory {str(self.path)!r} lacks {', '.join(missing)} (a policy "
+                f"needs {', '.join(POLICY_FILES)})"
+                + (f"; its {', '.join(old)} are pickles, which are never loaded from a "
+                   "policy directory: convert a run you trust with scripts/convert_policy.py"
+                   if old else ""))
+        src = self.path / META_FILE
+        meta = _read_json(src)
+        if not isinstance(meta, dict):
+            raise ValueError(f"{src}: must be a JSON object")
+        lack = [k for k in self.META_KEYS if k not in meta]
+        extra = sorted(set(meta) - set(self.META_KEYS))
+        if lack or extra:
+            raise ValueError(f"{src}: " + (f"lacks {', '.join(lack)}" if lack
+                                           else f"unknown keys {extra}")
+                             + f" (keys: {', '.join(self.META_KEYS)})")
+        if meta["format"] != FORMAT:
+            raise ValueError(f"{src}: format {meta['format']!r} is not {FORMAT!r}")
+        self.meta: dict[str, Any] = meta
+        self.algo = str(meta["algo"]).lower()
+        self.policy_class = _policy_class(self.algo, str(meta["policy_class"]), str(src))
+        self.observation_space = _space_from_json(meta["observation_space"],
+                                                  f"{src}: observation_space")
+        self.action_space = _space_from_json(meta["action_space"], f"{src}: action_space")
+        for k in ("env_kwargs", "residual"):
+            if not (_plain(meta[k]) and (meta[k] is None or isinstance(meta[k], dict))):
+                raise ValueError(f"{src}: {k} must be a mapping of plain JSON values or null")
+        self.env_kwargs: dict[str, Any] = dict(meta["env_kwargs"] or {})
+        self.residual: Mapping[str, Any] | None = meta["residual"] or None
+        norm = _read_json(self.path / NORM_FILE)
+        if not isinstance(norm, dict):
+            raise ValueError(f"{self.path / NORM_FILE}: must be a JSON object")
+        self.vecnormalize = FrozenNormalize(norm, str(self.path / NORM_FILE))
+        self.obs_dim = int(self.vecnormalize.obs_rms.mean.shape[0])
+        if (self.observation_space.shape[0],) != (self.obs_dim,):
+            raise ValueError(f"{self.path / NORM_FILE}: {self.obs_dim} observation entries, "
+                             f"{src} says {self.observation_space.shape[0]}")
+        cfg = self.path / "train_config.yaml"
+        #: the training config (for people; the policy is defined by policy.json)
+        self.config: dict[str, Any] = (yaml.safe_load(cfg.read_text()) or {}
+                                       if cfg.is_file() else {})
         self._model: Any = None
 
     @property
     def model(self) -> Any:
-        """The SB3 model (loaded on first use, on the CPU)."""
+        """The SB3 policy (on the CPU, in evaluation mode; ``predict`` as the model's)."""
         if self._model is None:
             import torch
-            from stable_baselines3 import PPO, SAC, TD3
+            from safetensors import SafetensorError
+            from safetensors.torch import load_file
 
             torch.set_num_threads(1)
-            algos = {"ppo": PPO, "sac": SAC, "td3": TD3}
-            if self.algo not in algos:
-                raise ValueError(f"{self.path}/train_config.yaml: algo {self.algo!r} is not "
-                                 f"allowed; allowed: {', '.join(algos)}")
-            self._model = algos[self.algo].load(self.path / "model.zip", device="cpu")
+            src = f"{self.path / META_FILE}"
+            kw = _decode_kwargs(self.policy_class, self.meta["policy_kwargs"], src)
+            if "ortho_init" in kw:
+                kw["ortho_init"] = False  # the weights are loaded next (saves the RNG)
+            try:
+                policy = self.policy_class(self.observation_space, self.action_space,
+                                           lambda _: 0.0, **kw)
+            except (TypeError, ValueError, KeyError) as e:
+                raise ValueError(f"{src}: cannot build {self.meta['policy_class']} from "
+                                 f"policy_kwargs {self.meta['policy_kwargs']!r}: {e}") from None
+            wf = self.path / WEIGHTS_FILE
+            try:
+                state = load_file(wf, device="cpu")
+            except (SafetensorError, OSError, ValueError) as e:
+                raise ValueError(f"{wf}: not a safetensors file ({e})") from None
+            try:
+                policy.load_state_dict(state, strict=True)
+            except RuntimeError as e:
+                raise ValueError(f"{wf}: the tensors do not fit {self.meta['policy_class']}"
+                                 f" with {self.meta['policy_kwargs']!r}: {e}") from None
+            policy.set_training_mode(False)
+            self._model = policy
         return self._model
 
 
@@ -91,8 +448,9 @@ class ModelPolicy:
     (the one action path of the shipped policies and of the validation during training).
 
     Args:
-        model: the SB3 model (anything with ``predict(obs, deterministic=True)``).
-        vecnormalize: the VecNormalize whose ``normalize_obs`` is applied, or None.
+        model: the SB3 model or policy (anything with ``predict(obs, deterministic=True)``).
+        vecnormalize: the VecNormalize (or :class:`FrozenNormalize`) whose
+            ``normalize_obs`` is applied, or None.
         residual: the bound base law of a residual policy, or None.
     """
 
@@ -126,7 +484,7 @@ class ModelPolicy:
 class LearnedPolicy(ModelPolicy):
     """A loaded policy directory bound to a :class:`RideBatch`."""
 
-    def __init__(self, files: PolicyFiles, core: RideBatch) -> None:
+    def __init__(self, files: Any, core: RideBatch) -> None:
         residual = None
         if files.residual:
             from agents.residual import ResidualAction
@@ -149,7 +507,12 @@ def load_policy(path: str | Path) -> PolicyFiles:
 
 def policy_spec(path: str | Path, label: str | None = None) -> ControllerSpec:
     """A :class:`ControllerSpec` of a policy directory for the evaluation protocol."""
-    files = load_policy(path)
+    return files_spec(load_policy(path), path, label)
+
+
+def files_spec(files: Any, path: str | Path, label: str | None = None) -> ControllerSpec:
+    """:func:`policy_spec` of loaded files (a :class:`PolicyFiles` or an object with its
+    attributes ``model``, ``vecnormalize``, ``residual``, ``env_kwargs``, ``algo``)."""
     full = bool(files.env_kwargs.get("full_state", False))
     version = int(files.env_kwargs.get("observation_version", 0))
     extra = (set(files.env_kwargs) - set(TRAINING_ONLY_FIELDS)
@@ -187,8 +550,9 @@ def imitation_policies() -> dict[str, Path]:
 
 
 def policy_dirs(root: str | Path) -> dict[str, Path]:
-    """Task -> policy directory (one with a ``model.zip``) of a folder named by task."""
+    """Task -> policy directory (one with a ``policy.json``) of a folder named by task.
+    A folder with only SB3's pickles (``model.zip``) is not one (see the module docstring)."""
     root = Path(root)
     if not root.is_dir():
         return {}
-    return {p.name: p for p in sorted(root.iterdir()) if (p / "model.zip").exists()}
+    return {p.name: p for p in sorted(root.iterdir()) if (p / META_FILE).is_file()}

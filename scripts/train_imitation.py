@@ -141,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.force:
             with torch.no_grad():
                 model.policy.alpha.fill_(alpha)
-            model.save(out / "model.zip")
+            save_policy(out, model, vn, cfg)
         res, vals = _validate(args.task, policy_spec(out, "bc"), args.eval_episodes)
         res["alpha"] = alpha
         tried.append((res, vals))
@@ -154,7 +154,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.force:
         with torch.no_grad():
             model.policy.alpha.fill_(res["alpha"])
-        model.save(out / "model.zip")
+        save_policy(out, model, vn, cfg)
     meta["validation"] = {"bc": res, "alphas": [r for r, _ in tried],
                           "select_limit": args.select_limit}
     print(f"selected alpha {res['alpha']:g}: {m} {res['target_mean']:.4f}, max exceedance "

@@ -60,7 +60,9 @@ def run(args: argparse.Namespace) -> int:
         root = Path(args.policies)
         if not root.is_dir():
             raise ValueError(f"--policies {args.policies!r} is not a directory")
-        policies = {p.name: p for p in root.iterdir() if (p / "model.zip").exists()}
+        from agents.policies import policy_dirs
+
+        policies = policy_dirs(root)  # folders with a policy.json; pickles are never read
     imitation = None
     if args.imitation_policies is not None:
         if args.imitation_policies == "none":
