@@ -56,9 +56,12 @@ stroke more than 0.5 % of the time; any model within it ranks before every model
 it). Output directory::
 
     out_dir/
-      model.zip, vecnormalize.pkl            the shipped artefact: the BEST validation model
+      policy.json, policy.safetensors,       the shipped artefact: the BEST validation model
+        vecnormalize.json                    (agents.policies' format, nothing pickled)
+      model.zip, vecnormalize.pkl            the same model as SB3 zip + pickle (trusted
+                                             files only: load_run, fine-tuning)
       last_model.zip, last_vecnormalize.pkl  the model at the end of training
-      best/                                  model.zip, vecnormalize.pkl, metrics.json
+      best/                                  the same files as above, metrics.json
       checkpoints/step_<N>/                  model.zip, vecnormalize.pkl, replay_buffer.pkl
                                              (SAC/TD3, latest checkpoint only), state.json
       evaluations.json                       validation history: steps, metrics, best
@@ -987,6 +990,10 @@ class _Run:
         shutil.rmtree(new, ignore_errors=True)
         atomic_write_bytes(new / "model.zip", _model_bytes(model))
         atomic_write_bytes(new / "vecnormalize.pkl", pickle.dumps(vecnorm))
+        from agents.policies import save_policy_files  # the pickle-free shipped format
+
+        save_policy_files(new, model.policy, vecnorm, algo=self.cfg.algo,
+                          env_kwargs=self.cfg.env_kwargs, residual=self.cfg.residual)
         atomic_write_json(new / "metrics.json", rec)
         if best.exists():
             shutil.rmtree(old, ignore_errors=True)
@@ -1212,6 +1219,16 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
     atomic_write_bytes(out / "last_vecnormalize.pkl", pickle.dumps(model.get_vec_normalize_env()))
     atomic_write_bytes(out / "model.zip", (out / "best" / "model.zip").read_bytes())
     atomic_write_bytes(out / "vecnormalize.pkl", (out / "best" / "vecnormalize.pkl").read_bytes())
+    from agents.policies import POLICY_FILES, save_policy_files
+
+    if all((out / "best" / f).is_file() for f in POLICY_FILES):
+        for f in POLICY_FILES:
+            atomic_write_bytes(out / f, (out / "best" / f).read_bytes())
+    else:  # best/ of a run resumed from before the pickle-free format: write them now
+        best_model = cls.load(out / "best" / "model.zip", device="cpu")  # the run's own
+        save_policy_files(out, best_model.policy,
+                          pickle.loads((out / "best" / "vecnormalize.pkl").read_bytes()),
+                          algo=cfg.algo, env_kwargs=cfg.env_kwargs, residual=cfg.residual)
     atomic_write_text(out / "train_config.yaml", cfg.to_yaml())
     trained = steps - run.start_steps
     atomic_write_json(out / "meta.json", {
@@ -1224,8 +1241,10 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
         "versions": _versions(), "git_commit": _git_commit(),
         "command": _command(cfg, out), "argv": list(sys.argv),
         "target_metric": run.task.target_metric,
-        "shipped_model": "best validation model (model.zip, vecnormalize.pkl); the last is "
-                         "last_model.zip, last_vecnormalize.pkl",
+        "shipped_model": "best validation model (policy.json, policy.safetensors, "
+                         "vecnormalize.json; for --resume also model.zip, vecnormalize.pkl: "
+                         "trusted files only); the last is last_model.zip, "
+                         "last_vecnormalize.pkl",
         "validation": {"episodes": cfg.eval.episodes,
                        "final": final, "best": run.best},
         **({"constraint": run.constraint_record()} if run.constraint else {}),
