@@ -857,6 +857,8 @@ def load_run(run_dir: str | Path, which: str = "model", n_envs: int = 1
     ``which``: ``model`` (the shipped best validation model), ``last_model`` (the end of
     training) or ``best/model``. The VecNormalize wraps a fresh ``RideSB3VecEnv`` of
     ``n_envs`` and is set for evaluation (``training=False``, ``norm_reward=False``).
+    It unpickles the run's SB3 zip and VecNormalize pickle: trusted files only (a policy
+    from elsewhere: :func:`agents.policies.load_policy`, which unpickles nothing).
     """
     from ride_env.envs.sb3 import RideSB3VecEnv
 

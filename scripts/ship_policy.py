@@ -2,9 +2,13 @@
 
     python scripts/ship_policy.py results/train/SeatDamper_ppo_seed0
 
-Copies ``model.zip``, ``vecnormalize.pkl`` (the best validation model), ``train_config.yaml``,
+Copies the best validation model in the pickle-free format of :mod:`agents.policies`
+(``policy.json``, ``policy.safetensors``, ``vecnormalize.json``), ``train_config.yaml``,
 ``meta.json`` and ``evaluations.json``, and writes a ``README.md`` with the command that
-reproduces the run and its wall clock.
+reproduces the run and its wall clock. The run's SB3 ``model.zip`` / ``vecnormalize.pkl``
+(pickles) are never shipped; a run written before the pickle-free format is converted
+from them first (``scripts/convert_policy.py``, with its equivalence check: your own
+run, a trusted file).
 """
 
 from __future__ import annotations
@@ -16,9 +20,12 @@ from pathlib import Path
 
 import yaml
 
+from agents.policies import POLICY_FILES
 from ride_env._io import atomic_write_bytes, atomic_write_text
 
-FILES = ("model.zip", "vecnormalize.pkl", "train_config.yaml", "meta.json", "evaluations.json")
+FILES = (*POLICY_FILES, "train_config.yaml", "meta.json", "evaluations.json")
+#: never shipped (pickles)
+PICKLES = ("model.zip", "vecnormalize.pkl")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -32,8 +39,17 @@ def main(argv: list[str] | None = None) -> int:
     cfg = yaml.safe_load((args.run / "train_config.yaml").read_text())
     meta = json.loads((args.run / "meta.json").read_text())
     dest = args.dest / cfg["env"]
+    if not all((args.run / f).is_file() for f in POLICY_FILES):
+        from convert_policy import check, convert  # scripts/ (this script's folder)
+
+        _, old = convert(args.run)
+        r = check(old, args.run, cfg["env"])
+        if r["actions_max_abs_diff"] > 1e-6 or r["metrics_max_abs_diff"] > 1e-6:
+            raise SystemExit(f"{args.run}: the converted policy differs from model.zip: {r}")
     for f in FILES:
         atomic_write_bytes(dest / f, (args.run / f).read_bytes())
+    for f in PICKLES:
+        (dest / f).unlink(missing_ok=True)
     best = meta["validation"]["best"]
     res = cfg.get("residual")
     text = [f"# Shipped policy: {cfg['env']}", "",
