@@ -13,7 +13,7 @@ pytest.importorskip("stable_baselines3")
 
 from agents.benchmark import run_task
 from agents.evaluation import paired_change, rollout
-from agents.policies import LearnedPolicy, load_policy, policy_spec
+from agents.policies import LearnedPolicy, load_policy, policy_spec, save_policy_files
 from agents.tuning import make_spec
 from ride_env.envs import make_task, validation_scenarios
 
@@ -21,7 +21,7 @@ TINY = {"episode_s": 0.5, "warmup_s": 0.5}
 
 
 def save_untrained_policy(path, task="SeatDamper", residual=None, seed=0):
-    """An untrained PPO policy saved like ``ride-env train`` saves one."""
+    """An untrained PPO policy saved like ``ride-env train`` ships one."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
@@ -39,11 +39,11 @@ def save_untrained_policy(path, task="SeatDamper", residual=None, seed=0):
         env.step(np.zeros((2, venv.action_space.shape[0]), dtype=np.float32))
     model = PPO("MlpPolicy", env, n_steps=16, batch_size=16, seed=seed, device="cpu")
     path.mkdir(parents=True, exist_ok=True)
-    model.save(path / "model.zip")
-    env.save(str(path / "vecnormalize.pkl"))
     cfg = {"algo": "ppo", "env": task, "env_kwargs": {"full_state": True}}
     if residual:
         cfg["residual"] = residual
+    save_policy_files(path, model.policy, env, algo="ppo", env_kwargs=cfg["env_kwargs"],
+                      residual=residual)
     (path / "train_config.yaml").write_text(yaml.safe_dump(cfg))
     return model, env
 

@@ -172,8 +172,19 @@ def test_ppo_trains_validates_checkpoints_and_resumes_to_a_larger_target(tmp_pat
     out = T.train(cfg, tmp_path / "run", progress=False)
     for name in ("model.zip", "vecnormalize.pkl", "last_model.zip", "last_vecnormalize.pkl",
                  "best/model.zip", "best/vecnormalize.pkl", "best/metrics.json",
-                 "evaluations.json", "train_config.yaml", "meta.json"):
+                 "evaluations.json", "train_config.yaml", "meta.json",
+                 "policy.json", "policy.safetensors", "vecnormalize.json",
+                 "best/policy.json", "best/policy.safetensors", "best/vecnormalize.json"):
         assert (out / name).is_file(), name
+    # the pickle-free shipped files are the best model
+    from agents.policies import load_policy
+
+    shipped = load_policy(out)
+    best, vn, _ = T.load_run(out)
+    x = np.random.default_rng(0).normal(size=(50, shipped.obs_dim)).astype(np.float32)
+    np.testing.assert_array_equal(shipped.model.predict(shipped.vecnormalize.normalize_obs(x),
+                                                        deterministic=True)[0],
+                                  best.predict(vn.normalize_obs(x), deterministic=True)[0])
     assert list((out / "tensorboard").glob("PPO_1/events.out.tfevents.*"))
     ckpts = sorted(p.name for p in (out / "checkpoints").iterdir())
     assert ckpts == ["step_000000000512", "step_000000001024"]
