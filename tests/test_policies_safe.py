@@ -16,7 +16,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 pytest.importorskip("safetensors")
 
-from agents.policies import (  # noqa: E402
+from agents.policies import (
     POLICY_FILES,
     imitation_policies,
     load_policy,
@@ -88,7 +88,7 @@ def test_a_folder_of_pickles_is_refused_without_running_them(tmp_path):
     _crafted_pickles(bad, marker)
     (bad / "train_config.yaml").write_text("algo: ppo\nenv: SeatDamper\n")
     assert policy_dirs(tmp_path / "policies") == {}  # not a policy directory
-    with pytest.raises(ValueError, match="lacks policy.json.*pickles, which are never loaded"):
+    with pytest.raises(ValueError, match=r"lacks policy\.json.*pickles, which are never loaded"):
         load_policy(bad)
     assert not marker.exists()
 
@@ -119,31 +119,31 @@ def _edit(tmp_path, **changes):
 
 def test_unknown_policy_class_and_malformed_files_are_refused(tmp_path):
     d = _edit(tmp_path, policy_class="builtins.EvilPolicy")
-    with pytest.raises(ValueError, match=r"policy.json: algo 'ppo' with policy_class "
-                                         r"'builtins.EvilPolicy' is not allowed; allowed: "
+    with pytest.raises(ValueError, match=r"policy\.json: algo 'ppo' with policy_class "
+                                         r"'builtins\.EvilPolicy' is not allowed; allowed: "
                                          r"ppo/MlpPolicy, ppo/ForcePolicy"):
         load_policy(d)
     shutil.rmtree(d)
     d = _edit(tmp_path, policy_kwargs={"activation_fn": "os.system"})
-    with pytest.raises(ValueError, match="activation_fn 'os.system' is not allowed; allowed: "
-                                         "Tanh"):
-        load_policy(d).model
+    with pytest.raises(ValueError, match=r"activation_fn 'os\.system' is not allowed; allowed: "
+                                         r"Tanh"):
+        _ = load_policy(d).model
     shutil.rmtree(d)
     d = _edit(tmp_path, policy_kwargs={"features_extractor_class": "NatureCNN"})
     with pytest.raises(ValueError, match="features_extractor_class 'NatureCNN' is not allowed"):
-        load_policy(d).model
+        _ = load_policy(d).model
     shutil.rmtree(d)
     d = _edit(tmp_path, policy_kwargs={"net_arch": [64]})
-    with pytest.raises(ValueError, match="policy.safetensors: the tensors do not fit"):
-        load_policy(d).model
+    with pytest.raises(ValueError, match=r"policy\.safetensors: the tensors do not fit"):
+        _ = load_policy(d).model
     (d / "policy.safetensors").write_bytes(b"\x80\x04garbage")
-    with pytest.raises(ValueError, match="policy.safetensors: not a safetensors file"):
-        load_policy(d).model
+    with pytest.raises(ValueError, match=r"policy\.safetensors: not a safetensors file"):
+        _ = load_policy(d).model
     (d / "vecnormalize.json").write_text('{"norm_obs": true')
-    with pytest.raises(ValueError, match="vecnormalize.json: not valid JSON"):
+    with pytest.raises(ValueError, match=r"vecnormalize\.json: not valid JSON"):
         load_policy(d)
     (d / "policy.json").write_text('{"format": NaN}')
-    with pytest.raises(ValueError, match="policy.json: not valid JSON"):
+    with pytest.raises(ValueError, match=r"policy\.json: not valid JSON"):
         load_policy(d)
 
 
