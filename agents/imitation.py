@@ -48,6 +48,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from agents.evaluation import ControllerSpec, Rollout, rollout
+from agents.force_policy import force_policy_class
 from agents.oracle import ReplayController
 from ride_env.envs.core import VALIDATION_SEED_BASE, RideBatch
 from ride_env.envs.tasks import RideTask, make_task
@@ -205,112 +206,6 @@ def rate_map(task: RideTask | str, stroke: bool = False) -> FloatArray:
     part = slice(0, N_DOF) if stroke else slice(N_DOF, 2 * N_DOF)
     G[:, law._sel[part]] = g * law._scale[part]
     return G
-
-
-_FORCE_POLICY: type | None = None
-
-
-def force_policy_class() -> type:
-    """The force-feedback actor-critic policy (an SB3 ``ActorCriticPolicy``; defined on
-    first use so that importing this module does not import torch).
-
-    The actor's network outputs a desired damper force f̂ (in units of the buffer
-    ``force_scale``, N) and the command is the coefficient that makes it,
-    ``c = f̂ / Δ̇`` clipped to [c_min, c_max] (``Δ̇ = rate_w·x + rate_b`` from the
-    normalised observation x, kept away from 0 by ``rate_eps``), as an action in
-    [−1, 1]: the structure of the clipped (ISO) LQRs, ``c = c_nom − v/Δ̇``, with the
-    linear desired force replaced by a network. The buffers are set by
-    :func:`fit_policy` and saved with the weights.
-    """
-    global _FORCE_POLICY
-    if _FORCE_POLICY is None:
-        _FORCE_POLICY = _make_force_policy()
-        _FORCE_POLICY.__module__ = __name__
-        _FORCE_POLICY.__qualname__ = "ForcePolicy"
-        globals()["ForcePolicy"] = _FORCE_POLICY
-    return _FORCE_POLICY
-
-
-def _make_force_policy() -> type:
-    import torch as th
-    from stable_baselines3.common.policies import ActorCriticPolicy
-
-    class ForcePolicy(ActorCriticPolicy):
-        """See :func:`force_policy_class`."""
-
-        def __init__(self, *args: Any, **kwargs: Any) -> None:
-            super().__init__(*args, **kwargs)
-            n_act = int(self.action_space.shape[0])
-            d = int(self.observation_space.shape[0])
-            self.register_buffer("rate_w", th.zeros(n_act, d))
-            self.register_buffer("rate_b", th.zeros(n_act))
-            self.register_buffer("rate_eps", th.full((n_act,), 1e-3))
-            self.register_buffer("c_min", th.zeros(n_act))
-            self.register_buffer("c_max", th.ones(n_act))
-            self.register_buffer("force_scale", th.ones(n_act))
-            self.register_buffer("stroke_w", th.zeros(n_act, d))
-            self.register_buffer("stroke_b", th.zeros(n_act))
-            self.register_buffer("stroke_limit", th.ones(n_act))
-            #: end-stop guard: from safety[0] to safety[1] × the usable stroke, moving
-            #: outward, the command is ramped to c_max (default: off)
-            self.register_buffer("safety", th.tensor([1e9, 2e9]))
-            #: residual mode (residual_scale > 0): the observation ends with the base
-            #: law's action a_b = base_w·x + base_b; the desired force is the base's
-            #: force c(a_b)·Δ̇ plus alpha × the network's, and the output is the
-            #: residual (a − a_b)/residual_scale that agents.residual adds back
-            self.register_buffer("base_w", th.zeros(n_act, d))
-            self.register_buffer("base_b", th.zeros(n_act))
-            self.register_buffer("alpha", th.tensor(1.0))
-            self.register_buffer("residual_scale", th.tensor(0.0))
-            self._obs: Any = None
-
-        def extract_features(self, obs: Any, features_extractor: Any = None) -> Any:
-            self._obs = obs
-            return super().extract_features(obs, features_extractor)
-
-        def get_distribution(self, obs: Any) -> Any:
-            self._obs = obs  # the base class bypasses extract_features here
-            return super().get_distribution(obs)
-
-        def rate(self, obs: Any) -> Any:
-            """Stroke rate Δ̇ (m/s) per damper from normalised observations."""
-            return obs @ self.rate_w.T + self.rate_b
-
-        def command(self, force: Any, rate: Any) -> Any:
-            """Actions in [−1, 1] of desired forces (units of force_scale) at Δ̇ (m/s)."""
-            d = th.where(rate.abs() < self.rate_eps,
-                         th.where(rate < 0, -self.rate_eps, self.rate_eps), rate)
-            c = force * self.force_scale / d
-            a = 2.0 * (c - self.c_min) / (self.c_max - self.c_min) - 1.0
-            return a.clamp(-1.0, 1.0)
-
-        def guard(self, a: Any, obs: Any, rate: Any) -> Any:
-            """The end-stop guard (buffer ``safety``) on actions ``a``."""
-            stroke = obs @ self.stroke_w.T + self.stroke_b  # m
-            u = stroke.abs() / self.stroke_limit
-            ramp = ((u - self.safety[0]) / (self.safety[1] - self.safety[0])).clamp(0.0, 1.0)
-            return th.where(stroke * rate > 0, a + ramp * (1.0 - a), a)
-
-        def base_force(self, obs: Any, rate: Any) -> tuple[Any, Any]:
-            """(base action, its force in units of force_scale); zeros without residual."""
-            if float(self.residual_scale) <= 0.0:
-                return th.zeros_like(rate), th.zeros_like(rate)
-            a_b = obs @ self.base_w.T + self.base_b
-            c_b = self.c_min + 0.5 * (a_b + 1.0) * (self.c_max - self.c_min)
-            return a_b, c_b * rate / self.force_scale
-
-        def _get_action_dist_from_latent(self, latent_pi: Any) -> Any:
-            obs = self._obs
-            rate = self.rate(obs)
-            a_b, f_b = self.base_force(obs, rate)
-            f = f_b + self.alpha * self.action_net(latent_pi)
-            mean = self.guard(self.command(f, rate), obs, rate)
-            if float(self.residual_scale) > 0.0:
-                mean = (mean - a_b) / self.residual_scale
-            return self.action_dist.proba_distribution(mean, self.log_std)
-            return self.action_dist.proba_distribution(mean, self.log_std)
-
-    return ForcePolicy
 
 
 def __getattr__(name: str) -> Any:  # pickled models name agents.imitation.ForcePolicy

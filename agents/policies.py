@@ -10,7 +10,7 @@ folder) holds:
 ``policy.json``
     the metadata (:data:`FORMAT`): ``algo`` (``ppo``, ``sac``, ``td3``), ``policy_class``
     from an allow-list (:data:`POLICY_CLASSES`: SB3's ``MlpPolicy`` of the algo, and for PPO
-    the oracle-imitation ``ForcePolicy`` of :func:`agents.imitation.force_policy_class`),
+    the oracle-imitation ``ForcePolicy`` of :func:`agents.force_policy.force_policy_class`),
     ``policy_kwargs`` (the class's constructor parameters: ``net_arch``, ``activation_fn``
     by name from :data:`ACTIVATIONS`, ``log_std_init``, ... ; classes only by allow-listed
     name), ``observation_space`` / ``action_space`` (Box: shape, dtype, low, high),
@@ -232,7 +232,7 @@ def _policy_class(algo: str, name: str, source: str) -> type:
         raise ValueError(f"{source}: algo {algo!r} with policy_class {name!r} is not allowed; "
                          f"allowed: {allowed}")
     if name == "ForcePolicy":
-        from agents.imitation import force_policy_class
+        from agents.force_policy import force_policy_class
 
         return force_policy_class()
     from stable_baselines3 import PPO, SAC, TD3

@@ -302,7 +302,7 @@ def test_cli_train_end_to_end(tmp_path, monkeypatch, capsys, cli):
     out = tmp_path / "results" / "train" / "SeatDamper_ppo_seed3"  # the default --out
     text = capsys.readouterr().out
     assert "trained ppo on ride_env/SeatDamper-v0: 512 steps" in text
-    assert "results/train/SeatDamper_ppo_seed3/model.zip" in text
+    assert "results/train/SeatDamper_ppo_seed3/policy.json" in text
     cfg = load_train_config(out / "train_config.yaml")
     assert (cfg.seed, cfg.timesteps) == (3, 512)
     assert json.loads((out / "evaluations.json").read_text())["steps"] == [512]

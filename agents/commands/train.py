@@ -19,7 +19,9 @@ ALGOS = ("ppo", "sac", "td3")  # = agents.train.ALGOS (not imported here: it nee
 _EPILOG = """\
 configs:  configs/train/<Task>.yaml holds every algorithm of a task (--algo picks one);
           a run's own train_config.yaml reproduces it exactly
-output:   DIR/model.zip + vecnormalize.pkl (the best validation model), last_model.zip,
+output:   DIR/policy.json + policy.safetensors + vecnormalize.json (the best validation
+          model, in the pickle-free format the benchmark loads), model.zip +
+          vecnormalize.pkl (the same for --resume: trusted files only), last_model.zip,
           best/, checkpoints/, evaluations.json, train_config.yaml, meta.json, tensorboard/
 resume:   an interrupted run continues from its latest checkpoint with the same command
           and --resume (a larger --timesteps extends a finished run)
@@ -99,5 +101,6 @@ def run(args: argparse.Namespace) -> int:
           f"validation {metric} (mean of {meta['validation']['episodes']} episodes): "
           f"best {best['target']:.4f} m/s² at step {best['steps']:,}, final "
           f"{final['target']:.4f} m/s²\n"
-          f"model (best): {out / 'model.zip'} + {out / 'vecnormalize.pkl'}")
+          f"model (best): {out / 'policy.json'} + policy.safetensors + vecnormalize.json "
+          f"(and model.zip + vecnormalize.pkl for --resume)")
     return 0
