@@ -37,6 +37,7 @@ import hashlib
 import json
 import os
 import time
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -150,13 +151,27 @@ def _evaluate(task: RideTask, spec: ControllerSpec, scen: list, cache: Path | No
     return res
 
 
+#: modules of the ``train`` extra that learned policies need
+_TRAIN_EXTRA = ("torch", "stable_baselines3", "safetensors")
+
+
 def _specs(task: str, tuned: Mapping[str, Any], policies: Mapping[str, Path],
            imitation: Mapping[str, Path] | None = None) -> list[ControllerSpec]:
     specs = controller_specs(task, tuned)
+    learned = []
     if task in policies:
-        specs.append(policy_spec(policies[task]))
+        learned.append((policies[task], None))
     if imitation and task in imitation:
-        specs.append(policy_spec(imitation[task], label=IMITATION_LABEL))
+        learned.append((imitation[task], IMITATION_LABEL))
+    for path, label in learned:
+        try:
+            specs.append(policy_spec(path, label=label))
+        except ModuleNotFoundError as exc:  # without the train extra: classical rows only
+            if exc.name not in _TRAIN_EXTRA:
+                raise
+            warnings.warn(f"{task}: the learned policy {path} needs the 'train' extra "
+                          f"({exc.name} is not installed: pip install 'ride_env[train]'); "
+                          "its row is left out", stacklevel=2)
     if TASKS[task].overrides or TASKS[task].config != "nominal":
         specs.append(ControllerSpec("thesis nominal passive", make_spec("passive").build,
                                     full_state=False, kind="reference",

@@ -4,6 +4,7 @@ saved policies (agents/policies.py): reload, determinism, residual arithmetic.""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -255,3 +256,23 @@ def test_oracle_row_and_headroom_share(tmp_path):
     res2 = run_task("SeatDamper", episodes=2, policies={}, imitation={}, task_changes=TINY,
                     oracle_dir=tmp_path, held_out_set=2)
     assert res2["oracle"] is None and res2["seeds"] != res["seeds"]
+
+
+def test_without_the_train_extra_the_learned_rows_are_left_out_with_a_warning(monkeypatch):
+    import agents.benchmark as bm
+
+    def missing(*args, **kwargs):
+        raise ModuleNotFoundError("No module named 'torch'", name="torch")
+
+    monkeypatch.setattr(bm, "policy_spec", missing)
+    with pytest.warns(UserWarning, match="needs the 'train' extra"):
+        specs = bm._specs("SeatDamper", bm.load_tuned(), {"SeatDamper": Path("p")},
+                          {"SeatDamper": Path("q")})
+    assert specs and all(s.kind != "learned" for s in specs)
+
+    def broken(*args, **kwargs):
+        raise ModuleNotFoundError("No module named 'agents.nothing'", name="agents.nothing")
+
+    monkeypatch.setattr(bm, "policy_spec", broken)
+    with pytest.raises(ModuleNotFoundError):  # anything else is not hidden
+        bm._specs("SeatDamper", bm.load_tuned(), {"SeatDamper": Path("p")}, {})
