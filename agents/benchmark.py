@@ -135,7 +135,15 @@ def _evaluate(task: RideTask, spec: ControllerSpec, scen: list, cache: Path | No
     key = _spec_key(task, spec, len(scen))
     path = cache / f"{task.name}_{key}.json" if cache else None
     if path is not None and path.exists() and not fresh:
-        return json.loads(path.read_text())
+        try:
+            cached = json.loads(path.read_text())
+            if not (isinstance(cached, dict) and cached.get("label") == spec.label
+                    and isinstance(cached.get("per_episode"), dict)):
+                raise ValueError("not a rollout of this controller")
+            return cached
+        except (ValueError, OSError) as exc:  # a damaged file: say so, recompute it
+            warnings.warn(f"benchmark cache {path} is unreadable ({exc}); recomputing it",
+                          stacklevel=2)
     t0 = time.perf_counter()
     r = rollout(task, spec, scen, record=_RECORD)
     res = {"label": spec.label, "kind": spec.kind, "params": to_jsonable(dict(spec.params)),

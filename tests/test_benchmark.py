@@ -16,7 +16,7 @@ from agents.benchmark import run_task
 from agents.evaluation import paired_change, rollout
 from agents.policies import LearnedPolicy, load_policy, policy_spec, save_policy_files
 from agents.tuning import make_spec
-from ride_env.envs import make_task, validation_scenarios
+from ride_env.envs import evaluation_scenarios, make_task, validation_scenarios
 
 TINY = {"episode_s": 0.5, "warmup_s": 0.5}
 
@@ -276,3 +276,27 @@ def test_without_the_train_extra_the_learned_rows_are_left_out_with_a_warning(mo
     monkeypatch.setattr(bm, "policy_spec", broken)
     with pytest.raises(ModuleNotFoundError):  # anything else is not hidden
         bm._specs("SeatDamper", bm.load_tuned(), {"SeatDamper": Path("p")}, {})
+
+
+def test_a_damaged_cache_file_is_named_and_recomputed(tmp_path):
+    from agents.benchmark import _evaluate, _spec_key
+
+    task = make_task("SeatDamper", **TINY)
+    scen = evaluation_scenarios(2, task)
+    spec = make_spec("passive")
+    first = _evaluate(task, spec, scen, tmp_path, False)
+    path = tmp_path / f"{task.name}_{_spec_key(task, spec, 2)}.json"
+    path.write_text("{ not json")
+    with pytest.warns(UserWarning, match="unreadable"):
+        again = _evaluate(task, spec, scen, tmp_path, False)
+    assert again["per_episode"] == first["per_episode"]
+    assert json.loads(path.read_text())["per_episode"] == first["per_episode"]  # rewritten
+
+
+def test_benchmark_out_onto_a_file_is_one_line(tmp_path, cli, capsys):
+    f = tmp_path / "afile"
+    f.write_text("x")
+    assert cli(["benchmark", "--tasks", "SeatDamper", "--episodes", "2", "--out", str(f),
+                "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "is a file, not a directory" in err and "Traceback" not in err

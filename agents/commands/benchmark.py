@@ -82,12 +82,24 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--episode-s must be > 0 s, got {args.episode_s}")
     changes = {"episode_s": args.episode_s} if args.episode_s else None
     cmd = "ride-env " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else ""
-    doc = benchmark(args.tasks, episodes=args.episodes, out_dir=args.out,
-                    tuned_path=args.tuned, policies=policies, plots=not args.no_plots,
-                    fresh=args.fresh, task_changes=changes,
-                    held_out_set=args.held_out_set, command=cmd or
-                    "ride-env benchmark", progress=not args.no_progress, imitation=imitation,
-                    jobs=args.jobs)
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {args.out!r} is a file, not a directory")
+    try:
+        doc = benchmark(args.tasks, episodes=args.episodes, out_dir=args.out,
+                        tuned_path=args.tuned, policies=policies, plots=not args.no_plots,
+                        fresh=args.fresh, task_changes=changes,
+                        held_out_set=args.held_out_set, command=cmd or
+                        "ride-env benchmark", progress=not args.no_progress,
+                        imitation=imitation, jobs=args.jobs)
+    except KeyboardInterrupt:
+        print(f"ride-env benchmark: interrupted; the finished rollouts are cached in "
+              f"{out / 'cache'}: the same command resumes", file=sys.stderr)
+        return 130
+    except OSError as exc:
+        print(f"ride-env benchmark: error: cannot write under {out}: "
+              f"{exc.strerror or exc} ({exc.filename or out})", file=sys.stderr)
+        return 2
     print(markdown_report(doc["tasks"], doc["meta"]))
     print(f"wrote {args.out}/benchmark.md, benchmark.json"
           + ("" if args.no_plots else " and plots"))
