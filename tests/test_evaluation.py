@@ -205,15 +205,21 @@ def test_clipped_lqr_beats_passive_and_bad_weights():
 
 
 def test_coordinate_search_finds_the_grid_minimum():
-    """For one damper and one parameter, coordinate descent is a brute-force grid search."""
-    task = make_task("SeatDamper", episode_s=0.5, warmup_s=0.5)
+    """For one damper and one parameter, coordinate descent is a brute-force grid search.
+
+    The episodes are long enough for the best constant damping to lie inside the grid (at
+    0.5 s it sat at c_min, so a search returning c_min would have passed)."""
+    task = make_task("SeatDamper", episode_s=2.0, warmup_s=0.5)
     scen = validation_scenarios(2, task)
     ref = rollout(task, make_spec("passive"), scen).metrics["a_wz_m_s2"]
     res = tune_controller(task, "passive_best", scen, ref, passes=1)
-    grid = np.geomspace(200.0, 4000.0, 9)
+    d = task.dampers[0]  # the search's own grid: 7 coefficients over the damper's range
+    grid = np.geomspace(d.c_min_N_s_per_m, d.c_max_N_s_per_m, 7)
     ratios = [np.mean(rollout(task, make_spec("passive_best", {"c_N_s_per_m": [c]}),
                               scen).metrics["a_wz_m_s2"] / ref) for c in grid]
-    assert res["params"]["c_N_s_per_m"][0] == pytest.approx(grid[int(np.argmin(ratios))])
+    best = int(np.argmin(ratios))
+    assert 0 < best < grid.size - 1  # an interior minimum: the ends cannot pass by chance
+    assert res["params"]["c_N_s_per_m"][0] == pytest.approx(grid[best])
     assert res["ratio_to_passive"] == pytest.approx(min(min(ratios), 1.0))
 
 
