@@ -6,6 +6,11 @@ over-damped real modes are reported with ζ = 1 and their pole magnitude.
 The dominant coordinates of a mode are those holding at least ``threshold`` of
 its kinetic energy share M_ii |φ_i|² / Σ_j M_jj |φ_j|² (at least the largest one),
 as in the thesis's Table 4.3.
+
+Modes whose strain energy sits mostly in the penalty springs of "rigid" connections
+(elements at least :data:`RIGID_K_N_PER_M` stiff) are flagged ``constraint``: they are
+artefacts of modelling a rigid joint as a stiff spring (5.3 and 15.4 kHz for the nominal
+vehicle), not vibration modes of the vehicle, and are left out of physical tables.
 """
 
 from __future__ import annotations
@@ -16,7 +21,12 @@ import numpy as np
 
 from ride_env.model import COORDINATES, N_DOF, VehicleModel
 
-__all__ = ["Mode", "modal_analysis"]
+__all__ = ["RIGID_K_N_PER_M", "Mode", "modal_analysis"]
+
+#: Elements at least this stiff (N/m) are the penalty springs of rigid connections (the
+#: config's ``rigid.k_N_per_m``, 1.6e12 N/m nominal); the stiffest physical element of the
+#: nominal vehicle, the engine mount, has 1e7 N/m.
+RIGID_K_N_PER_M = 1e10
 
 
 @dataclass(frozen=True)
@@ -32,6 +42,8 @@ class Mode:
             component is 1 (complex, 15).
         energy_share: kinetic-energy share of each coordinate (15, sums to 1).
         dominant: names of the dominant coordinates, largest share first.
+        constraint: more than half of the mode's strain energy is in penalty springs of
+            rigid connections: a modelling artefact, not a vehicle mode.
     """
 
     eigenvalue: complex
@@ -41,12 +53,13 @@ class Mode:
     shape: np.ndarray
     energy_share: np.ndarray
     dominant: tuple[str, ...]
+    constraint: bool = False
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready summary."""
         return {"f_hz": self.f_hz, "f_damped_hz": self.f_damped_hz, "zeta": self.zeta,
                 "eigenvalue_re": self.eigenvalue.real, "eigenvalue_im": self.eigenvalue.imag,
-                "dominant": list(self.dominant),
+                "dominant": list(self.dominant), "constraint": self.constraint,
                 "energy_share": {c.name: float(self.energy_share[c.index]) for c in COORDINATES}}
 
 
@@ -60,8 +73,12 @@ def modal_analysis(model: VehicleModel, threshold: float = 0.2) -> list[list[Mod
     A, _, _ = model.state_space()
     lam, V = np.linalg.eig(A)
     result: list[list[Mode]] = []
+    els = list(model.elements.values())
     for b in range(model.n_batch):
         mdiag = np.diag(model.M[b])
+        k_el = np.array([float(e.k_N_per_m[b]) for e in els])
+        g_el = np.stack([e.g[b] for e in els])  # (n_elements, 15)
+        rigid = k_el >= RIGID_K_N_PER_M
         modes: list[Mode] = []
         keep = np.flatnonzero((lam[b].imag > 0) | (np.abs(lam[b].imag) <= 1e-9 * np.abs(lam[b])))
         for k in keep:
@@ -74,10 +91,14 @@ def modal_analysis(model: VehicleModel, threshold: float = 0.2) -> list[list[Mod
             dom = [COORDINATES[i].name for i in order if share[i] >= threshold] or [
                 COORDINATES[order[0]].name]
             mag = float(np.abs(lam[b, k]))
+            strain = k_el * np.abs(g_el @ phi) ** 2  # each element's strain energy (×2)
+            total = float(strain.sum())
+            constraint = bool(total > 0 and strain[rigid].sum() > 0.5 * total)
             modes.append(Mode(eigenvalue=complex(lam[b, k]), f_hz=mag / (2 * np.pi),
                               f_damped_hz=float(abs(lam[b, k].imag)) / (2 * np.pi),
                               zeta=float(-lam[b, k].real / mag) if mag > 0 else 1.0,
-                              shape=shape, energy_share=share, dominant=tuple(dom)))
+                              shape=shape, energy_share=share, dominant=tuple(dom),
+                              constraint=constraint))
         modes.sort(key=lambda m: m.f_hz)
         result.append(modes)
     return result

@@ -161,3 +161,21 @@ def test_shipped_derived_configs_load():
     assert "nominal" in names
     for n in names:
         build_model(load_config(n))
+
+
+def test_penalty_spring_modes_are_flagged_as_constraint_artefacts(nominal_model):
+    """The rigid connections' penalty springs give two kHz 'modes' (cab front and fifth
+    wheel rigid in the nominal vehicle): flagged, and left out of the analysis' table."""
+    from ride_env.commands.analyze import analyze
+
+    modes = modal_analysis(nominal_model)[0]
+    flagged = [m.f_hz for m in modes if m.constraint]
+    assert len(flagged) == 2 and min(flagged) > 1000.0
+    assert all(m.f_hz < 100.0 for m in modes if not m.constraint)
+    # with the fifth wheel and cab suspended there is no rigid connection: nothing flagged
+    soft = build_model(load_config("nominal", overrides={
+        "options.fifth_wheel": "suspension", "options.cab_suspension": "full"}))
+    assert not any(m.constraint for m in modal_analysis(soft)[0])
+    report = analyze(load_config("nominal"), "exact")
+    assert max(m["f_hz"] for m in report["modes"]) < 100.0
+    assert report["constraint_modes_hz"] == pytest.approx(sorted(flagged))

@@ -58,7 +58,9 @@ def analyze(cfg: VehicleConfig, method: str = "thesis_bands") -> dict[str, Any]:
                    for lim in ("federal", "sc")},
     }
     out["modes"] = [{"f_hz": m.f_hz, "zeta": m.zeta, "dominant": list(m.dominant)}
-                    for m in modes]
+                    for m in modes if not m.constraint]
+    # penalty springs of rigid connections: artefacts of the model, not vehicle modes
+    out["constraint_modes_hz"] = [m.f_hz for m in modes if m.constraint]
     out["bands"] = {"fc_hz": metrics.band_centres_hz.tolist(),
                     "driver_vertical_rms_m_s2": metrics.driver_vertical_band_rms[0].tolist(),
                     "driver_longitudinal_rms_m_s2":
@@ -93,6 +95,10 @@ def format_report(d: dict[str, Any]) -> str:
     lines += ["", f"{'mode':>4s} {'f (Hz)':>10s} {'zeta':>7s}  dominant"]
     for i, m in enumerate(d["modes"], 1):
         lines.append(f"{i:4d} {m['f_hz']:10.3f} {m['zeta']:7.3f}  {', '.join(m['dominant'])}")
+    if d.get("constraint_modes_hz"):
+        lines.append("     (not vehicle modes, left out: the penalty springs of rigid "
+                     "connections at " + ", ".join(f"{f:,.0f}" for f in
+                                                   d["constraint_modes_hz"]) + " Hz)")
     return "\n".join(lines)
 
 
