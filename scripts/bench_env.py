@@ -90,6 +90,7 @@ def main() -> int:
                     help="engine backend of the envs (default auto)")
     ap.add_argument("--single-only", action="store_true", help="skip the batched part")
     ap.add_argument("--batched-only", action="store_true", help="skip the single-env part")
+    ap.add_argument("--no-render", action="store_true", help="skip the render timing")
     args = ap.parse_args()
     res: dict[str, object] = {"single": {}, "batched": {}}
     carts = []
@@ -113,6 +114,18 @@ def main() -> int:
             res["batched"][f"{task} {n}"] = {  # type: ignore[index]
                 "env_steps_per_s": env_r, "bare_product_steps_per_s": bare_r,
                 "ratio": env_r / bare_r}
+    if not args.no_render:
+        env = gym.make("ride_env/AllDampers-v1", render_mode="rgb_array")
+        env.reset(seed=0)
+        a = env.action_space.sample()
+
+        def frame() -> None:
+            env.step(a)
+            env.render()
+
+        steps = rate(lambda: env.step(a), args.seconds)
+        both = rate(frame, args.seconds)
+        res["render_ms_per_frame"] = 1000.0 * (1.0 / both - 1.0 / steps)
     if args.json:
         print(json.dumps(res, indent=2))
         return 0
@@ -123,6 +136,9 @@ def main() -> int:
         print(f"SB3 VecEnv {key:>16s} envs, full state {d['env_steps_per_s']:10,.0f} "
               f"env-steps/s  {d['ratio']:.3f} of the bare product x @ Φᵀ ×10 "
               f"({d['bare_product_steps_per_s']:,.0f}; target >= 0.25)")
+    if "render_ms_per_frame" in res:
+        print(f"render (AllDampers-v1, rgb_array): {res['render_ms_per_frame']:.1f} ms per frame "
+              "(target <= 50)")
     return 0
 
 

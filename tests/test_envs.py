@@ -229,6 +229,17 @@ def test_render_rgb_array():
     img = env.render()
     assert img.dtype == np.uint8 and img.ndim == 3 and img.shape[2] == 3
     assert img.std() > 0
+    # one frame per control step plays in real time; frames follow the motion and the
+    # blitted frame equals a full redraw of the same state
+    assert env.metadata["render_fps"] == env.unwrapped.task.control_hz
+    for _ in range(5):
+        env.step(env.action_space.sample())
+    img2 = env.render()
+    assert img2.shape == img.shape and np.any(img2 != img)
+    from ride_env.plots.render import render_side_view
+
+    fresh = render_side_view(env.unwrapped.core, 0, env.unwrapped._history)
+    assert np.mean(np.abs(fresh.astype(int) - img2.astype(int))) < 1.0
 
 
 def test_ppo_runs_end_to_end_on_the_batched_sb3_env(tmp_path):

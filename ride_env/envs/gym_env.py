@@ -176,6 +176,9 @@ class RideEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ValueError(f"render_mode {render_mode!r} is not allowed; allowed: "
                              f"{', '.join(self.metadata['render_modes'])} or None")
         self.render_mode = render_mode
+        # one frame per control step: a recorded video plays in real time
+        self.metadata = {**type(self).metadata, "render_fps": self.task.control_hz}
+        self._renderer: Any = None
         self.core = RideBatch(self.task, 1, backend=backend)
         n = self.core.n_act
         self.action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
@@ -209,7 +212,7 @@ class RideEnv(gym.Env[np.ndarray, np.ndarray]):
         if self.render_mode is not None:
             self._history.append({"t": out["episode_time_s"], "a_wz": out["a_wz_m_s2"],
                                   "c": np.array(info["damper_c_N_s_per_m"][0])})
-            self._history = self._history[-300:]
+            self._history = self._history[-self.task.episode_steps:]
         return obs[0].copy(), float(rew[0]), False, bool(trunc[0]), out
 
     def render(self) -> np.ndarray | None:
@@ -218,9 +221,11 @@ class RideEnv(gym.Env[np.ndarray, np.ndarray]):
         if self._rng_list is None:
             raise ResetNeeded("RideEnv.render() was called before reset(); call "
                               "env.reset(seed=...) first")
-        from ride_env.plots.render import render_side_view
+        if self._renderer is None:
+            from ride_env.plots.render import SideViewRenderer
 
-        return render_side_view(self.core, 0, self._history)
+            self._renderer = SideViewRenderer(self.core, 0)
+        return self._renderer.frame(self._history)
 
 
 class RideVectorEnv(VectorEnv):
