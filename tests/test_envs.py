@@ -319,3 +319,22 @@ def test_env_pickles_without_duplicating_its_road():
         x, y = env.step(a), other.step(a)
         np.testing.assert_array_equal(x[0], y[0])
         assert x[1] == y[1]
+
+
+def test_sb3_vecenv_renders_each_member_for_video_recorders():
+    from ride_env.envs.sb3 import RideSB3VecEnv
+
+    v = RideSB3VecEnv(2, "SeatDamper", seed=0, render_mode="rgb_array", **SHORT)
+    assert v.get_images() == [None, None]  # nothing to show before the first reset
+    v.reset()
+    for _ in range(15):  # through an autoreset (10 steps per episode)
+        v.step(np.zeros((2, 1), np.float32))
+    frames = v.get_images()
+    assert len(frames) == 2 and all(f.dtype == np.uint8 and f.ndim == 3 for f in frames)
+    assert np.any(frames[0] != frames[1])  # two different members
+    assert v.render(mode="rgb_array").shape[0] > frames[0].shape[0]  # SB3 tiles them
+    assert v.metadata["render_fps"] == v.task.control_hz
+    assert v.get_attr("render_mode") == ["rgb_array", "rgb_array"]
+    assert RideSB3VecEnv(1, "SeatDamper").get_images() == [None]
+    with pytest.raises(ValueError, match="render_mode 'human' is not allowed"):
+        RideSB3VecEnv(1, "SeatDamper", render_mode="human")

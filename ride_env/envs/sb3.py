@@ -28,6 +28,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from ride_env.envs.core import OBS_BOUND, RideBatch
 from ride_env.envs.tasks import TASKS, RideTask, make_task
+from ride_env.metrics import A_WZ
 
 __all__ = ["RideSB3VecEnv", "make_sb3_env"]
 
@@ -143,17 +144,29 @@ class RideSB3VecEnv(VecEnv):
         seed: seed of member 0 (member i: seed + i) for the first reset; None: random.
         backend: the simulation engine's backend (``"auto"``, ``"numpy"``, ``"numba"``; see
             :mod:`ride_env.sim.engine`).
+        render_mode: ``"rgb_array"``: :meth:`get_images` (and SB3's ``render()``,
+            ``VecVideoRecorder``) gives each member's side view; None: no frames.
         **kwargs: task fields to change (see :class:`~ride_env.envs.RideEnv`).
     """
 
     def __init__(self, num_envs: int = 1, task: str | RideTask = "SeatDamper",
-                 seed: int | None = None, *, backend: str = "auto", **kwargs: Any) -> None:
+                 seed: int | None = None, *, backend: str = "auto",
+                 render_mode: str | None = None, **kwargs: Any) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode {render_mode!r} is not allowed; allowed: "
+                             "'rgb_array' or None")
         self.task = make_task(task, **kwargs)
         self.core = RideBatch(self.task, int(num_envs), backend=backend)
         obs_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (self.core.obs_dim,), np.float32)
         act_space = spaces.Box(-1.0, 1.0, (self.core.n_act,), np.float32)
-        self.render_mode = None
+        self.render_mode = render_mode  # read by VecEnv.__init__ through get_attr
         super().__init__(int(num_envs), obs_space, act_space)
+        self.render_mode = render_mode
+        # one frame per control step: a recorded video plays in real time
+        self.metadata = {"render_modes": ["rgb_array"], "render_fps": self.task.control_hz}
+        self._history: list[list[dict[str, Any]]] = [[] for _ in range(self.num_envs)]
+        self._renderers: dict[int, Any] = {}
+        self._was_reset = False
         self._rngs = [seeding.np_random()[0] for _ in range(self.num_envs)]
         self._actions: np.ndarray | None = None
         self._ep_return = np.zeros(self.num_envs, dtype=np.float64)
@@ -172,6 +185,8 @@ class RideSB3VecEnv(VecEnv):
         self.reset_infos = [dict(self.core.scenario_of(i)) for i in range(self.num_envs)]
         self._ep_return[:] = 0.0
         self._ep_length[:] = 0
+        self._history = [[] for _ in range(self.num_envs)]
+        self._was_reset = True
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -191,6 +206,11 @@ class RideSB3VecEnv(VecEnv):
         done = trunc.copy()
         self._ep_return += rew
         self._ep_length += 1
+        if self.render_mode == "rgb_array":
+            for i, h in enumerate(self._history):
+                h.append({"t": float(info["episode_time_s"][i]),
+                          "a_wz": float(info[A_WZ.key][i]),
+                          "c": np.array(info["damper_c_N_s_per_m"][i])})
         idx = np.flatnonzero(done)
         if idx.size:
             t = round(time.time() - self._t_start, 6)
@@ -201,6 +221,8 @@ class RideSB3VecEnv(VecEnv):
                                        "l": int(self._ep_length[i]), "t": t}
             self._ep_return[idx] = 0.0
             self._ep_length[idx] = 0
+            for i in idx:
+                self._history[i] = []
             new = self.core.reset(list(idx), [self._rngs[i] for i in idx], [None] * idx.size)
             obs[idx] = new
             for i in idx:
@@ -225,7 +247,7 @@ class RideSB3VecEnv(VecEnv):
 
     def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
         members = self._indices(indices)
-        public = {"render_mode": lambda: None, "spec": lambda: self.spec,
+        public = {"render_mode": lambda: self.render_mode, "spec": lambda: self.spec,
                   "observation_space": lambda: self.observation_space,
                   "action_space": lambda: self.action_space}
         if attr_name in public:
@@ -253,7 +275,18 @@ class RideSB3VecEnv(VecEnv):
         return [wrapped for _ in self._indices(indices)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
-        return [None for _ in range(self.num_envs)]
+        """Each member's side view (H, W, 3) uint8 with ``render_mode="rgb_array"`` (None
+        before the first reset, or without a render mode)."""
+        if self.render_mode != "rgb_array" or not self._was_reset:
+            return [None for _ in range(self.num_envs)]
+        from ride_env.plots.render import SideViewRenderer
+
+        frames = []
+        for i in range(self.num_envs):
+            if i not in self._renderers:
+                self._renderers[i] = SideViewRenderer(self.core, i)
+            frames.append(self._renderers[i].frame(self._history[i]))
+        return frames
 
     def _indices(self, indices: int | Iterable[int] | None) -> list[int]:
         if indices is None:
