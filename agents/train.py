@@ -1119,6 +1119,23 @@ def _command(cfg: TrainConfig, out: Path) -> str:
     return shlex.join(args)
 
 
+
+def planned_steps(cfg: TrainConfig, start_steps: int = 0) -> int:
+    """The environment steps a run will really make (the progress bar's total): SB3
+    collects whole rollouts, so PPO ends at the first multiple of ``n_envs × n_steps`` at or
+    above ``timesteps`` (counted from ``start_steps`` when resumed), SAC and TD3 at the
+    first multiple of ``n_envs × train_freq``."""
+    remaining = cfg.timesteps - int(start_steps)
+    if remaining <= 0:
+        return int(start_steps)
+    if cfg.algo == "ppo":
+        chunk = int(cfg.hyperparams.get("n_steps", 2048)) * cfg.n_envs
+    else:  # train_freq env steps per collection (an episode count: unknown, per step)
+        tf = cfg.hyperparams.get("train_freq", 1)
+        per = tf if isinstance(tf, int) else (int(tf[0]) if str(tf[1]) == "step" else 1)
+        chunk = max(per, 1) * cfg.n_envs
+    return int(start_steps) + -(-remaining // chunk) * chunk
+
 def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = None,
           seed: int | None = None, resume: bool = False, progress: bool = True) -> Path:
     """Train ``config`` (with ``timesteps`` / ``seed`` overriding its own) into ``out_dir``.
@@ -1181,7 +1198,8 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
                     seed=cfg.seed, verbose=0, device=device, **hp)
 
     remaining = cfg.timesteps - run.start_steps
-    run.bar = tqdm(total=cfg.timesteps, initial=run.start_steps, unit="step",
+    run.bar = tqdm(total=planned_steps(cfg, run.start_steps), initial=run.start_steps,
+                   unit="step",
                    desc=f"{cfg.algo} {cfg.env}", disable=not progress, dynamic_ncols=True,
                    smoothing=0.05)
     t_learn = time.perf_counter()

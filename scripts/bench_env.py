@@ -1,4 +1,4 @@
-"""Benchmark of the environments (issue 4 targets), all measured in one run.
+"""Benchmark of the environments against their targets, all measured in one run.
 
 Prints:
 

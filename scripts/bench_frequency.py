@@ -1,4 +1,4 @@
-"""Benchmark of the frequency-domain analysis (issue 2 targets), all measured in one run.
+"""Benchmark of the frequency-domain analysis against its targets, all measured in one run.
 
 Prints:
 

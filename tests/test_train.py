@@ -393,3 +393,16 @@ def test_residual_policy_trains_and_validates_like_the_benchmark(tmp_path):
                                               rel=1e-6)
     with pytest.raises(ConfigError, match="residual"):
         tiny(residual={"family": "add"})
+
+
+def test_the_progress_total_is_the_steps_sb3_really_makes(tmp_path):
+    """PPO collects whole rollouts (2 envs × 64 steps here): asked for 300 it makes 384,
+    and the progress bar's total says so (not 300)."""
+    from agents.train import planned_steps
+
+    cfg = tiny("ppo", timesteps=300, eval={"freq_steps": 0, "episodes": 2})
+    assert planned_steps(cfg) == 384
+    assert planned_steps(cfg, start_steps=256) == 384 and planned_steps(cfg, 384) == 384
+    T.train(cfg, tmp_path / "run", progress=False)
+    assert json.loads((tmp_path / "run" / "evaluations.json").read_text())["steps"] == [384]
+    assert planned_steps(tiny("sac", timesteps=301)) == 302  # whole steps of both envs
