@@ -78,9 +78,9 @@ def plot_bump(res: Mapping[str, Any], path: str | Path,
               bump: Mapping[str, float] | None = None) -> Path:
     """Driver vertical acceleration and the first damper's stroke over a bump.
 
-    ``bump``: the bump's ``height_m``, ``length_m`` and ``speed_m_s`` for the title
-    (:data:`agents.benchmark.BUMP`; passed in, so that the plots do not import the
-    benchmark)."""
+    ``bump``: the bump's ``height_m``, ``length_m`` and ``speed_m_s`` for the title and
+    ``delay_s`` (when axle 1 reaches it) for the marked span (:data:`agents.benchmark.BUMP`;
+    passed in, so that the plots do not import the benchmark)."""
     rows = _highlight(res)
     fig, (a1, a2) = new_figure(2, 1, figsize=(10, 6), sharex=True)
     for r in rows:
@@ -95,6 +95,10 @@ def plot_bump(res: Mapping[str, Any], path: str | Path,
     a2.set_xlabel("time from episode start (s)")
     for a in (a1, a2):
         a.grid(True, alpha=0.3)
+        if bump is not None and "delay_s" in bump:  # the front axle on the bump
+            t0 = float(bump["delay_s"])
+            a.axvspan(t0, t0 + float(bump["length_m"]) / float(bump["speed_m_s"]),
+                      color="tab:orange", alpha=0.25, lw=0, label="bump under axle 1")
         a.legend(fontsize=7)
     what = ("a bump" if bump is None else
             f"{1000 * bump['height_m']:.0f} mm × {bump['length_m']:g} m bump at "

@@ -21,20 +21,28 @@ _TF_OUTPUTS = (("driver_vertical_acc", "driver vertical"),
                ("trailer_vertical_acc", "trailer CG vertical"))
 
 
+_MARKERS = ("o", "s", "^", "D", "v", "x")
+_DASHES = ("-", "--", "-.", ":")
+
+
 def plot_band_spectra(ax_z: Any, ax_x: Any, fc: np.ndarray, curves: dict[str, tuple[Any, Any]],
                       weighted: bool = False) -> None:
     """Driver one-third-octave band RMS against the ISO 2631 (1974) 2.5 h and 8 h
     reduced-comfort boundaries (defined for unweighted bands, 1–80 Hz)."""
     sel = (fc >= 1.0) & (fc <= 80.0)
     for ax, axis, key in ((ax_z, "vertical", 0), (ax_x, "longitudinal", 1)):
-        for label, pair in curves.items():
+        for i, (label, pair) in enumerate(curves.items()):
             vals = np.asarray(pair[key])
             if weighted:
                 vals = vals * iso2631.table3_factor("Wk" if key == 0 else "Wd", fc)
-            ax.loglog(fc, vals, marker="o", ms=3, label=label)
+            # coinciding curves stay visible: each its own marker and dash, later ones
+            # thinner and on top
+            ax.loglog(fc, vals, marker=_MARKERS[i % len(_MARKERS)], ms=4 - 0.4 * (i % 4),
+                      ls=_DASHES[i % len(_DASHES)], lw=1.6 - 0.25 * (i % 4), label=label,
+                      zorder=2 + i, fillstyle="none" if i % 2 else "full")
         for hours, style in ((2.5, "--"), (8.0, ":")):
             ax.loglog(fc[sel], iso2631.reduced_comfort_boundary(fc[sel], hours, axis), "k" + style,
-                      label=f"ISO 2631 reduced comfort, {hours:g} h")
+                      label=f"ISO 2631 (1974) reduced comfort, {hours:g} h")
         ax.set_xlabel("one-third-octave band centre (Hz)")
         ax.set_ylabel(("weighted " if weighted else "") + "band RMS acceleration (m/s²)")
         ax.set_title(f"driver {axis}")
