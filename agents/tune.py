@@ -1,0 +1,561 @@
+"""Optuna studies for the classical and learned damper controllers (``ride-env tune``).
+
+One study tunes one algorithm on one task. Its trials are shared by every worker started
+with the same storage and study name (Optuna's RDB storage: a SQLite file under
+``results/tune/`` by default, any SQLAlchemy URL such as ``postgresql://…`` for many
+machines); ``trials`` is the number of trials *this* worker runs, and a re-run resumes the
+study.
+
+Objective (lower is better): the mean of the task's ``target_metric`` (m/s²: driver a_wz
+for the seat, a_v otherwise) on the **validation** roads
+(:func:`ride_env.envs.validation_scenarios`, never the held-out benchmark roads;
+``episodes`` / ``episode_s`` shrink them for quick looks). The stroke rule is an Optuna
+constraint (``TPESampler(constraints_func=...)``): the trial's largest mean exceedance
+fraction of a damper minus :data:`agents.tuning.TUNING_EXCEEDANCE_LIMIT` (0.004, a margin
+below the benchmark's 0.005), feasible when ≤ 0.
+
+* ``classical:FAMILY``: the family's parameters of :data:`agents.tuning.SEARCH_SPACES`,
+  each (each damper's separately for a per-damper parameter) log-uniform over its grid's
+  range, or uniform where the grid starts at 0 (a stroke weight, a blend factor). A trial is
+  one batched rollout of the validation episodes.
+* ``ppo``: the space of ``configs/tune/ppo.yaml`` (learning rate, n_steps, gamma, ent_coef,
+  net_arch width) on top of the task's ``configs/train/<Task>.yaml``; a trial trains
+  :func:`agents.train.train` for a short ``timesteps`` per seed and its objective is the best
+  validation model's target. Every validation of the run is reported to Optuna and a
+  ``MedianPruner`` stops poor trials early.
+
+Outputs in ``out_dir``: ``trials.json`` (every trial of the study), ``best.yaml`` (classical:
+the family's entry in the format of ``configs/baselines/tuned.yaml``) or ``best_train.yaml``
+(ppo: a resolved training config for ``ride-env train --config``), and
+``optimization_history.png`` / ``param_importances.png`` when matplotlib can draw them.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import dataclasses
+import datetime
+import math
+import random
+import sys
+import time
+import warnings
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from agents.evaluation import rollout
+from agents.tuning import (
+    FAMILIES,
+    PREVIEW_FAMILIES,
+    SEARCH_SPACES,
+    TUNING_EXCEEDANCE_LIMIT,
+    make_spec,
+)
+from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
+from ride_env.envs.scenarios import validation_scenarios
+from ride_env.envs.tasks import TASKS, RideTask, make_task
+
+__all__ = ["LEARNED_ALGOS", "TuneResult", "classical_distributions", "classical_params",
+           "default_storage_url", "load_ppo_space", "parse_algo", "run_tune", "storage"]
+
+#: Learned algorithms with a search space (sac and td3: later).
+LEARNED_ALGOS = ("ppo",)
+#: The user attribute holding a trial's constraint value (exceedance − limit).
+CONSTRAINT_ATTR = "constraint"
+
+
+def _set_constraint(trial: Any, exceedance: float) -> None:
+    """Record a trial's stroke exceedance (fraction of the time) and its constraint
+    value, exceedance − :data:`TUNING_EXCEEDANCE_LIMIT` (feasible when ≤ 0): as a user
+    attribute, and with ``Trial.set_constraint`` where Optuna has it (≥ 5, which
+    deprecates the sampler's ``constraints_func``)."""
+    value = float(exceedance) - TUNING_EXCEEDANCE_LIMIT
+    trial.set_user_attr("exceedance", float(exceedance))
+    trial.set_user_attr(CONSTRAINT_ATTR, value)
+    if hasattr(trial, "set_constraint"):
+        trial.set_constraint("stroke_exceedance", value)
+
+
+def _sampler() -> Any:
+    """TPE with the stroke constraint (``constraints_func`` on Optuna < 5)."""
+    import optuna
+
+    if hasattr(optuna.trial.Trial, "set_constraint"):
+        return optuna.samplers.TPESampler()
+    return optuna.samplers.TPESampler(constraints_func=_constraints)
+
+
+def _constraints(trial: Any) -> Sequence[float]:
+    """Optuna constraint of a trial: feasible when the value is ≤ 0 (a trial that did not
+    record one, e.g. pruned before its first validation, counts as infeasible)."""
+    return [float(trial.user_attrs.get(CONSTRAINT_ATTR, 1.0))]
+
+
+def parse_algo(algo: str) -> tuple[str, str | None]:
+    """``("classical", family)`` or ``("ppo", None)``; a ``ValueError`` naming ``--algo``
+    and what is allowed otherwise."""
+    allowed = (f"{', '.join(LEARNED_ALGOS)} or classical:FAMILY with FAMILY one of "
+               f"{', '.join(FAMILIES)}")
+    if algo.startswith("classical:"):
+        family = algo.split(":", 1)[1]
+        if family not in SEARCH_SPACES:
+            raise ValueError(f"--algo {algo!r}: unknown classical family {family!r}; "
+                             f"allowed: {allowed}")
+        return "classical", family
+    if algo in LEARNED_ALGOS:
+        return algo, None
+    raise ValueError(f"--algo {algo!r} is not supported; allowed: {allowed}")
+
+
+# --------------------------------------------------------------------------- storage
+
+
+def default_storage_url(study: str, root: str | Path = "results/tune") -> str:
+    """``sqlite:///<root>/<study>.db`` (the folder is created)."""
+    p = Path(root)
+    p.mkdir(parents=True, exist_ok=True)
+    return f"sqlite:///{(p / f'{study}.db').as_posix()}"
+
+
+def storage(url: str, *, heartbeat_interval_s: int = 30, retries: int = 20) -> Any:
+    """An Optuna ``RDBStorage`` on a SQLAlchemy URL, shared safely by concurrent workers.
+
+    SQLite waits up to 60 s for a lock (two workers writing at once); creating the tables
+    is retried when another worker creates them at the same moment. A worker's heartbeat
+    every ``heartbeat_interval_s`` lets the others mark its trial failed if it is killed.
+    """
+    import optuna
+    import sqlalchemy.exc
+    from sqlalchemy.engine import make_url
+
+    try:
+        parsed = make_url(url)
+    except (sqlalchemy.exc.ArgumentError, ValueError) as exc:
+        raise ValueError(f"--storage {url!r} is not a SQLAlchemy URL ({exc}); e.g. "
+                         "sqlite:///results/tune/study.db or "
+                         "postgresql://user@host:5432/db") from None
+    kwargs: dict[str, Any] = {}
+    if parsed.get_backend_name() == "sqlite":
+        kwargs = {"connect_args": {"timeout": 60}}
+    last: Exception | None = None
+    for _ in range(retries):
+        try:
+            with warnings.catch_warnings():  # heartbeat: "experimental" in Optuna
+                warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+                return optuna.storages.RDBStorage(
+                    url, engine_kwargs=kwargs, heartbeat_interval=heartbeat_interval_s,
+                    grace_period=4 * heartbeat_interval_s)
+        except sqlalchemy.exc.NoSuchModuleError as exc:
+            raise ValueError(f"--storage {url!r}: no SQLAlchemy dialect for "
+                             f"{parsed.drivername!r} ({exc})") from None
+        except (sqlalchemy.exc.OperationalError, sqlalchemy.exc.IntegrityError) as exc:
+            last = exc  # a concurrent worker creating the schema, or a server starting
+            time.sleep(0.2 + random.random())
+    raise ValueError(f"--storage {url!r}: cannot open the study storage: {last}")
+
+
+# --------------------------------------------------------------------------- classical
+
+
+def classical_distributions(task: RideTask, family: str) -> dict[str, Any]:
+    """Optuna distributions of a family: ``name`` for a scalar, ``name.j`` for damper j
+    of a per-damper parameter; log-uniform over the grid's range (uniform when it starts
+    at 0)."""
+    from optuna.distributions import FloatDistribution
+
+    out: dict[str, Any] = {}
+    for name, (kind, grid) in SEARCH_SPACES[family].items():
+        grids = ([(f"{name}.{j}", grid(task, j)) for j in range(len(task.dampers))]
+                 if kind == "per_damper" else [(name, list(grid))])
+        for key, values in grids:
+            lo, hi = float(min(values)), float(max(values))
+            out[key] = FloatDistribution(lo, hi, log=lo > 0)
+    return out
+
+
+def classical_params(family: str, task: RideTask, flat: Mapping[str, float]
+                     ) -> dict[str, Any]:
+    """The controller parameters of a trial's flat Optuna parameters (per-damper lists)."""
+    out: dict[str, Any] = {}
+    for name, (kind, _) in SEARCH_SPACES[family].items():
+        if kind == "per_damper":
+            out[name] = [float(flat[f"{name}.{j}"]) for j in range(len(task.dampers))]
+        else:
+            out[name] = float(flat[name])
+    return out
+
+
+def _exceedance(r: Any) -> float:
+    return max(float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements)
+
+
+# --------------------------------------------------------------------------- ppo
+
+
+def load_ppo_space(path: str | Path | None = None) -> dict[str, Any]:
+    """The PPO search space (default ``configs/tune/ppo.yaml``), checked."""
+    from ride_env.config import config_dir
+
+    p = Path(path) if path is not None else Path(config_dir()) / "tune" / "ppo.yaml"
+    if not p.is_file():
+        raise ValueError(f"PPO search space {str(p)!r} not found")
+    doc = yaml.safe_load(p.read_text(encoding="utf-8")) or {}
+    allowed = {"params", "minibatches", "validations", "pruner", "timesteps"}
+    bad = sorted(set(doc) - allowed)
+    if bad:
+        raise ValueError(f"{p}: unknown key {bad[0]!r}; allowed: {', '.join(sorted(allowed))}")
+    for name, spec in (doc.get("params") or {}).items():
+        kind = spec.get("type") if isinstance(spec, Mapping) else None
+        if kind not in ("float", "int", "categorical"):
+            raise ValueError(f"{p}: params.{name}.type must be float, int or categorical, "
+                             f"got {kind!r}")
+    if int(doc.get("validations", 3)) < 1:
+        raise ValueError(f"{p}: validations must be >= 1")
+    return doc
+
+
+def _suggest(trial: Any, name: str, spec: Mapping[str, Any]) -> Any:
+    if spec["type"] == "categorical":
+        return trial.suggest_categorical(name, list(spec["choices"]))
+    fn = trial.suggest_float if spec["type"] == "float" else trial.suggest_int
+    return fn(name, spec["low"], spec["high"], log=bool(spec.get("log", False)))
+
+
+def _ppo_config(base: Any, sampled: Mapping[str, Any], space: Mapping[str, Any], *,
+                timesteps: int | None, episodes: int | None, episode_s: float | None) -> Any:
+    """The trial's TrainConfig (``timesteps`` None: the base's, for the exported config)."""
+    hp = dict(base.hyperparams)
+    pk = dict(base.policy_kwargs)
+    for k, v in sampled.items():
+        if k == "net_arch_width":
+            pk["net_arch"] = [int(v), int(v)]
+        else:
+            hp[k] = v
+    rollout_steps = int(hp.get("n_steps", 2048)) * base.n_envs
+    mb = max(1, int(space.get("minibatches", 8)))
+    while rollout_steps % mb:
+        mb -= 1
+    hp["batch_size"] = rollout_steps // mb
+    changes: dict[str, Any] = {"hyperparams": hp, "policy_kwargs": pk}
+    if timesteps is not None:
+        n_val = int(space.get("validations", 3))
+        changes.update(timesteps=timesteps, checkpoint_freq_steps=0,
+                       eval=dataclasses.replace(
+                           base.eval, freq_steps=max(1, timesteps // n_val),
+                           episodes=episodes or base.eval.episodes,
+                           exceedance_limit=TUNING_EXCEEDANCE_LIMIT))
+        if episode_s is not None:
+            changes["env_kwargs"] = {**base.env_kwargs, "episode_s": float(episode_s)}
+    return dataclasses.replace(base, **changes)
+
+
+@contextlib.contextmanager
+def _on_validation(fn: Callable[[dict[str, Any], int], None]) -> Iterator[None]:
+    """Call ``fn(record, target_timesteps)`` after every validation of
+    :func:`agents.train.train` (its ``_Run.evaluate``, the one place validations happen);
+    an exception from ``fn`` (``optuna.TrialPruned``) ends the training run. Trials run one
+    after another in a worker, so the hook is never shared by two runs."""
+    import agents.train as tr
+
+    orig = tr._Run.evaluate
+
+    def evaluate(self: Any, model: Any, steps: int) -> dict[str, Any]:
+        rec = orig(self, model, steps)
+        fn(rec, self.cfg.timesteps)
+        return rec
+
+    tr._Run.evaluate = evaluate  # type: ignore[method-assign]
+    try:
+        yield
+    finally:
+        tr._Run.evaluate = orig  # type: ignore[method-assign]
+
+
+# --------------------------------------------------------------------------- study
+
+
+@dataclasses.dataclass
+class TuneResult:
+    """What a worker did and wrote."""
+
+    study_name: str
+    storage_url: str
+    trials_this_worker: int
+    trials_total: int
+    best: dict[str, Any] | None
+    files: list[str]
+
+
+def _trial_record(t: Any) -> dict[str, Any]:
+    return {"number": t.number, "state": t.state.name, "value": t.value,
+            "params": t.params, "user_attrs": t.user_attrs,
+            "intermediate_values": {str(k): v for k, v in t.intermediate_values.items()},
+            "datetime_start": t.datetime_start.isoformat() if t.datetime_start else None,
+            "datetime_complete": (t.datetime_complete.isoformat()
+                                  if t.datetime_complete else None)}
+
+
+def _best_feasible(study: Any) -> Any | None:
+    from optuna.trial import TrialState
+
+    done = [t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+            if t.value is not None and _constraints(t)[0] <= 0.0]
+    return min(done, key=lambda t: t.value) if done else None
+
+
+def _plots(study: Any, out: Path) -> list[str]:
+    """Optimisation history and parameter importance PNGs (none without matplotlib)."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from optuna.visualization import matplotlib as ovm
+    except ImportError:
+        return []
+    files = []
+    for name, fn in (("optimization_history.png", ovm.plot_optimization_history),
+                     ("param_importances.png", ovm.plot_param_importances)):
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                ax = fn(study)
+                fig = ax.figure if hasattr(ax, "figure") else ax[0].figure
+                tmp = out / f".{name}.tmp.png"
+                fig.savefig(tmp, dpi=100, bbox_inches="tight")
+                plt.close(fig)
+                tmp.replace(out / name)
+            files.append(name)
+        except (ValueError, RuntimeError, ZeroDivisionError):
+            continue  # e.g. importance needs at least two completed trials
+    return files
+
+
+def run_tune(task_name: str, algo: str, *, trials: int, study_name: str,
+             storage_url: str | None = None, timesteps: int | None = None,
+             seeds: Sequence[int] | None = None, episodes: int | None = None,
+             episode_s: float | None = None, out_dir: str | Path | None = None,
+             search_space: str | Path | None = None, progress: bool = True,
+             command: str = "") -> TuneResult:
+    """Run ``trials`` trials of a study (module docstring) and write its outputs.
+
+    Args:
+        task_name: a task of :data:`ride_env.envs.tasks.TASKS`.
+        algo: ``ppo`` or ``classical:FAMILY``.
+        trials: trials this worker runs (≥ 1).
+        study_name: the study (shared by every worker with the same storage).
+        storage_url: SQLAlchemy URL (default ``sqlite:///results/tune/<study>.db``).
+        timesteps: ppo: training steps per trial and seed (default the space's).
+        seeds: ppo: training seeds of a trial (objective: their mean; default the
+            config's seed); not for classical controllers (deterministic).
+        episodes: validation episodes (default: 30 classical, the config's for ppo).
+        episode_s: episode length in s (default the task's).
+        out_dir: outputs (default ``results/tune/<study>``).
+        search_space: ppo: the space YAML (default ``configs/tune/ppo.yaml``).
+    """
+    import optuna
+
+    if task_name not in TASKS:
+        raise ValueError(f"--task {task_name!r} is not a task; allowed: {', '.join(TASKS)}")
+    kind, family = parse_algo(algo)
+    if trials < 1:
+        raise ValueError(f"--trials must be >= 1 (trials this worker runs), got {trials}")
+    if episodes is not None and episodes < 1:
+        raise ValueError(f"--episodes must be >= 1, got {episodes}")
+    if episode_s is not None and not (episode_s > 0 and math.isfinite(episode_s)):
+        raise ValueError(f"--episode-s must be a positive length in s, got {episode_s}")
+    if timesteps is not None and timesteps < 1:
+        raise ValueError(f"--timesteps must be >= 1, got {timesteps}")
+    if not study_name or "/" in study_name:
+        raise ValueError(f"--study must be a non-empty name without '/', got {study_name!r}")
+    if kind == "classical":
+        if seeds:
+            raise ValueError("--seeds applies to learned algorithms (ppo) only: the classical "
+                             "controllers are deterministic on the fixed validation roads")
+        if timesteps is not None:
+            raise ValueError("--timesteps applies to learned algorithms (ppo) only")
+        if family in PREVIEW_FAMILIES and not TASKS[task_name].preview_s:
+            raise ValueError(f"--algo {algo}: {family} needs the road preview sensor; tasks "
+                             "with it: " + ", ".join(t for t, v in TASKS.items() if v.preview_s))
+    url = storage_url or default_storage_url(study_name)
+    store = storage(url)
+    out = Path(out_dir) if out_dir is not None else Path("results") / "tune" / study_name
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {str(out)!r} is a file, not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    space: dict[str, Any] = {}
+    pruner: Any = optuna.pruners.NopPruner()
+    if kind == "ppo":
+        space = load_ppo_space(search_space)
+        pruner = optuna.pruners.MedianPruner(**(space.get("pruner") or {}))
+    sampler = _sampler()
+    study = optuna.create_study(storage=store, study_name=study_name, sampler=sampler,
+                                pruner=pruner, direction="minimize", load_if_exists=True)
+    meta = {"task": task_name, "algo": algo}
+    for k, v in meta.items():
+        old = study.user_attrs.get(k)
+        if old is not None and old != v:
+            raise ValueError(f"--study {study_name!r} in {url} tunes {k} {old!r}, not {v!r}; "
+                             "choose another --study")
+        if old is None:
+            study.set_user_attr(k, v)
+
+    if kind == "classical":
+        assert family is not None
+        objective, export = _classical(task_name, family, episodes, episode_s)
+    else:
+        objective, export = _ppo(task_name, space, timesteps, seeds, episodes, episode_s, out)
+
+    from tqdm import tqdm
+
+    bar = tqdm(total=trials, desc=f"tune {study_name}", unit="trial", disable=not progress,
+               file=sys.stderr, dynamic_ncols=True)
+
+    def tick(study: Any, trial: Any) -> None:
+        bar.update(1)
+        best = _best_feasible(study)
+        if best is not None:
+            bar.set_postfix_str(f"best #{best.number} {best.value:.4f}", refresh=False)
+
+    try:
+        study.optimize(objective, n_trials=trials, catch=(ValueError,), callbacks=[tick])
+    finally:
+        bar.close()
+
+    all_trials = study.get_trials(deepcopy=False)
+    best = _best_feasible(study)
+    files = ["trials.json"]
+    atomic_write_json(out / "trials.json", to_jsonable({
+        "study": study_name, "storage": _redact(url), "task": task_name, "algo": algo,
+        "direction": "minimize", "objective": f"mean {TASKS[task_name].target_metric} on "
+        "the validation roads", "constraint": f"exceedance - {TUNING_EXCEEDANCE_LIMIT} <= 0",
+        "best_trial": best.number if best is not None else None,
+        "trials": [_trial_record(t) for t in all_trials]}))
+    best_doc = None
+    if best is not None:
+        name, text = export(best, study, command)
+        atomic_write_text(out / name, text)
+        files.append(name)
+        best_doc = {"number": best.number, "value": best.value, "params": best.params,
+                    "user_attrs": best.user_attrs}
+    files += _plots(study, out)
+    return TuneResult(study_name, _redact(url), trials, len(all_trials), best_doc,
+                      [str(out / f) for f in files])
+
+
+def _redact(url: str) -> str:
+    """The URL without its password."""
+    from sqlalchemy.engine import make_url
+
+    return make_url(url).render_as_string(hide_password=True)
+
+
+def _classical(task_name: str, family: str, episodes: int | None, episode_s: float | None
+               ) -> tuple[Callable[[Any], float], Callable[..., tuple[str, str]]]:
+    n_ep = episodes or 30
+    task = make_task(task_name, **({"episode_s": episode_s} if episode_s else {}))
+    scen = validation_scenarios(n_ep, task)
+    seeds = [s for s, _ in scen]
+    dists = classical_distributions(task, family)
+    ref: dict[str, np.ndarray] = {}
+
+    def reference() -> np.ndarray:  # the passive vehicle on the same episodes
+        if "m" not in ref:
+            ref["m"] = rollout(task, make_spec("passive"), scen).metrics[task.target_metric]
+        return ref["m"]
+
+    def objective(trial: Any) -> float:
+        flat = {k: trial.suggest_float(k, d.low, d.high, log=d.log) for k, d in dists.items()}
+        params = classical_params(family, task, flat)
+        trial.set_user_attr("validation_seeds", seeds)
+        r = rollout(task, make_spec(family, params), scen)
+        m = r.metrics[task.target_metric]
+        _set_constraint(trial, _exceedance(r))
+        trial.set_user_attr("ratio_to_passive", float(np.mean(m / reference())))
+        trial.set_user_attr("controller_params", params)
+        return float(np.mean(m))
+
+    def export(best: Any, study: Any, command: str) -> tuple[str, str]:
+        from optuna.trial import TrialState
+
+        n_done = len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
+        entry = {"params": best.user_attrs["controller_params"],
+                 "objective": best.user_attrs["ratio_to_passive"],
+                 "ratio_to_passive": best.user_attrs["ratio_to_passive"],
+                 "target_mean": best.value, "exceedance": best.user_attrs["exceedance"],
+                 "exceedance_limit": TUNING_EXCEEDANCE_LIMIT, "evaluations": n_done,
+                 "optuna_trial": best.number}
+        doc = {"generated_by": command or f"ride-env tune --task {task_name} --algo "
+               f"classical:{family} --study {study.study_name}",
+               "date": datetime.date.today().isoformat(),
+               "method": "Optuna TPE on validation roads (agents/tune.py); objective = mean "
+                         "target metric, recorded as the mean ratio to passive",
+               "tasks": {task_name: {
+                   "target_metric": task.target_metric, "episodes": n_ep,
+                   "episode_s": float(task.episode_s), "seeds": seeds,
+                   "passive_target_mean": float(np.mean(reference())),
+                   "controllers": {family: entry}}}}
+        return "best.yaml", yaml.safe_dump(to_jsonable(doc), sort_keys=False, width=100)
+
+    return objective, export
+
+
+def _ppo(task_name: str, space: Mapping[str, Any], timesteps: int | None,
+         seeds: Sequence[int] | None, episodes: int | None, episode_s: float | None,
+         out: Path) -> tuple[Callable[[Any], float], Callable[..., tuple[str, str]]]:
+    import optuna
+
+    from agents.train import default_config_path, load_train_config, train
+
+    base = load_train_config(default_config_path(task_name), algo="ppo")
+    steps = int(timesteps or space.get("timesteps", 200_000))
+    run_seeds = list(seeds) if seeds else [base.seed]
+    params = dict(space.get("params") or {})
+
+    def objective(trial: Any) -> float:
+        sampled = {k: _suggest(trial, k, spec) for k, spec in params.items()}
+        cfg = _ppo_config(base, sampled, space, timesteps=steps, episodes=episodes,
+                          episode_s=episode_s)
+        scen = validation_scenarios(cfg.eval.episodes, cfg.make_task())
+        trial.set_user_attr("validation_seeds", [s for s, _ in scen])
+        targets, excs = [], []
+        index = [0]
+
+        def report(rec: dict[str, Any], target_steps: int) -> None:
+            trial.report(float(rec["target"]), index[0])
+            index[0] += 1
+            _set_constraint(trial, float(rec["exceedance"]))
+            if rec["steps"] < target_steps and trial.should_prune():
+                raise optuna.TrialPruned(f"validation {index[0]} at step {rec['steps']}: "
+                                         f"target {rec['target']:.4f}")
+
+        for seed in run_seeds:
+            run_dir = out / "trials" / f"trial_{trial.number:05d}" / f"seed{seed}"
+            with _on_validation(report):
+                train(cfg, run_dir, seed=seed, progress=False)
+            best = json.loads((run_dir / "meta.json").read_text())["validation"]["best"]
+            targets.append(float(best["target"]))
+            excs.append(float(best["exceedance"]))
+        _set_constraint(trial, max(excs))
+        trial.set_user_attr("seeds", run_seeds)
+        trial.set_user_attr("targets", targets)
+        return float(np.mean(targets))
+
+    def export(best: Any, study: Any, command: str) -> tuple[str, str]:
+        sampled = {k: best.params[k] for k in params if k in best.params}
+        cfg = _ppo_config(base, sampled, space, timesteps=None, episodes=None,
+                          episode_s=None)
+        head = (f"# Best trial #{best.number} of Optuna study {study.study_name!r} "
+                f"({task_name}, ppo): validation target {best.value:.6g} after "
+                f"{steps} steps per seed.\n# Base: {base.source}; the full timesteps of "
+                f"the base. Train with: ride-env train --config THIS_FILE\n")
+        return "best_train.yaml", head + cfg.to_yaml()
+
+    return objective, export
