@@ -33,9 +33,9 @@ the family's entry in the format of ``configs/baselines/tuned.yaml``) or ``best_
 from __future__ import annotations
 
 import contextlib
-import json
 import dataclasses
 import datetime
+import json
 import math
 import random
 import sys
@@ -69,15 +69,15 @@ LEARNED_ALGOS = ("ppo",)
 CONSTRAINT_ATTR = "constraint"
 
 
-def _set_constraint(trial: Any, exceedance: float) -> None:
+def _set_constraint(trial: Any, exceedance: float, final: bool = True) -> None:
     """Record a trial's stroke exceedance (fraction of the time) and its constraint
     value, exceedance − :data:`TUNING_EXCEEDANCE_LIMIT` (feasible when ≤ 0): as a user
     attribute, and with ``Trial.set_constraint`` where Optuna has it (≥ 5, which
-    deprecates the sampler's ``constraints_func``)."""
+    deprecates the sampler's ``constraints_func``; set once, so only when ``final``)."""
     value = float(exceedance) - TUNING_EXCEEDANCE_LIMIT
     trial.set_user_attr("exceedance", float(exceedance))
     trial.set_user_attr(CONSTRAINT_ATTR, value)
-    if hasattr(trial, "set_constraint"):
+    if final and hasattr(trial, "set_constraint"):
         trial.set_constraint("stroke_exceedance", value)
 
 
@@ -139,6 +139,15 @@ def storage(url: str, *, heartbeat_interval_s: int = 30, retries: int = 20) -> A
         raise ValueError(f"--storage {url!r} is not a SQLAlchemy URL ({exc}); e.g. "
                          "sqlite:///results/tune/study.db or "
                          "postgresql://user@host:5432/db") from None
+    if parsed.drivername == "postgresql":
+        # SQLAlchemy >= 2.1 takes psycopg (3) for a bare postgresql://; the train extra
+        # ships psycopg2-binary
+        import importlib.util
+
+        if importlib.util.find_spec("psycopg") is None and importlib.util.find_spec(
+                "psycopg2") is not None:
+            parsed = parsed.set(drivername="postgresql+psycopg2")
+            url = parsed.render_as_string(hide_password=False)
     kwargs: dict[str, Any] = {}
     if parsed.get_backend_name() == "sqlite":
         kwargs = {"connect_args": {"timeout": 60}}
@@ -150,6 +159,10 @@ def storage(url: str, *, heartbeat_interval_s: int = 30, retries: int = 20) -> A
                 return optuna.storages.RDBStorage(
                     url, engine_kwargs=kwargs, heartbeat_interval=heartbeat_interval_s,
                     grace_period=4 * heartbeat_interval_s)
+        except ImportError as exc:  # the dialect's DB driver
+            raise ValueError(f"--storage {_redact(url)!r}: the database driver is not "
+                             f"installed ({exc}); PostgreSQL: pip install psycopg2-binary"
+                             ) from None
         except sqlalchemy.exc.NoSuchModuleError as exc:
             raise ValueError(f"--storage {url!r}: no SQLAlchemy dialect for "
                              f"{parsed.drivername!r} ({exc})") from None
@@ -242,6 +255,8 @@ def _ppo_config(base: Any, sampled: Mapping[str, Any], space: Mapping[str, Any],
         mb -= 1
     hp["batch_size"] = rollout_steps // mb
     changes: dict[str, Any] = {"hyperparams": hp, "policy_kwargs": pk}
+    if "gamma" in sampled:  # the reward normaliser discounts like the algorithm
+        changes["normalize"] = dataclasses.replace(base.normalize, gamma=float(hp["gamma"]))
     if timesteps is not None:
         n_val = int(space.get("validations", 3))
         changes.update(timesteps=timesteps, checkpoint_freq_steps=0,
@@ -531,8 +546,10 @@ def _ppo(task_name: str, space: Mapping[str, Any], timesteps: int | None,
         def report(rec: dict[str, Any], target_steps: int) -> None:
             trial.report(float(rec["target"]), index[0])
             index[0] += 1
-            _set_constraint(trial, float(rec["exceedance"]))
+            exc = float(rec["exceedance"])
+            _set_constraint(trial, exc, final=False)
             if rec["steps"] < target_steps and trial.should_prune():
+                _set_constraint(trial, exc)
                 raise optuna.TrialPruned(f"validation {index[0]} at step {rec['steps']}: "
                                          f"target {rec['target']:.4f}")
 
