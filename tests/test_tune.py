@@ -40,7 +40,7 @@ def _two_workers(url: str, study: str, tmp: Path, trials: tuple[int, int] = (3, 
     procs = [_worker(["--trials", str(n), "--study", study, "--storage", url, "--out",
                       str(tmp / f"out{i}")], tmp) for i, n in enumerate(trials)]
     for p in procs:
-        out, err = p.communicate(timeout=240)
+        _, err = p.communicate(timeout=240)
         assert p.returncode == 0, err[-3000:]
     from agents.tune import storage
 
