@@ -103,11 +103,12 @@ def test_agents_commands_come_from_the_entry_points(capsys):
     eps = declared_commands()
     assert {e.name: e.value for e in eps} == {
         "benchmark": "agents.commands.benchmark:register",
-        "train": "agents.commands.train:register"}
+        "train": "agents.commands.train:register",
+        "tune": "agents.commands.tune:register"}
     p = build_parser(eps)
     assert _choices(p) == ["analyze", "sweep", "optimize", "spectra-check", "benchmark",
-                           "train"]
-    for cmd in ("train", "benchmark"):
+                           "train", "tune"]
+    for cmd in ("train", "benchmark", "tune"):
         with pytest.raises(SystemExit) as exc:
             p.parse_args([cmd, "--help"])
         assert exc.value.code == 0
@@ -128,4 +129,4 @@ def test_installed_entry_points_are_the_declared_ones():
                     "points; reinstall with pip install -e .")
     assert sorted((e.name, e.value) for e in installed) == sorted(
         (e.name, e.value) for e in declared_commands())
-    assert [e.name for e in command_entry_points()] == ["benchmark", "train"]
+    assert [e.name for e in command_entry_points()] == ["benchmark", "train", "tune"]
