@@ -258,3 +258,12 @@ def test_sb3_get_attr_public_attributes():
     assert spec.id == "ride_env/SeatDamper-v0" and spec.max_episode_steps == 10
     single = gym.make(spec)
     assert single.unwrapped.task == env.task
+
+
+def test_gym_make_takes_overrides_as_a_train_config_writes_them():
+    import gymnasium as gym
+
+    env = gym.make("ride_env/SeatDamper-v0", overrides={"options.cab_suspension": "full"})
+    assert env.unwrapped.task.overrides == (("options.cab_suspension", "full"),)
+    env.reset(seed=0)
+    env.step(env.action_space.sample())

@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -292,6 +293,8 @@ def make_task(task: str | RideTask, **changes: Any) -> RideTask:
             raise TypeError(f"unknown environment argument {bad[0]!r}; allowed: "
                              f"{', '.join(sorted(names))}"
                              + (f". Did you mean {hint[0]!r}?" if hint else ""))
+        if isinstance(changes.get("overrides"), Mapping):  # as a train config writes it
+            changes["overrides"] = tuple(changes["overrides"].items())
         for key in ("roads", "loads", "dampers", "speed_range_m_s", "overrides", "events",
                     "reward_weights"):
             if key in changes and not isinstance(changes[key], tuple):
