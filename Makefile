@@ -9,7 +9,17 @@ BIN    := $(VENV)/bin
 TORCH  ?= torch==2.13.0
 OUT    ?= results
 
-.PHONY: run test lint install clean
+.PHONY: run test lint install clean test-lowest
+
+# The core dependencies at the lowest versions pyproject.toml allows (the `train` extra
+# is left out: torch's lowest allowed build is a multi-GB download), and the tests that
+# do not need it; keeps the lower bounds true. Not part of `make test`.
+LOWEST := "numpy==1.26.*" "scipy==1.11.*" "matplotlib==3.8.*" "gymnasium==1.1.*" \
+          "numba==0.60.*" "pyyaml==6.0" "tqdm==4.66.*" pytest
+LOWEST_TESTS := tests/test_engine.py tests/test_sim_batch.py tests/test_sim_iso.py \
+                tests/test_sim_road.py tests/test_sim_semiactive.py tests/test_sim_discretize.py \
+                tests/test_iso2631.py tests/test_model.py tests/test_config.py tests/test_road.py \
+                tests/test_observations_v1.py tests/test_hardening.py tests/test_layers.py
 
 $(BIN)/.installed: pyproject.toml
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "make: $(PYTHON) not found; set PYTHON=/path/to/python3.11"; exit 1; }
@@ -32,5 +42,14 @@ test: $(BIN)/.installed
 lint: $(BIN)/.installed
 	$(BIN)/ruff check .
 
+test-lowest:
+	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "make: $(PYTHON) not found; set PYTHON=/path/to/python3.11"; exit 1; }
+	rm -rf .venv-lowest
+	$(PYTHON) -m venv .venv-lowest
+	.venv-lowest/bin/python -m pip install --quiet $(LOWEST)
+	.venv-lowest/bin/python -m pip install --quiet --no-deps -e .
+	.venv-lowest/bin/python -m pip check || true
+	.venv-lowest/bin/python -m pytest -q -p no:cacheprovider $(LOWEST_TESTS)
+
 clean:
-	rm -rf $(VENV) results build dist *.egg-info
+	rm -rf $(VENV) .venv-lowest results build dist *.egg-info

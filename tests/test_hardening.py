@@ -195,6 +195,7 @@ def test_step_and_render_before_reset_say_so():
 
 
 def test_sb3_vecenv_writes_monitor_episode_info():
+    pytest.importorskip("stable_baselines3")
     from ride_env.envs.sb3 import RideSB3VecEnv
 
     env = RideSB3VecEnv(3, "SeatDamper", seed=0, **SHORT)
@@ -218,6 +219,7 @@ def test_sb3_vecenv_writes_monitor_episode_info():
 
 
 def test_sb3_vecmonitor_around_it_still_works():
+    pytest.importorskip("stable_baselines3")
     from stable_baselines3.common.vec_env import VecMonitor
 
     from ride_env.envs.sb3 import RideSB3VecEnv
@@ -232,6 +234,7 @@ def test_sb3_vecmonitor_around_it_still_works():
 
 
 def test_sb3_logs_episodes_and_evaluate_policy_does_not_warn():
+    pytest.importorskip("stable_baselines3")
     from stable_baselines3 import PPO
     from stable_baselines3.common.evaluation import evaluate_policy
 
@@ -248,6 +251,7 @@ def test_sb3_logs_episodes_and_evaluate_policy_does_not_warn():
 
 
 def test_sb3_get_attr_public_attributes():
+    pytest.importorskip("stable_baselines3")
     from ride_env.envs.sb3 import RideSB3VecEnv
 
     env = RideSB3VecEnv(2, "SeatDamper", **SHORT)

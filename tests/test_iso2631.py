@@ -176,7 +176,7 @@ def test_band_rms_thesis_three_point_oracle():
     for b in range(2):
         for j, c in enumerate(fc):
             x = np.array([0.89 * c, c, 1.12 * c])
-            assert got[b, j] ** 2 == pytest.approx(np.trapezoid(np.interp(x, f, psd[b]), x))
+            assert got[b, j] ** 2 == pytest.approx(integrate.trapezoid(np.interp(x, f, psd[b]), x))
 
 
 def test_band_rms_exact_flat_psd_sums_to_total():
