@@ -46,6 +46,7 @@ __all__ = [
     "Options",
     "Param",
     "Rigid",
+    "Rollover",
     "Suspension",
     "TireCatalogue",
     "TireSpec",
@@ -182,6 +183,8 @@ SANE_RANGE: dict[str, tuple[float | None, float]] = {
     "m/s": (0.1, 100.0),          # speed (100 m/s = 360 km/h)
     "1": (None, 100.0),           # scale factors and ratios
     "psi": (None, 200.0),         # tire pressures
+    "N m/rad": (None, 1e12),      # roll stiffnesses (zero allowed where the field says so)
+    "deg": (None, 90.0),          # angles
 }
 
 
@@ -355,6 +358,57 @@ class Rigid:
 
 
 @dataclass(frozen=True)
+class Rollover:
+    """Steady-cornering roll model (:mod:`ride_env.rollover`): heights, widths and roll
+    stiffnesses the 15-DOF ride model does not have. Heights are above the ground; a
+    track is the distance between the centres of the two sides' tires (or dual pairs);
+    the auxiliary roll stiffness is the axle's roll stiffness beyond that of its two
+    vertical springs at the spring spacing; the secondary stage (bump stops) acts beyond
+    the lash angle with ``secondary_roll_ratio`` times the initial roll stiffness."""
+
+    tractor_cg_height_m: Param = P("m")
+    trailer_loaded_cg_height_m: Param = P("m")
+    trailer_unloaded_cg_height_m: Param = P("m")
+    fifth_wheel_height_m: Param = P("m")
+    fifth_wheel_width_m: Param = P("m", doc="the width the trailer can rock over")
+    fifth_wheel_roll_k_N_m_per_rad: Param = P("N m/rad")
+    secondary_roll_ratio: Param = P("1", lo=1.0, lo_open=False)
+    steer_tire_lateral_stiffness_N_per_m: Param = P("N/m")
+    drive_tire_lateral_stiffness_N_per_m: Param = P("N/m")
+    trailer_tire_lateral_stiffness_N_per_m: Param = P("N/m")
+    axle1_track_m: Param = P("m")
+    axle1_spring_spacing_m: Param = P("m")
+    axle1_roll_centre_height_m: Param = P("m", lo=0.0, lo_open=False)
+    axle1_wheel_centre_height_m: Param = P("m")
+    axle1_aux_roll_N_m_per_rad: Param = P("N m/rad", lo=0.0, lo_open=False)
+    axle1_lash_deg: Param = P("deg", lo=0.0, lo_open=False, hi=30.0)
+    axle2_track_m: Param = P("m")
+    axle2_spring_spacing_m: Param = P("m")
+    axle2_roll_centre_height_m: Param = P("m", lo=0.0, lo_open=False)
+    axle2_wheel_centre_height_m: Param = P("m")
+    axle2_aux_roll_N_m_per_rad: Param = P("N m/rad", lo=0.0, lo_open=False)
+    axle2_lash_deg: Param = P("deg", lo=0.0, lo_open=False, hi=30.0)
+    axle3_track_m: Param = P("m")
+    axle3_spring_spacing_m: Param = P("m")
+    axle3_roll_centre_height_m: Param = P("m", lo=0.0, lo_open=False)
+    axle3_wheel_centre_height_m: Param = P("m")
+    axle3_aux_roll_N_m_per_rad: Param = P("N m/rad", lo=0.0, lo_open=False)
+    axle3_lash_deg: Param = P("deg", lo=0.0, lo_open=False, hi=30.0)
+    axle4_track_m: Param = P("m")
+    axle4_spring_spacing_m: Param = P("m")
+    axle4_roll_centre_height_m: Param = P("m", lo=0.0, lo_open=False)
+    axle4_wheel_centre_height_m: Param = P("m")
+    axle4_aux_roll_N_m_per_rad: Param = P("N m/rad", lo=0.0, lo_open=False)
+    axle4_lash_deg: Param = P("deg", lo=0.0, lo_open=False, hi=30.0)
+    axle5_track_m: Param = P("m")
+    axle5_spring_spacing_m: Param = P("m")
+    axle5_roll_centre_height_m: Param = P("m", lo=0.0, lo_open=False)
+    axle5_wheel_centre_height_m: Param = P("m")
+    axle5_aux_roll_N_m_per_rad: Param = P("N m/rad", lo=0.0, lo_open=False)
+    axle5_lash_deg: Param = P("deg", lo=0.0, lo_open=False, hi=30.0)
+
+
+@dataclass(frozen=True)
 class VehicleConfig:
     """A complete vehicle: options, operating point, tires and every parameter."""
 
@@ -368,6 +422,7 @@ class VehicleConfig:
     cab_mounts: CabMounts
     frames: Frames
     rigid: Rigid
+    rollover: Rollover
     description: str = ""
 
     # ----------------------------------------------------------------- access

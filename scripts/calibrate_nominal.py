@@ -247,7 +247,7 @@ def report(cfg: VehicleConfig) -> dict[str, Any]:
 # ----------------------------------------------------------------------------- write back
 
 _SECTION_ORDER = ("options", "operating", "tires", "mass", "geometry", "suspension",
-                  "cab_mounts", "frames", "rigid")
+                  "cab_mounts", "frames", "rigid", "rollover")
 
 
 def _flow(value: Any) -> str:

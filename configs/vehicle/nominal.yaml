@@ -99,3 +99,45 @@ frames:
 rigid:
   k_N_per_m: {value: 1604270000000.0, unit: "N/m", provenance: inferred, source: "set by scripts/calibrate_nominal.py so that the rigid fifth-wheel mode has the thesis's imaginary part 33,462 rad/s"}
 
+
+rollover:
+  tractor_cg_height_m: {value: 1.1, unit: "m", provenance: estimated, range: [0.95, 1.3], source: "sprung tractor (frame, cab, engine, seat) of a cab-over 6x4: cab and engine sit high over the steer axle, frame rails about 1.0 m up; 0.95-1.3 m (UMTRI-86-12 factbook (Fancher, Ervin, Winkler, Gillespie 1986), mass-distribution chapter)"}
+  trailer_loaded_cg_height_m: {value: 2.0, unit: "m", provenance: inferred, range: [1.7, 2.4], source: "chosen inside its plausible range (a 53 ft van loaded near the gross limit, payload plus box sprung CG 1.8-2.3 m, Winkler & Ervin, Rollover of Heavy Commercial Vehicles, UMTRI-99-19 (1999)) so that the nominal threshold lands near the thesis's 0.42 g (sec. 4.8); the only rollover value set against a thesis result"}
+  trailer_unloaded_cg_height_m: {value: 1.4, unit: "m", provenance: estimated, range: [1.1, 1.7], source: "empty 53 ft van: floor about 1.3 m, box roof 4.1 m, tare mass concentrated in floor, cross members and running gear"}
+  fifth_wheel_height_m: {value: 1.2, unit: "m", provenance: estimated, range: [1.05, 1.35], source: "fifth-wheel plate height of a tractor under a 53 ft van, 46-50 in (kingpin plate height)"}
+  fifth_wheel_width_m: {value: 0.9, unit: "m", provenance: estimated, range: [0.7, 1.0], source: "contact width of the fifth-wheel top plate (36 in plates); the trailer rocks on its edge when the fifth-wheel moment exceeds kingpin load x width/2"}
+  fifth_wheel_roll_k_N_m_per_rad: {value: 15000000.0, unit: "N m/rad", provenance: estimated, range: [3000000.0, 50000000.0], source: "roll stiffness of the fifth-wheel coupling and the frames between it and the axles before rocking (UMTRI-86-12 factbook (Fancher, Ervin, Winkler, Gillespie 1986), hitches chapter: conventional fifth wheels are stiff in roll up to their lash/rocking limit)"}
+  secondary_roll_ratio: {value: 10.0, unit: "1", provenance: thesis, source: "thesis sec. 4.8: the secondary roll stiffness (bump stops, spring stiffening) is 10 x the initial"}
+  steer_tire_lateral_stiffness_N_per_m: {value: 700000.0, unit: "N/m", provenance: estimated, range: [400000.0, 1200000.0], source: "lateral stiffness of one 22.5 in truck tire at rated load, 0.5-1 x its vertical stiffness (UMTRI-86-12 factbook (Fancher, Ervin, Winkler, Gillespie 1986), tires chapter)"}
+  drive_tire_lateral_stiffness_N_per_m: {value: 800000.0, unit: "N/m", provenance: estimated, range: [400000.0, 1400000.0], source: "one wide-base X One tire; as the steer tire, wider tread"}
+  trailer_tire_lateral_stiffness_N_per_m: {value: 800000.0, unit: "N/m", provenance: estimated, range: [400000.0, 1400000.0], source: "as the drive tire"}
+  axle1_track_m: {value: 2.0, unit: "m", provenance: estimated, range: [1.9, 2.1], source: "steer axle track of a Class 8 tractor, 2.0-2.1 m (79-82 in)"}
+  axle1_spring_spacing_m: {value: 0.86, unit: "m", provenance: estimated, range: [0.75, 1.0], source: "steer leaf springs about 34 in apart"}
+  axle1_roll_centre_height_m: {value: 0.53, unit: "m", provenance: estimated, range: [0.4, 0.65], source: "front leaf-spring roll centre near the spring seats, 18-25 in (UMTRI-86-12 factbook (Fancher, Ervin, Winkler, Gillespie 1986))"}
+  axle1_wheel_centre_height_m: {value: 0.51, unit: "m", provenance: estimated, range: [0.48, 0.54], source: "loaded radius of a 275/80R22.5 tire"}
+  axle1_aux_roll_N_m_per_rad: {value: 120000.0, unit: "N m/rad", provenance: estimated, range: [40000.0, 250000.0], source: "steer axle total roll stiffness 2-4 kN m/deg (UMTRI-86-12 factbook (Fancher, Ervin, Winkler, Gillespie 1986)); the springs give k s^2/4 = 1.1e5 N m/rad, the rest is leaf-spring wind-up and bushings"}
+  axle1_lash_deg: {value: 4.0, unit: "deg", provenance: estimated, range: [2.0, 8.0], source: "suspension roll at which the bump stops engage: 40-80 mm of spring travel at 0.4-0.5 m half spacing"}
+  axle2_track_m: {value: 1.9, unit: "m", provenance: estimated, range: [1.83, 2.0], source: "drive axle: centres of the wide-base singles, 1.85-2.0 m (duals 72 in = 1.83 m)"}
+  axle2_spring_spacing_m: {value: 1.0, unit: "m", provenance: estimated, range: [0.9, 1.1], source: "drive air springs or four-spring leaves about 38-43 in apart"}
+  axle2_roll_centre_height_m: {value: 0.75, unit: "m", provenance: estimated, range: [0.6, 0.9], source: "drive tandem roll centre 25-35 in (UMTRI-86-12 factbook (Fancher, Ervin, Winkler, Gillespie 1986))"}
+  axle2_wheel_centre_height_m: {value: 0.52, unit: "m", provenance: estimated, range: [0.49, 0.55], source: "loaded radius of a 445/50R22.5 tire"}
+  axle2_aux_roll_N_m_per_rad: {value: 500000.0, unit: "N m/rad", provenance: estimated, range: [200000.0, 900000.0], source: "drive axle total roll stiffness 8-15 kN m/deg per axle (UMTRI-86-12 factbook (Fancher, Ervin, Winkler, Gillespie 1986), Winkler & Ervin, Rollover of Heavy Commercial Vehicles, UMTRI-99-19 (1999)); the springs give 1.5e5 N m/rad, the rest is the axle torsion of trailing-arm / four-spring suspensions"}
+  axle2_lash_deg: {value: 4.0, unit: "deg", provenance: estimated, range: [2.0, 8.0], source: "as axle 1"}
+  axle3_track_m: {value: 1.9, unit: "m", provenance: estimated, range: [1.83, 2.0], source: "as axle 2"}
+  axle3_spring_spacing_m: {value: 1.0, unit: "m", provenance: estimated, range: [0.9, 1.1], source: "as axle 2"}
+  axle3_roll_centre_height_m: {value: 0.75, unit: "m", provenance: estimated, range: [0.6, 0.9], source: "as axle 2"}
+  axle3_wheel_centre_height_m: {value: 0.52, unit: "m", provenance: estimated, range: [0.49, 0.55], source: "as axle 2"}
+  axle3_aux_roll_N_m_per_rad: {value: 500000.0, unit: "N m/rad", provenance: estimated, range: [200000.0, 900000.0], source: "as axle 2"}
+  axle3_lash_deg: {value: 4.0, unit: "deg", provenance: estimated, range: [2.0, 8.0], source: "as axle 2"}
+  axle4_track_m: {value: 1.9, unit: "m", provenance: estimated, range: [1.83, 2.0], source: "trailer axle: centres of the wide-base singles (duals 72 in = 1.83 m)"}
+  axle4_spring_spacing_m: {value: 1.0, unit: "m", provenance: estimated, range: [0.9, 1.1], source: "trailer springs about 38-40 in apart (frame rails 34 in)"}
+  axle4_roll_centre_height_m: {value: 0.7, unit: "m", provenance: estimated, range: [0.55, 0.85], source: "trailer spring suspension roll centre 24-32 in (UMTRI-86-12 factbook (Fancher, Ervin, Winkler, Gillespie 1986))"}
+  axle4_wheel_centre_height_m: {value: 0.52, unit: "m", provenance: estimated, range: [0.49, 0.55], source: "loaded radius of a 445/50R22.5 tire"}
+  axle4_aux_roll_N_m_per_rad: {value: 600000.0, unit: "N m/rad", provenance: estimated, range: [250000.0, 1200000.0], source: "trailer axle total roll stiffness 10-20 kN m/deg per axle (UMTRI-86-12 factbook (Fancher, Ervin, Winkler, Gillespie 1986), Winkler & Ervin, Rollover of Heavy Commercial Vehicles, UMTRI-99-19 (1999)); the springs give 2.5e5 N m/rad"}
+  axle4_lash_deg: {value: 4.0, unit: "deg", provenance: estimated, range: [2.0, 8.0], source: "as axle 1"}
+  axle5_track_m: {value: 1.9, unit: "m", provenance: estimated, range: [1.83, 2.0], source: "as axle 4"}
+  axle5_spring_spacing_m: {value: 1.0, unit: "m", provenance: estimated, range: [0.9, 1.1], source: "as axle 4"}
+  axle5_roll_centre_height_m: {value: 0.7, unit: "m", provenance: estimated, range: [0.55, 0.85], source: "as axle 4"}
+  axle5_wheel_centre_height_m: {value: 0.52, unit: "m", provenance: estimated, range: [0.49, 0.55], source: "as axle 4"}
+  axle5_aux_roll_N_m_per_rad: {value: 600000.0, unit: "N m/rad", provenance: estimated, range: [250000.0, 1200000.0], source: "as axle 4"}
+  axle5_lash_deg: {value: 4.0, unit: "deg", provenance: estimated, range: [2.0, 8.0], source: "as axle 4"}
