@@ -1,0 +1,57 @@
+"""``ride-env rollover``: the steady-cornering rollover threshold (:mod:`ride_env.rollover`).
+
+Prints a report (or one JSON object with ``--json``: ``threshold_g``, ``liftoff_g`` per
+axle, ``rocking_g`` and the curves against lateral acceleration) and writes the five
+panels of the thesis's Figure 4.21 with ``--plots DIR``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+from ride_env._io import atomic_write_json, to_jsonable
+from ride_env.commands import add_config_arguments, check_option, config_from_args
+
+
+def register(sub: Any) -> None:
+    """Add the ``rollover`` sub-command."""
+    p = sub.add_parser(
+        "rollover", help="steady-cornering rollover threshold and wheel lift-off",
+        description="Quasi-static roll model of the tractor semi-trailer (UMTRI static roll "
+                    "model tradition): traces the equilibrium against lateral acceleration "
+                    "through each axle's inside-wheel lift-off up to the rollover threshold.")
+    add_config_arguments(p)
+    p.add_argument("--step-deg", type=float, default=0.02, metavar="DEG",
+                   help="trailer roll step of the continuation (default 0.02 deg)")
+    p.add_argument("--plots", metavar="DIR", help="write the Figure 4.21 panels and "
+                                                   "rollover.json")
+    p.add_argument("--json", action="store_true", help="print exactly one JSON object")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the sub-command (0 on success)."""
+    from ride_env.rollover import roll_params, rollover_analysis
+
+    check_option("--step-deg", args.step_deg, lo=0.0, lo_open=True, hi=1.0)
+    cfg = config_from_args(args)
+    result = rollover_analysis(roll_params(cfg), step_deg=args.step_deg)
+    report: dict[str, Any] = to_jsonable(result.to_dict())
+    report["config"] = cfg.name
+    if args.plots:
+        from ride_env.plots.rollover import plot_rollover
+
+        out = Path(args.plots)
+        written = plot_rollover(result, out)
+        atomic_write_json(out / "rollover.json", report)
+        report["plots"] = [str(p) for p in written]
+    if args.json:
+        print(json.dumps(report, allow_nan=False))
+    else:
+        print(result.report())
+        if args.plots:
+            print(f"plots written to {args.plots}")
+    return 0
