@@ -349,7 +349,7 @@ def rollover_analysis(p: RollParams, step_deg: float = 0.02, max_roll_deg: float
     phis: list[float] = [0.0]
     states = [_state(p, 0.0, 0.0, 0.0, np.zeros(5))]
     step = math.radians(step_deg)
-    n_max = int(math.ceil(max_roll_deg / step_deg))
+    n_max = math.ceil(max_roll_deg / step_deg)
     for k in range(1, n_max + 1):
         phi = k * step
         guess = 2 * xs[-1] - xs[-2] if len(xs) > 1 else xs[-1]

@@ -1,0 +1,147 @@
+"""The quasi-static roll model (ride_env.rollover) and ``ride-env rollover``."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from ride_env.config import ConfigError, load_config
+from ride_env.rollover import (
+    G_M_S2,
+    RollParams,
+    _state,
+    roll_params,
+    rollover_analysis,
+    solve_at_ay,
+)
+
+
+@pytest.fixture(scope="module")
+def nominal_params() -> RollParams:
+    return roll_params(load_config("nominal"))
+
+
+@pytest.fixture(scope="module")
+def nominal_result(nominal_params):
+    return rollover_analysis(nominal_params, step_deg=0.05)
+
+
+def _rigid(p: RollParams, h_m: float, track_m: float, k: float = 1e10) -> RollParams:
+    """Every compliance ~0, every CG at h, every track T: one rigid body."""
+    return dataclasses.replace(
+        p, tractor_cg_height_m=h_m, trailer_cg_height_m=h_m,
+        wheel_centre_height_m=np.full(5, h_m), roll_centre_height_m=np.full(5, 0.8),
+        track_m=np.full(5, track_m), tire_k_side_N_per_m=np.full(5, k),
+        tire_lateral_k_side_N_per_m=np.full(5, k), roll_k_init_N_m_per_rad=np.full(5, k),
+        fifth_wheel_roll_k_N_m_per_rad=k, fifth_wheel_width_m=50.0)
+
+
+@pytest.mark.parametrize(("h_m", "track_m"), [(1.5, 1.9), (2.0, 1.8)])
+def test_rigid_vehicle_threshold_is_half_track_over_cg_height(nominal_params, h_m, track_m):
+    r = rollover_analysis(_rigid(nominal_params, h_m, track_m), step_deg=0.01)
+    assert r.threshold_g == pytest.approx(track_m / (2.0 * h_m), rel=2e-3)
+    assert r.threshold_g < track_m / (2.0 * h_m)  # compliance only ever lowers it
+
+
+def test_compliance_lowers_the_threshold(nominal_params):
+    rigid = rollover_analysis(_rigid(nominal_params, 1.5, 1.9), step_deg=0.01).threshold_g
+    soft_tires = dataclasses.replace(_rigid(nominal_params, 1.5, 1.9),
+                                     tire_k_side_N_per_m=nominal_params.tire_k_side_N_per_m)
+    k_nom = nominal_params.roll_k_init_N_m_per_rad
+    soft_roll = dataclasses.replace(soft_tires, roll_k_init_N_m_per_rad=k_nom)
+    t1 = rollover_analysis(soft_tires, step_deg=0.02).threshold_g
+    t2 = rollover_analysis(soft_roll, step_deg=0.02).threshold_g
+    assert t2 < t1 < rigid
+
+
+def test_trends_cg_height_and_roll_stiffness(nominal_params, nominal_result):
+    higher = dataclasses.replace(nominal_params, trailer_cg_height_m=2.1)
+    k2 = 2 * nominal_params.roll_k_init_N_m_per_rad
+    stiffer = dataclasses.replace(nominal_params, roll_k_init_N_m_per_rad=k2)
+    assert rollover_analysis(higher, step_deg=0.05).threshold_g < nominal_result.threshold_g
+    assert rollover_analysis(stiffer, step_deg=0.05).threshold_g > nominal_result.threshold_g
+
+
+def test_nominal_liftoff_order_and_monotonic_inside_loads(nominal_result):
+    r = nominal_result
+    lo = r.liftoff_g
+    assert set(lo) == {f"axle{i}" for i in range(1, 6)}
+    assert lo["axle5"] is not None and lo["axle4"] is not None
+    assert lo["axle5"] < lo["axle4"]  # the thesis: trailer axle 5 lifts before axle 4
+    for k in ("axle1", "axle2", "axle3"):  # tractor axles after the trailer's
+        assert lo[k] is None or lo[k] >= lo["axle4"]
+    assert all(v is None or v <= r.threshold_g + 1e-12 for v in lo.values())
+    # up to the first lift-off every inside load falls monotonically with a_y
+    first = int(np.nonzero(r.inside_load_N.min(axis=1) <= 0.0)[0][0])
+    assert np.all(np.diff(r.ay_g[:first]) > 0.0)
+    assert np.all(np.diff(r.inside_load_N[:first], axis=0) < 0.0)
+    assert np.all(r.inside_load_N >= -1e-6)
+
+
+def test_loads_and_moments_balance_at_every_step(nominal_params, nominal_result):
+    p, r = nominal_params, nominal_result
+    np.testing.assert_allclose(r.inside_load_N + r.outside_load_N,
+                               np.broadcast_to(p.axle_load_N, r.inside_load_N.shape), rtol=1e-12)
+    assert p.axle_load_N.sum() == pytest.approx(
+        (p.tractor_kg + p.trailer_kg + p.unsprung_kg.sum()) * G_M_S2, rel=1e-6)
+    assert r.max_residual_N_m < 1e-3
+    # whole vehicle: the tire moments balance the overturning moment
+    for k in range(0, len(r.ay_g), 25):
+        s = _state(p, r.ay_g[k], np.radians(r.tractor_roll_deg[k]),
+                   np.radians(r.trailer_roll_deg[k]), np.radians(r.axle_roll_deg[k]))
+        tire = float(np.sum((s["outside_load_N"] - s["inside_load_N"]) * p.track_m / 2.0))
+        assert tire == pytest.approx(s["overturning_N_m"], rel=1e-8, abs=1e-3)
+
+
+def test_no_equilibrium_beyond_the_threshold(nominal_params, nominal_result):
+    below = solve_at_ay(nominal_params, 0.5 * nominal_result.threshold_g)
+    assert below is not None
+    assert solve_at_ay(nominal_params, 1.05 * nominal_result.threshold_g) is None
+
+
+def test_thesis_values_of_the_config():
+    cfg = load_config("nominal")
+    assert cfg.rollover.secondary_roll_ratio.value == 10.0
+    assert cfg.rollover.secondary_roll_ratio.provenance == "thesis"
+    p = roll_params(cfg)
+    from ride_env.model import resolve
+    np.testing.assert_allclose(p.tire_k_side_N_per_m,
+                               [resolve(cfg)[f"k_tire{n}"] / 2 for n in range(1, 6)])
+
+
+def test_unloaded_trailer_is_more_stable():
+    loaded = rollover_analysis(roll_params(load_config("nominal")), step_deg=0.05)
+    empty = rollover_analysis(roll_params(load_config("unloaded")), step_deg=0.05)
+    assert empty.threshold_g > loaded.threshold_g
+
+
+def test_bad_inputs_give_clear_errors(nominal_params):
+    with pytest.raises(ConfigError, match=r"rollover\.axle2_track_m"):
+        load_config("nominal", overrides={"rollover.axle2_track_m": -1.9})
+    with pytest.raises(ConfigError, match="unknown key"):
+        load_config("nominal", overrides={"rollover.axle2_trak_m": 1.9})
+    with pytest.raises(ConfigError, match="secondary_roll_ratio"):
+        load_config("nominal", overrides={"rollover.secondary_roll_ratio": 0.5})
+    with pytest.raises(ValueError, match="track_m must be 5"):
+        dataclasses.replace(nominal_params, track_m=np.ones(4))
+    with pytest.raises(ValueError, match="step_deg"):
+        rollover_analysis(nominal_params, step_deg=0.0)
+
+
+def test_cli_json_keys(capsys, tmp_path):
+    from ride_env.cli import main
+
+    assert main(["rollover", "--json", "--step-deg", "0.05",
+                 "--set", "rollover.axle1_track_m=2.05", "--plots", str(tmp_path)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert isinstance(out["threshold_g"], float)
+    assert set(out["liftoff_g"]) == {f"axle{i}" for i in range(1, 6)}
+    for k in ("ay_g", "tractor_roll_deg", "trailer_roll_deg", "axle_roll_deg", "inside_load_N",
+              "relative_roll_deg", "fifth_wheel_moment_N_m"):
+        assert len(out[k]) == len(out["ay_g"])
+    assert len(out["plots"]) == 6 and (tmp_path / "rollover.json").is_file()
+    assert main(["rollover", "--step-deg", "-1"]) == 2
+    assert "--step-deg" in capsys.readouterr().err
