@@ -773,6 +773,16 @@ def _load_raw(name_or_path: str | Path, depth: int = 0) -> dict[str, Any]:
     if "base" not in raw:
         if "overrides" in raw:
             raise ConfigError(f"{path}: 'overrides' needs a 'base' configuration")
+        if "rollover" not in raw:
+            nominal = _resolve_path("nominal")
+            if path.resolve() != nominal.resolve():
+                # a vehicle file written before the roll model: keep it loading, with the
+                # nominal vehicle's (estimated) roll parameters, and say so
+                import warnings
+
+                warnings.warn(f"{path}: no 'rollover' section; using the nominal vehicle's "
+                              "roll parameters (ride_env.rollover)", stacklevel=3)
+                raw["rollover"] = _read_yaml(nominal)["rollover"]
         return raw
     extra = set(raw) - {"base", "name", "description", "overrides"}
     if extra:

@@ -145,3 +145,20 @@ def test_cli_json_keys(capsys, tmp_path):
     assert len(out["plots"]) == 6 and (tmp_path / "rollover.json").is_file()
     assert main(["rollover", "--step-deg", "-1"]) == 2
     assert "--step-deg" in capsys.readouterr().err
+
+
+def test_a_vehicle_file_without_the_rollover_section_still_loads(tmp_path):
+    """Complete vehicle files written before the roll model load with the nominal
+    vehicle's roll parameters, and a warning says so."""
+    import yaml
+
+    from ride_env.config import config_dir, load_config
+
+    raw = yaml.safe_load((config_dir() / "vehicle" / "nominal.yaml").read_text())
+    del raw["rollover"]
+    raw["name"] = "old_style"
+    path = tmp_path / "old_style.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    with pytest.warns(UserWarning, match="no 'rollover' section"):
+        cfg = load_config(path)
+    assert cfg.rollover == load_config("nominal").rollover
