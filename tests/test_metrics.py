@@ -106,8 +106,8 @@ def test_agents_commands_come_from_the_entry_points(capsys):
         "train": "agents.commands.train:register",
         "tune": "agents.commands.tune:register"}
     p = build_parser(eps)
-    assert _choices(p) == ["analyze", "sweep", "optimize", "spectra-check", "benchmark",
-                           "train", "tune"]
+    assert _choices(p) == ["analyze", "sweep", "optimize", "spectra-check", "rollover",
+                           "benchmark", "train", "tune"]
     for cmd in ("train", "benchmark", "tune"):
         with pytest.raises(SystemExit) as exc:
             p.parse_args([cmd, "--help"])
