@@ -62,17 +62,12 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sub-command."""
-    try:
-        import stable_baselines3  # noqa: F401
-        import torch  # noqa: F401
+    from agents.commands import missing_train_extra
 
-        from agents.train import default_config_path, load_train_config, task_name, train
-    except ModuleNotFoundError as exc:
-        if exc.name and exc.name.split(".")[0] in ("torch", "stable_baselines3", "agents"):
-            print(f"ride-env train: error: {exc.name} is not installed; install the training "
-                  "extra: pip install 'ride_env[train]'", file=sys.stderr)
-            return 2
-        raise
+    code = missing_train_extra("train", ("stable_baselines3", "torch"))
+    if code is not None:
+        return code
+    from agents.train import default_config_path, load_train_config, task_name, train
     from ride_env.config import ConfigError
 
     if args.config is None and args.env is None:

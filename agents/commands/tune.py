@@ -68,24 +68,18 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sub-command."""
-    try:
-        import optuna  # noqa: F401
-        import sqlalchemy  # noqa: F401
-    except ModuleNotFoundError as exc:
-        print(f"ride-env tune: error: {exc.name} is not installed; install the training "
-              "extra: pip install 'ride_env[train]'", file=sys.stderr)
-        return 2
+    from agents.commands import missing_train_extra
+
+    code = missing_train_extra("tune", ("optuna", "sqlalchemy"))
+    if code is not None:
+        return code
     from agents.tune import parse_algo, run_tune
 
     kind, _ = parse_algo(args.algo)
     if kind != "classical":
-        try:
-            import stable_baselines3  # noqa: F401
-            import torch  # noqa: F401
-        except ModuleNotFoundError as exc:
-            print(f"ride-env tune: error: {exc.name} is not installed; install the training "
-                  "extra: pip install 'ride_env[train]'", file=sys.stderr)
-            return 2
+        code = missing_train_extra("tune", ("stable_baselines3", "torch"))
+        if code is not None:
+            return code
     cmd = "ride-env " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     try:
         res = run_tune(args.task, args.algo, trials=args.trials, study_name=args.study,

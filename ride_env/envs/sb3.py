@@ -17,7 +17,7 @@ still works: it overwrites ``info["episode"]`` with the same numbers.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -134,6 +134,11 @@ class _MemberInfo(dict):  # type: ignore[type-arg]
         return (dict, (self.copy(),))
 
 
+def _scenario_columns(scenario: Sequence[Mapping[str, Any]]) -> dict[str, list[Any]]:
+    """Road, speed and trailer load of every member, a list per key (the infos' entries)."""
+    return {k: [s[k] for s in scenario] for k in ("road", "speed_m_s", "trailer_load")}
+
+
 class RideSB3VecEnv(VecEnv):
     """``num_envs`` ride environments in one batched simulation, for SB3.
 
@@ -167,6 +172,7 @@ class RideSB3VecEnv(VecEnv):
         self._history: list[list[dict[str, Any]]] = [[] for _ in range(self.num_envs)]
         self._renderers: dict[int, Any] = {}
         self._was_reset = False
+        self._scenario_columns: dict[str, list[Any]] = {}
         self._rngs = [seeding.np_random()[0] for _ in range(self.num_envs)]
         self._actions: np.ndarray | None = None
         self._ep_return = np.zeros(self.num_envs, dtype=np.float64)
@@ -183,6 +189,7 @@ class RideSB3VecEnv(VecEnv):
         opts = [dict(o) if o else None for o in self._options]
         obs = self.core.reset(list(range(self.num_envs)), self._rngs, opts)
         self.reset_infos = [dict(self.core.scenario_of(i)) for i in range(self.num_envs)]
+        self._scenario_columns = _scenario_columns(self.core.scenario)
         self._ep_return[:] = 0.0
         self._ep_length[:] = 0
         self._history = [[] for _ in range(self.num_envs)]
@@ -200,8 +207,7 @@ class RideSB3VecEnv(VecEnv):
         obs, rew, trunc, info = self.core.step(self._actions, self._rngs)
         self._actions = None
         src = dict(info)
-        for key in ("road", "speed_m_s", "trailer_load"):
-            src[key] = [s[key] for s in self.core.scenario]
+        src.update(self._scenario_columns)
         infos: list[dict[str, Any]] = _MemberInfo.batch(src, self.num_envs)  # type: ignore[assignment]
         done = trunc.copy()
         self._ep_return += rew
@@ -227,6 +233,11 @@ class RideSB3VecEnv(VecEnv):
             obs[idx] = new
             for i in idx:
                 self.reset_infos[i] = dict(self.core.scenario_of(int(i)))
+            # new lists: this step's (lazy) infos keep the finished episodes' scenarios
+            self._scenario_columns = {k: list(v) for k, v in self._scenario_columns.items()}
+            for i in idx:
+                for k, col in self._scenario_columns.items():
+                    col[i] = self.core.scenario[i][k]
         return obs, rew.astype(np.float32), done, infos
 
     def close(self) -> None:

@@ -56,7 +56,7 @@ from scipy import signal
 from ride_env.model import N_AXLES
 
 __all__ = ["BACKENDS", "BlockPlan", "BlockResult", "EngineState", "GroupMatrices",
-           "advance", "build_plan", "resolve_backend"]
+           "advance", "build_plan", "compiled_helpers", "resolve_backend"]
 
 FloatArray = NDArray[np.float64]
 N_STATES = 30
@@ -72,7 +72,9 @@ FUSED_MAX_BATCH = 16
 _numba_module: Any = None  # the compiled helpers once loaded, False when unavailable
 
 
-def _load_numba() -> Any:
+def compiled_helpers() -> Any:
+    """The compiled parts (:mod:`ride_env.sim._engine_numba`), or None without numba
+    (imported once)."""
     global _numba_module
     if _numba_module is None:
         try:
@@ -91,7 +93,7 @@ def resolve_backend(backend: str) -> str:
         raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
     if backend == "numpy":
         return "numpy"
-    if _load_numba() is None:
+    if compiled_helpers() is None:
         if backend == "numba":
             raise ImportError("backend='numba' needs the numba package (pip install numba); "
                               "use backend='numpy' or 'auto'")
@@ -410,7 +412,7 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
     n_in = N_STATES + nu
     held = cmd is None
     cmds = state.cmd[None] if held else cmd
-    nb = _load_numba() if backend == "numba" else None
+    nb = compiled_helpers() if backend == "numba" else None
     if nb is not None and n <= FUSED_MAX_BATCH and plan.dominant:
         # small batches: the whole block in one compiled call
         w, y, Dl, Vl, Cl = nb.advance_members(

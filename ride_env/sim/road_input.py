@@ -55,6 +55,7 @@ from ride_env.road import (
     road_psd,
     spatial_band_for,
 )
+from ride_env.sim.engine import compiled_helpers
 
 __all__ = ["DEFAULT_BAND_HZ", "RoadInput", "RoadReader", "random_road"]
 
@@ -477,19 +478,6 @@ class RoadInput:
             axle_n_t=n_t)
 
 
-def _compiled() -> Any:
-    """The compiled road reading (:mod:`ride_env.sim._engine_numba`), or None."""
-    global _COMPILED
-    if _COMPILED is None:
-        from ride_env.sim.engine import _load_numba
-
-        _COMPILED = _load_numba() or False
-    return _COMPILED or None
-
-
-_COMPILED: Any = None
-
-
 class RoadReader:
     """Reads a :class:`RoadInput` at the physics steps of one simulator.
 
@@ -546,7 +534,7 @@ class RoadReader:
     def heights(self, k_first: NDArray[np.int64], n_steps: int) -> FloatArray:
         """Heights (m) at steps ``k_first + j``, j < n_steps, member-major (n_batch, n_steps, 5)."""
         road = self.road
-        kern = _compiled()
+        kern = compiled_helpers()
         if not self.exact or n_steps > self.max_steps:
             if kern is not None:
                 out = np.empty((road.n_batch, n_steps, N_AXLES))

@@ -319,6 +319,8 @@ class Simulator:
             ox=ox, ou=ou, ov=ov, of=of, iso_sos=iso_sos,
             iso_src=tuple(self._iso_src.values()))
         self._rec_rows = tuple(i for kind, i in self._record_plan if kind == "model")
+        #: model-output row -> its row in the engine's recorded outputs
+        self._rec_pos = {row: p for p, row in enumerate(self._rec_rows)}
         #: weighted signal -> (index in the engine state, number of sections)
         self._z_index = ({k: (q, int(iso_sos[q].shape[0])) for q, k in enumerate(ISO_OUTPUTS)}
                          if self.iso_filters else {})
@@ -713,7 +715,6 @@ class Simulator:
         t0 = self.time_s
         n_out = len(self._out_names)
         y_all = np.empty((self._n_batch, n_out, n_steps if record else 0))
-        rec_pos = {row: p for p, row in enumerate(self._rec_rows)}
         done = 0
         while done < n_steps:
             m = min(self._block, n_steps - done)
@@ -723,7 +724,7 @@ class Simulator:
                 sink = y_all[:, :, done:done + m]
                 for col, (kind, i) in enumerate(self._record_plan):
                     if kind == "model":
-                        sink[:, col] = res.y[:, rec_pos[i]]
+                        sink[:, col] = res.y[:, self._rec_pos[i]]
                     elif kind == "iso":
                         sink[:, col] = res.w[:, i]
                     elif kind == "road":
