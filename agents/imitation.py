@@ -111,7 +111,8 @@ class ImitationData:
 
     Attributes:
         obs: (n_episodes, n_steps, obs_dim) float32, the observation before each command
-            (with the base action appended for a residual policy).
+            (with the base action appended for a residual policy, after the base's
+            severity estimate if the residual observes it).
         actions: (n_episodes, n_steps, n_act) float32, the commands (targets).
         base: (n_episodes, n_steps, n_act) float32 base-law actions, or None.
         weights: (n_episodes, n_steps, n_act) float32 force weights (module docstring):
@@ -137,15 +138,17 @@ class _ObservationLogger:
 
     def __call__(self, obs: ArrayLike, config_index: ArrayLike | None = None) -> FloatArray:
         o = np.asarray(obs, dtype=np.float32)
-        self.obs_log.append(o.copy())
         if self.residual is not None:
-            self.base_log.append(self.residual.base_action(o, config_index))
+            b = self.residual.base_action(o, config_index)
+            self.base_log.append(b)
+            o = self.residual.augment(o, b)  # [o, (severity,) a_base]
+        self.obs_log.append(o.copy())
         return self.replay(obs, config_index)
 
     def reset(self, mask: ArrayLike | None = None) -> None:
         self.replay.reset(mask)
         if self.residual is not None:
-            self.residual.base.reset(mask)
+            self.residual.reset(mask)
 
 
 def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Scenarios, *,
@@ -183,10 +186,8 @@ def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Sce
     w = (rate.reshape(n, n_samples // task.steps_per_action, task.steps_per_action, n_act)
          ** 2).mean(axis=2)
     w = (w / np.maximum(w.mean(axis=(0, 1), keepdims=True), 1e-12)).astype(np.float32)
-    obs = np.stack(obs_log, axis=1).astype(np.float32)
+    obs = np.stack(obs_log, axis=1).astype(np.float32)  # augmented by the residual
     base = np.stack(base_log, axis=1).astype(np.float32) if residual else None
-    if base is not None:
-        obs = np.concatenate([obs, base], axis=2)
     return ImitationData(obs, a[:, :obs.shape[1]], base, w, r)
 
 

@@ -357,6 +357,18 @@ class ClippedISOLQR(ClassicalController):
         k = np.rint(np.log(f / self._factors[0]) / step)
         return np.clip(k, 0, self._factors.size - 1).astype(np.intp)
 
+    def severity_feature(self) -> FloatArray:
+        """log10 of the scheduled stroke-weight factor 1 + q_stroke_gain·(σ_u̇/0.1 m/s)²
+        per member, from the running estimate after the last call (adaptive mode only;
+        before any call: zeros): the law's memory of the road's roughness."""
+        if not self.adaptive:
+            raise ValueError(f"{type(self).__name__} has no severity estimate "
+                             f"(q_stroke_gain = 0)")
+        if self._var is None:
+            return np.zeros(self.core.n)
+        v = np.nan_to_num(self._var, nan=0.0)
+        return np.log10(1.0 + self.q_stroke_gain * v / _SEVERITY_REF_M_S**2)
+
     def desired_force(self, obs: ArrayLike, config_index: ArrayLike | None = None
                       ) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:
         """(extra force v = −K s (N), stroke rate Δ̇ (m/s), config index), each per member."""

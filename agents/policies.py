@@ -478,7 +478,10 @@ class ModelPolicy:
         return np.clip(act, -1.0, 1.0)
 
     def reset(self, mask: ArrayLike | None = None) -> None:
-        """Stateless (nothing to forget)."""
+        """The network is stateless; a stateful residual base (the adaptive ISO LQR's
+        road-severity estimate) is reset."""
+        if self.residual is not None:
+            self.residual.reset(mask)
 
 
 class LearnedPolicy(ModelPolicy):
@@ -490,7 +493,7 @@ class LearnedPolicy(ModelPolicy):
             from agents.residual import ResidualAction
 
             residual = ResidualAction(core, files.residual)
-        dim = core.obs_dim + (core.n_act if residual else 0)
+        dim = core.obs_dim + (residual.extra_dim if residual else 0)
         if files.obs_dim != dim:
             raise ValueError(f"policy {files.path} expects {files.obs_dim} "
                              f"observation entries, the env gives {dim}: make the env with "

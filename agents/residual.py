@@ -6,11 +6,23 @@ The residual action of a policy π is added to the base controller's action and 
 
 so the policy observes the environment's observation followed by the base action, and a
 policy that outputs zero reproduces the base controller exactly (residual reinforcement
-learning, Johannink et al. 2019; Silver et al. 2018). The base must be stateless (its
-action a function of the current observation and trailer load only), so that the
-terminal observation of an episode can be completed exactly: the clipped LQR
+learning, Johannink et al. 2019; Silver et al. 2018). The base is a stateless law (its
+action a function of the current observation and trailer load only: the clipped LQR
 (:class:`agents.lqr.ClippedLQR`), the clipped ISO LQR without road-severity adaptation
-(:class:`agents.iso_lqr.ClippedISOLQR`), skyhook, groundhook, hybrid or passive.
+(:class:`agents.iso_lqr.ClippedISOLQR`), skyhook, groundhook, hybrid or passive) or the
+stateful adaptive ISO LQR (:class:`agents.iso_lqr.AdaptiveISOLQR`, :data:`STATEFUL_FAMILIES`:
+it keeps a running road-severity estimate per environment). A stateful base is reset with
+the policy (:meth:`ResidualAction.reset`, per episode, by mask in a batch); in the
+training wrapper its state is cleared for every member whose episode ended, and the
+terminal observation of such a member (used only to bootstrap the value of a truncated
+episode) is completed with the base action of the step before, since evaluating the
+base on it would advance the estimate.
+
+With ``severity: true`` (adaptive base only) the policy also observes the base's
+road-severity estimate, ``õ = [o, s, a_base]`` with ``s`` the scheduled stroke-weight
+factor's log10 per member (:meth:`agents.iso_lqr.ClippedISOLQR.severity_feature`): the
+information the adaptive law has and the instantaneous observation lacks (a memory of
+the road's roughness).
 
 :class:`ResidualVecEnv` is the training-time wrapper (an SB3 ``VecEnvWrapper`` around
 :class:`ride_env.envs.sb3.RideSB3VecEnv`); :class:`ResidualAction` is the same arithmetic
@@ -27,35 +39,46 @@ from numpy.typing import ArrayLike, NDArray
 
 from ride_env.envs.core import RideBatch
 
-__all__ = ["STATELESS_FAMILIES", "ResidualAction", "ResidualVecEnv", "check_residual"]
+__all__ = ["STATEFUL_FAMILIES", "STATELESS_FAMILIES", "ResidualAction", "ResidualVecEnv",
+           "check_residual"]
 
 #: Base controller families a residual may use (stateless laws).
 STATELESS_FAMILIES = ("passive", "passive_best", "skyhook_on_off", "skyhook_continuous",
                       "groundhook", "hybrid", "clipped_lqr", "clipped_iso_lqr",
                       "preview_iso_lqr")
+#: Base families with an internal state (reset per episode).
+STATEFUL_FAMILIES = ("adaptive_iso_lqr",)
 
 
 def check_residual(spec: Mapping[str, Any]) -> dict[str, Any]:
     """Validate ``{"family": ..., "params": {...}, "scale": s}``; returns a clean copy."""
-    allowed = {"family", "params", "scale"}
+    allowed = {"family", "params", "scale", "severity"}
     bad = [k for k in spec if k not in allowed]
     if bad:
         raise ValueError(f"residual.{bad[0]} is not allowed; allowed: {', '.join(sorted(allowed))}")
     fam = spec.get("family")
-    if fam not in STATELESS_FAMILIES:
-        raise ValueError(f"residual.family={fam!r} is not allowed; allowed (stateless "
-                         f"controllers): {', '.join(STATELESS_FAMILIES)}")
+    if fam not in STATELESS_FAMILIES + STATEFUL_FAMILIES:
+        raise ValueError(f"residual.family={fam!r} is not allowed; allowed: "
+                         f"{', '.join(STATELESS_FAMILIES + STATEFUL_FAMILIES)}")
     params = spec.get("params") or {}
     if not isinstance(params, Mapping):
         raise ValueError(f"residual.params must be a mapping, got {params!r}")
     if fam == "clipped_iso_lqr" and float(params.get("q_stroke_gain", 0.0) or 0.0) != 0.0:
         raise ValueError("residual.params.q_stroke_gain must be 0: the road-severity "
-                         "adaptation keeps a running estimate, and a residual's base must be "
-                         "stateless")
+                         "adaptation is the family adaptive_iso_lqr")
     scale = spec.get("scale", 1.0)
     if not (isinstance(scale, int | float) and np.isfinite(scale) and 0 < scale <= 2):
         raise ValueError(f"residual.scale={scale!r} is not allowed; must be in (0, 2]")
-    return {"family": fam, "params": dict(params), "scale": float(scale)}
+    severity = spec.get("severity", False)
+    if not isinstance(severity, bool):
+        raise ValueError(f"residual.severity must be true or false, got {severity!r}")
+    if severity and fam not in STATEFUL_FAMILIES:
+        raise ValueError(f"residual.severity=true needs a base with a severity estimate; "
+                         f"allowed families: {', '.join(STATEFUL_FAMILIES)}")
+    out = {"family": fam, "params": dict(params), "scale": float(scale)}
+    if severity:  # written only when on, so that older policy files read the same
+        out["severity"] = True
+    return out
 
 
 class ResidualAction:
@@ -68,17 +91,35 @@ class ResidualAction:
         self.base = make_spec(self.spec["family"], self.spec["params"]).build(core)
         self.scale = self.spec["scale"]
         self.n_act = core.n_act
+        self.stateful = self.spec["family"] in STATEFUL_FAMILIES
+        self.severity = bool(self.spec.get("severity", False))
+        #: entries the policy observes beyond the env's observation
+        self.extra_dim = self.n_act + (1 if self.severity else 0)
+        self._feature: NDArray[np.float32] | None = None
+
+    def reset(self, mask: ArrayLike | None = None) -> None:
+        """Clear the base's state (all members, or those where ``mask`` is true)."""
+        self.base.reset(mask)
 
     def base_action(self, obs: ArrayLike, config_index: ArrayLike | None = None
                     ) -> NDArray[np.float32]:
-        """a_base (n, n_act) for observations (n, obs_dim)."""
-        return np.asarray(self.base(obs, config_index), dtype=np.float32)
+        """a_base (n, n_act) for observations (n, obs_dim); a stateful base advances its
+        state (call it once per control step with the whole batch)."""
+        a = np.asarray(self.base(obs, config_index), dtype=np.float32)
+        if self.severity:
+            self._feature = np.asarray(self.base.severity_feature(), dtype=np.float32)
+        return a
 
-    @staticmethod
-    def augment(obs: ArrayLike, a_base: ArrayLike) -> NDArray[np.float32]:
-        """õ = [o, a_base] (n, obs_dim + n_act) float32."""
-        return np.concatenate([np.asarray(obs, dtype=np.float32),
-                               np.asarray(a_base, dtype=np.float32)], axis=1)
+    def augment(self, obs: ArrayLike, a_base: ArrayLike) -> NDArray[np.float32]:
+        """õ = [o, (severity,) a_base] (n, obs_dim + extra_dim) float32; the severity is
+        the one of the last :meth:`base_action` call."""
+        parts = [np.asarray(obs, dtype=np.float32)]
+        if self.severity:
+            if self._feature is None or self._feature.shape[0] != parts[0].shape[0]:
+                raise RuntimeError("augment needs the base_action of the same batch first")
+            parts.append(self._feature[:, None])
+        parts.append(np.asarray(a_base, dtype=np.float32))
+        return np.concatenate(parts, axis=1)
 
     def combine(self, a_base: ArrayLike, residual: ArrayLike) -> NDArray[np.float32]:
         """clip(a_base + scale·residual, −1, 1)."""
@@ -100,20 +141,23 @@ def _vec_env_wrapper() -> type:
             core = venv.core
             self.residual = ResidualAction(core, spec)
             self.core = core
-            dim = core.obs_dim + core.n_act
+            dim = core.obs_dim + self.residual.extra_dim
             obs_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (dim,), np.float32)
             super().__init__(venv, observation_space=obs_space)
             self._raw: NDArray[np.float32] | None = None
             self._base: NDArray[np.float32] | None = None
+            self._aug: NDArray[np.float32] | None = None
             self._ci: NDArray[np.intp] | None = None
 
         def _observe(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
             self._raw = obs
             self._ci = self.core.config_index.copy()
             self._base = self.residual.base_action(obs, self._ci)
-            return self.residual.augment(obs, self._base)
+            self._aug = self.residual.augment(obs, self._base)
+            return self._aug
 
         def reset(self) -> NDArray[np.float32]:
+            self.residual.reset()
             return self._observe(self.venv.reset())
 
         def step_async(self, actions: np.ndarray) -> None:
@@ -123,14 +167,24 @@ def _vec_env_wrapper() -> type:
 
         def step_wait(self) -> tuple[Any, ...]:
             ci_before = self._ci
+            prev = self._aug
             obs, rew, done, infos = self.venv.step_wait()
+            res = self.residual
             for i in np.flatnonzero(done):
                 term = infos[i].get("terminal_observation")
-                if term is not None:
-                    t = np.asarray(term, dtype=np.float32)[None]
-                    tb = self.residual.base_action(t, None if ci_before is None
-                                                   else ci_before[i:i + 1])
-                    infos[i]["terminal_observation"] = self.residual.augment(t, tb)[0]
+                if term is None:
+                    continue
+                t = np.asarray(term, dtype=np.float32)
+                if res.stateful:  # the extra entries of the step before (module docstring)
+                    assert prev is not None
+                    infos[i]["terminal_observation"] = np.concatenate(
+                        [t, prev[i, t.shape[0]:]]).astype(np.float32)
+                else:
+                    tb = res.base_action(t[None], None if ci_before is None
+                                         else ci_before[i:i + 1])
+                    infos[i]["terminal_observation"] = res.augment(t[None], tb)[0]
+            if res.stateful and np.any(done):
+                res.reset(np.asarray(done, dtype=bool))
             return self._observe(obs), rew, done, infos
 
     return _ResidualVecEnv

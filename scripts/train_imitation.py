@@ -59,6 +59,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--residual-params", default=None,
                     help="JSON: base parameters replacing some tuned ones (e.g. a larger "
                          "stroke weight, so that the clone has stroke to spend)")
+    ap.add_argument("--severity", action="store_true",
+                    help="residual on adaptive_iso_lqr: also observe its road-severity "
+                         "estimate (agents.residual)")
     ap.add_argument("--net-arch", type=int, nargs="+", default=[256, 256])
     ap.add_argument("--epochs", type=int, default=40)
     ap.add_argument("--batch-size", type=int, default=1024)
@@ -94,6 +97,8 @@ def main(argv: list[str] | None = None) -> int:
         params = {**tuned[args.residual]["params"],
                   **json.loads(args.residual_params or "{}")}
         residual = {"family": args.residual, "params": params, "scale": args.scale}
+        if args.severity:
+            residual["severity"] = True
     base_cfg = load_train_config(default_config_path(args.task))
     raw = base_cfg.to_dict()
     raw["env_kwargs"] = {**raw["env_kwargs"], "full_state": True, "observation_version": 1}

@@ -118,3 +118,102 @@ def test_residual_data_appends_the_base_action() -> None:
     # the base action on the passive run's observations is the law's feedback there,
     # which differs from the law's own closed-loop run, but not in its range
     assert np.all(np.abs(data.base) <= 1.0)
+
+
+# ----------------------------------------------------- a stateful base: the adaptive ISO LQR
+
+
+def _adaptive(task_name: str = "SeatDamper") -> dict:
+    return load_tuned()[task_name]["controllers"]["adaptive_iso_lqr"]["params"]
+
+
+def test_adaptive_base_and_its_severity_estimate_are_logged_per_episode() -> None:
+    """On the adaptive law's own replay the logged base actions are its actions, and the
+    logged severity entry is log10(1 + g·σ²/(0.1 m/s)²) of an exponential running mean σ²
+    of the squared road-height rate under axle 1, recomputed here from the logged
+    observations (the memory the policy observes)."""
+    cfg = _config()
+    task = cfg.make_task()
+    params = _adaptive()
+    scen = imitation_scenarios(3, task, seed_base=5000)
+    acts, _ = record_actions(task, make_spec("adaptive_iso_lqr", params), scen)
+    res = {"family": "adaptive_iso_lqr", "params": params, "scale": 2.0, "severity": True}
+    data = record_observations(task, acts, scen, residual=res)
+    assert data.base is not None
+    np.testing.assert_array_equal(data.base, acts)
+    np.testing.assert_array_equal(data.obs[:, :, -1:], data.base)
+    core = RideBatch(task, 1)
+    names = [r.name for r in core.obs_table]
+    i = names.index("road_height1_rate")
+    rate = data.obs[:, :, i].astype(np.float64) * core.obs_table[i].scale  # m/s
+    decay = np.exp(-1.0 / (task.control_hz * params.get("severity_tau_s", 2.0)))
+    var = np.empty_like(rate)
+    var[:, 0] = rate[:, 0] ** 2  # a fresh estimate starts at the first sample
+    for k in range(1, rate.shape[1]):
+        var[:, k] = decay * var[:, k - 1] + (1.0 - decay) * rate[:, k] ** 2
+    want = np.log10(1.0 + params["q_stroke_gain"] * var / 0.1**2)
+    np.testing.assert_allclose(data.obs[:, :, -2], want, rtol=2e-5, atol=1e-6)
+    # the rough road's estimate is larger than the highway's
+    assert data.obs[2, -1, -2] > 3 * data.obs[0, -1, -2]
+
+
+def test_zero_residual_on_the_adaptive_base_is_the_adaptive_law_and_resets() -> None:
+    pytest.importorskip("stable_baselines3")
+    from agents.evaluation import rollout
+    from agents.residual import ResidualVecEnv, check_residual
+    from ride_env.envs.sb3 import RideSB3VecEnv
+
+    tiny = {"full_state": True, "observation_version": 1, "episode_s": 0.5, "warmup_s": 0.5}
+    params = _adaptive()
+    spec = {"family": "adaptive_iso_lqr", "params": params, "scale": 1.0, "severity": True}
+    venv = ResidualVecEnv(RideSB3VecEnv(2, "SeatDamper", seed=3, **tiny), spec)
+    obs = venv.reset()
+    assert obs.shape == (2, venv.venv.observation_space.shape[0] + 2)
+    task = make_task("SeatDamper", **tiny)
+    ref = rollout(task, make_spec("adaptive_iso_lqr", params), [(3, {}), (4, {})])
+    before = obs
+    for _ in range(task.episode_steps):
+        before = obs
+        obs, _, done, infos = venv.step(np.zeros((2, 1), dtype=np.float32))
+    assert done.all()
+    got = np.array([i["a_wz_m_s2"] for i in infos])
+    np.testing.assert_allclose(got, ref.metrics["a_wz_m_s2"], rtol=1e-9)
+    # the terminal observation keeps the extra entries of the step before
+    term = infos[0]["terminal_observation"]
+    assert term.shape == obs.shape[1:]
+    np.testing.assert_array_equal(term[-2:], before[0, -2:])
+    # the new episodes' estimates start afresh from their first observation
+    base = venv.residual.base
+    i = [r.name for r in venv.core.obs_table].index("road_height1_rate")
+    r2 = (obs[:, i].astype(np.float64) * venv.core.obs_table[i].scale) ** 2
+    np.testing.assert_allclose(base._var, r2, rtol=1e-6)
+    assert check_residual(spec)["severity"] is True
+    assert "severity" not in check_residual({**spec, "severity": False})
+    with pytest.raises(ValueError, match=r"residual\.severity"):
+        check_residual({"family": "clipped_iso_lqr", "severity": True})
+    with pytest.raises(ValueError, match=r"residual\.severity"):
+        check_residual({**spec, "severity": "yes"})
+
+
+def test_a_learned_policy_resets_its_stateful_base() -> None:
+    """ModelPolicy.reset clears the base's estimate (by mask), so a policy run twice on the
+    same episode gives the same commands."""
+    from agents.residual import ResidualAction
+
+    task = make_task("SeatDamper", **SHORT)
+    core = RideBatch(task, 2)
+    res = ResidualAction(core, {"family": "adaptive_iso_lqr", "params": _adaptive(),
+                                "scale": 1.0})
+    pol = ModelPolicy(_ZeroModel(), None, res)
+    obs = core.reset([0, 1], [np.random.default_rng(s) for s in (0, 1)],
+                     [{"road": "iso_c"}, {"road": "smooth_highway"}])
+    pol.reset()
+    pol(obs)
+    assert np.all(np.isfinite(res.base._var))
+    pol.reset(np.array([True, False]))
+    assert np.isnan(res.base._var[0]) and np.isfinite(res.base._var[1])
+
+
+class _ZeroModel:
+    def predict(self, x, deterministic=True):
+        return np.zeros((x.shape[0], 1), dtype=np.float32), None
