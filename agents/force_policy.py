@@ -24,7 +24,9 @@ def force_policy_class() -> type:
     ``c = f̂ / Δ̇`` clipped to [c_min, c_max] (``Δ̇ = rate_w·x + rate_b`` from the
     normalised observation x, kept away from 0 by ``rate_eps``), as an action in
     [−1, 1]: the structure of the clipped (ISO) LQRs, ``c = c_nom − v/Δ̇``, with the
-    linear desired force replaced by a network. The buffers are set by
+    linear desired force replaced by a network. In residual mode the network's force is
+    weighted by the buffer ``alpha`` (a scalar, or one value per damper, so that a damper
+    whose stroke is the binding limit can keep more of its base law). The buffers are set by
     :func:`fit_policy` and saved with the weights.
     """
     global _FORCE_POLICY
@@ -65,9 +67,21 @@ def _make_force_policy() -> type:
             #: residual (a − a_b)/residual_scale that agents.residual adds back
             self.register_buffer("base_w", th.zeros(n_act, d))
             self.register_buffer("base_b", th.zeros(n_act))
-            self.register_buffer("alpha", th.tensor(1.0))
+            self.register_buffer("alpha", th.tensor(1.0))  # or one per damper
             self.register_buffer("residual_scale", th.tensor(0.0))
             self._obs: Any = None
+
+        def _load_from_state_dict(self, state_dict: Any, prefix: str, *args: Any,
+                                  **kwargs: Any) -> None:
+            # alpha is a scalar or one per damper (the share of the network's force
+            # chosen per damper): take the stored shape
+            a = state_dict.get(prefix + "alpha")
+            if a is not None and tuple(a.shape) != tuple(self.alpha.shape):
+                if tuple(a.shape) not in ((), (int(self.action_space.shape[0]),)):
+                    raise RuntimeError(f"alpha of shape {tuple(a.shape)}: must be a scalar "
+                                       f"or one per damper")
+                self.alpha = th.zeros_like(a)
+            super()._load_from_state_dict(state_dict, prefix, *args, **kwargs)
 
         def extract_features(self, obs: Any, features_extractor: Any = None) -> Any:
             self._obs = obs

@@ -50,6 +50,19 @@ def _validate(task_name: str, spec, episodes: int) -> tuple[dict, np.ndarray]:
              "max_exceedance": max(exc.values())}, np.asarray(r.metrics[m]))
 
 
+def _alpha(text: str, n_act: int, ap: argparse.ArgumentParser) -> float | list[float]:
+    """One --alphas entry: a number, or n_act numbers joined by ':' (one per damper)."""
+    try:
+        vals = [float(v) for v in text.split(":")]
+    except ValueError:
+        ap.error(f"--alphas entry {text!r}: a number or {n_act} numbers joined by ':'")
+    if len(vals) == 1:
+        return vals[0]
+    if len(vals) != n_act:
+        ap.error(f"--alphas entry {text!r}: {len(vals)} values, the task has {n_act} dampers")
+    return vals
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--task", required=True, choices=list(TASKS))
@@ -76,7 +89,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="force policy: sample weight 1 + k (|stroke|/limit)^2")
     ap.add_argument("--alphas", default="1",
                     help="comma-separated alphas (share of the network's force) tried on "
-                         "the validation roads; the best within --select-limit is kept")
+                         "the validation roads; the best within --select-limit is kept; "
+                         "an entry a1:a2:... gives one alpha per damper (task order)")
     ap.add_argument("--select-limit", type=float, default=0.004,
                     help="model selection: the largest validation exceedance allowed")
     ap.add_argument("--unweighted", action="store_true",
@@ -138,19 +152,19 @@ def main(argv: list[str] | None = None) -> int:
           f"{hist.val_loss[hist.best_epoch] if hist.val_loss else float('nan'):.4f}); "
           f"wrote {out}; "
           f"training wall clock {train_wall:.0f} s", flush=True)
-    alphas = [float(a) for a in args.alphas.split(",")]
+    alphas = [_alpha(a, len(task.dampers), ap) for a in args.alphas.split(",")]
     if len(alphas) > 1 and not args.force:
         ap.error("--alphas needs --force (the force policy's alpha)")
     tried = []
     for alpha in alphas:
         if args.force:
             with torch.no_grad():
-                model.policy.alpha.fill_(alpha)
+                model.policy.alpha = torch.as_tensor(alpha, dtype=torch.float32)
             save_policy(out, model, vn, cfg)
         res, vals = _validate(args.task, policy_spec(out, "bc"), args.eval_episodes)
         res["alpha"] = alpha
         tried.append((res, vals))
-        print(f"validation bc (alpha {alpha:g}): {m} {res['target_mean']:.4f} ± "
+        print(f"validation bc (alpha {alpha}): {m} {res['target_mean']:.4f} ± "
               f"{res['target_ci']:.4f}, exceedance {res['exceedance']}", flush=True)
     ok = [i for i, (r, _) in enumerate(tried) if r["max_exceedance"] <= args.select_limit]
     pick = (min(ok, key=lambda i: tried[i][0]["target_mean"]) if ok
@@ -158,11 +172,11 @@ def main(argv: list[str] | None = None) -> int:
     res, vals = tried[pick]
     if args.force:
         with torch.no_grad():
-            model.policy.alpha.fill_(res["alpha"])
+            model.policy.alpha = torch.as_tensor(res["alpha"], dtype=torch.float32)
         save_policy(out, model, vn, cfg)
     meta["validation"] = {"bc": res, "alphas": [r for r, _ in tried],
                           "select_limit": args.select_limit}
-    print(f"selected alpha {res['alpha']:g}: {m} {res['target_mean']:.4f}, max exceedance "
+    print(f"selected alpha {res['alpha']}: {m} {res['target_mean']:.4f}, max exceedance "
           f"{res['max_exceedance']:.4f}", flush=True)
     for fam in [f for f in args.compare.split(",") if f]:
         r2, v2 = _validate(args.task, make_spec(fam, tuned[fam]["params"]), args.eval_episodes)
