@@ -55,7 +55,7 @@ from ride_env.envs.tasks import RideTask, make_task
 
 __all__ = ["FitHistory", "ImitationData", "build_model", "fit_policy", "force_policy_class",
            "imitation_scenarios", "load_oracle_chunks", "rate_map", "record_observations",
-           "save_policy"]
+           "save_policy", "set_policy_alpha"]
 
 FloatArray = NDArray[np.float64]
 Scenarios = Sequence[tuple[int, Mapping[str, Any]]]
@@ -446,3 +446,25 @@ def save_policy(out_dir: str | Path, model: Any, vecnormalize: Any, config: Any,
     if meta is not None or not (out / "meta.json").exists():
         atomic_write_json(out / "meta.json", dict(meta or {}))
     return out
+
+
+def set_policy_alpha(policy_dir: str | Path, alpha: float | Sequence[float]) -> None:
+    """Replace the ``alpha`` of a saved force policy (``policy.safetensors``; a scalar or
+    one value per damper: the share of the network's force added to the residual base's),
+    written atomically; refits nothing."""
+    import torch
+    from safetensors.torch import load_file, save_file
+
+    wf = Path(policy_dir) / "policy.safetensors"
+    state = load_file(wf, device="cpu")
+    if "alpha" not in state:
+        raise ValueError(f"{wf}: no 'alpha' tensor (not a force policy)")
+    a = torch.as_tensor(alpha, dtype=state["alpha"].dtype)
+    n_act = state["c_min"].shape[0]
+    if a.ndim > 1 or (a.ndim == 1 and a.shape[0] != n_act) or not torch.isfinite(a).all():
+        raise ValueError(f"alpha={alpha!r}: a finite number or {n_act} of them (one per "
+                         f"damper)")
+    state["alpha"] = a
+    tmp = wf.with_name(wf.name + ".tmp")
+    save_file(state, str(tmp))
+    tmp.replace(wf)

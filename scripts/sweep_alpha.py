@@ -25,25 +25,11 @@ from pathlib import Path
 import numpy as np
 
 from agents.evaluation import paired_change, rollout, summarize
+from agents.imitation import set_policy_alpha as set_alpha
 from agents.policies import policy_spec
 from agents.tuning import load_tuned, make_spec
 from ride_env.envs import validation_scenarios
 from ride_env.envs.tasks import TASKS
-
-
-def set_alpha(policy_dir: Path, alpha: float | list[float]) -> None:
-    """Write ``alpha`` (scalar or one per damper) into the directory's weights."""
-    import torch
-    from safetensors.torch import load_file, save_file
-
-    wf = policy_dir / "policy.safetensors"
-    state = load_file(wf, device="cpu")
-    if "alpha" not in state:
-        raise ValueError(f"{wf}: no 'alpha' tensor (not a force policy)")
-    state["alpha"] = torch.as_tensor(alpha, dtype=state["alpha"].dtype)
-    tmp = wf.with_suffix(".tmp")
-    save_file(state, str(tmp))
-    tmp.replace(wf)
 
 
 def main(argv: list[str] | None = None) -> int:

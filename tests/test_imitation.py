@@ -217,3 +217,38 @@ def test_a_learned_policy_resets_its_stateful_base() -> None:
 class _ZeroModel:
     def predict(self, x, deterministic=True):
         return np.zeros((x.shape[0], 1), dtype=np.float32), None
+
+
+def test_alpha_per_damper_keeps_the_base_law_where_it_is_zero(tmp_path) -> None:
+    """A force residual with alpha 0 on the seat and 1 elsewhere commands the seat's base
+    action (wherever the stroke rate is not clamped) and the others' clone; the per-damper
+    alpha survives saving and loading."""
+    from agents.imitation import set_policy_alpha
+    from agents.policies import load_policy
+
+    cfg = _config(env="AllDampers")
+    task = cfg.make_task()
+    params = load_tuned()["AllDampers"]["controllers"]["clipped_iso_lqr"]["params"]
+    res = {"family": "clipped_iso_lqr", "params": params, "scale": 2.0}
+    cfg = _config(env="AllDampers", residual=res)
+    scen = imitation_scenarios(2, task, seed_base=6000)
+    acts, _ = record_actions(task, make_spec("passive"), scen)
+    data = record_observations(task, acts, scen, residual=res)
+    model, vn = build_model(cfg, force=True)
+    fit_policy(model, vn, data.obs, data.actions, base=data.base, scale=2.0, epochs=2,
+               batch_size=256, task=task)
+    out = save_policy(tmp_path / "bc", model, vn, cfg)
+    set_policy_alpha(out, [0.0, 1.0, 1.0, 1.0])
+    with pytest.raises(ValueError, match="one per"):
+        set_policy_alpha(out, [0.0, 1.0])
+    pol = load_policy(out).model
+    np.testing.assert_array_equal(pol.alpha.numpy(), [0.0, 1.0, 1.0, 1.0])
+    x = vn.normalize_obs(data.obs.reshape(-1, data.obs.shape[2]))
+    r = pol.predict(x, deterministic=True)[0]
+    import torch
+
+    rate = pol.rate(torch.as_tensor(x)).detach().numpy()
+    free = np.abs(rate[:, 0]) >= float(pol.rate_eps[0]) * 1.001
+    assert free.mean() > 0.9
+    np.testing.assert_allclose(r[free, 0], 0.0, atol=1e-5)  # the residual is zero
+    assert np.abs(r[:, 1:]).max() > 1e-3
