@@ -187,6 +187,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{r2['max_exceedance']:.4f}; bc vs it {100 * ch['mean']:+.2f} ± "
               f"{100 * ch['ci']:.2f} %", flush=True)
     meta["training_wall_s"] = train_wall
+    meta["selection_wall_s"] = time.perf_counter() - t_start - train_wall  # validation
     (out / "meta.json").write_text(json.dumps(meta, indent=1, default=float))
     return 0
 
