@@ -24,6 +24,12 @@ factor's log10 per member (:meth:`agents.iso_lqr.ClippedISOLQR.severity_feature`
 information the adaptive law has and the instantaneous observation lacks (a memory of
 the road's roughness).
 
+With ``history: k`` (and ``history_stride: s``, default 1) the policy also observes a
+frame stack of its past observations, ``õ = [o_t, o_{t−s}, …, o_{t−ks}, (s,) a_base]``
+(each the env's observation at that control step; at an episode's start the missing past
+is the first observation repeated, as in SB3's ``VecFrameStack``): a memory of any
+base, kept per member and reset with the policy.
+
 :class:`ResidualVecEnv` is the training-time wrapper (an SB3 ``VecEnvWrapper`` around
 :class:`ride_env.envs.sb3.RideSB3VecEnv`); :class:`ResidualAction` is the same arithmetic
 for deployment (used by :class:`agents.policies.LearnedPolicy`).
@@ -52,7 +58,7 @@ STATEFUL_FAMILIES = ("adaptive_iso_lqr",)
 
 def check_residual(spec: Mapping[str, Any]) -> dict[str, Any]:
     """Validate ``{"family": ..., "params": {...}, "scale": s}``; returns a clean copy."""
-    allowed = {"family", "params", "scale", "severity"}
+    allowed = {"family", "params", "scale", "severity", "history", "history_stride"}
     bad = [k for k in spec if k not in allowed]
     if bad:
         raise ValueError(f"residual.{bad[0]} is not allowed; allowed: {', '.join(sorted(allowed))}")
@@ -78,6 +84,15 @@ def check_residual(spec: Mapping[str, Any]) -> dict[str, Any]:
     out = {"family": fam, "params": dict(params), "scale": float(scale)}
     if severity:  # written only when on, so that older policy files read the same
         out["severity"] = True
+    for key, lo, hi in (("history", 0, 32), ("history_stride", 1, 100)):
+        v = spec.get(key, lo)
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+            raise ValueError(f"residual.{key}={v!r} is not allowed; must be an integer in "
+                             f"[{lo}, {hi}]")
+        if v != lo:
+            out[key] = v
+    if "history_stride" in out and "history" not in out:
+        raise ValueError("residual.history_stride needs residual.history >= 1")
     return out
 
 
@@ -91,15 +106,41 @@ class ResidualAction:
         self.base = make_spec(self.spec["family"], self.spec["params"]).build(core)
         self.scale = self.spec["scale"]
         self.n_act = core.n_act
-        self.stateful = self.spec["family"] in STATEFUL_FAMILIES
         self.severity = bool(self.spec.get("severity", False))
+        self.history = int(self.spec.get("history", 0))
+        self.history_stride = int(self.spec.get("history_stride", 1))
+        #: the policy's observation has a state (a stateful base or a frame stack)
+        self.stateful = self.spec["family"] in STATEFUL_FAMILIES or self.history > 0
         #: entries the policy observes beyond the env's observation
-        self.extra_dim = self.n_act + (1 if self.severity else 0)
+        self.extra_dim = (self.n_act + (1 if self.severity else 0)
+                          + self.history * core.obs_dim)
         self._feature: NDArray[np.float32] | None = None
+        #: past observations, newest first (n, history·stride, obs_dim); NaN: none yet
+        self._past: NDArray[np.float32] | None = None
 
     def reset(self, mask: ArrayLike | None = None) -> None:
-        """Clear the base's state (all members, or those where ``mask`` is true)."""
+        """Clear the base's state and the frame stack (all members, or those where
+        ``mask`` is true)."""
         self.base.reset(mask)
+        if self._past is not None:
+            if mask is None:
+                self._past = None
+            else:
+                self._past[np.asarray(mask, dtype=bool)] = np.nan
+
+    def _frames(self, o: NDArray[np.float32]) -> NDArray[np.float32]:
+        """The stacked past observations (n, history·obs_dim) for observations ``o``,
+        then ``o`` pushed onto the stack (once per control step)."""
+        n, d = o.shape
+        depth = self.history * self.history_stride
+        if self._past is None or self._past.shape[0] != n:
+            self._past = np.full((n, depth, d), np.nan, dtype=np.float32)
+        fresh = np.isnan(self._past[:, 0, 0])
+        self._past[fresh] = o[fresh, None, :]
+        s = self.history_stride
+        out = self._past[:, s - 1::s].reshape(n, -1).copy()
+        self._past = np.concatenate([o[:, None, :], self._past[:, :-1]], axis=1)
+        return out
 
     def base_action(self, obs: ArrayLike, config_index: ArrayLike | None = None
                     ) -> NDArray[np.float32]:
@@ -111,9 +152,12 @@ class ResidualAction:
         return a
 
     def augment(self, obs: ArrayLike, a_base: ArrayLike) -> NDArray[np.float32]:
-        """õ = [o, (severity,) a_base] (n, obs_dim + extra_dim) float32; the severity is
-        the one of the last :meth:`base_action` call."""
+        """õ = [o, (past frames,) (severity,) a_base] (n, obs_dim + extra_dim) float32;
+        the severity is the one of the last :meth:`base_action` call; with a frame stack
+        ``o`` is pushed onto it (call once per control step, with the whole batch)."""
         parts = [np.asarray(obs, dtype=np.float32)]
+        if self.history:
+            parts.append(self._frames(parts[0]))
         if self.severity:
             if self._feature is None or self._feature.shape[0] != parts[0].shape[0]:
                 raise RuntimeError("augment needs the base_action of the same batch first")

@@ -75,6 +75,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--severity", action="store_true",
                     help="residual on adaptive_iso_lqr: also observe its road-severity "
                          "estimate (agents.residual)")
+    ap.add_argument("--history", type=int, default=0,
+                    help="residual: a frame stack of this many past observations")
+    ap.add_argument("--history-stride", type=int, default=1,
+                    help="control steps between the stacked observations")
     ap.add_argument("--net-arch", type=int, nargs="+", default=[256, 256])
     ap.add_argument("--epochs", type=int, default=40)
     ap.add_argument("--batch-size", type=int, default=1024)
@@ -113,6 +117,10 @@ def main(argv: list[str] | None = None) -> int:
         residual = {"family": args.residual, "params": params, "scale": args.scale}
         if args.severity:
             residual["severity"] = True
+        if args.history:
+            residual["history"] = args.history
+            if args.history_stride != 1:
+                residual["history_stride"] = args.history_stride
     base_cfg = load_train_config(default_config_path(args.task))
     raw = base_cfg.to_dict()
     raw["env_kwargs"] = {**raw["env_kwargs"], "full_state": True, "observation_version": 1}

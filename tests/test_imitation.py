@@ -252,3 +252,41 @@ def test_alpha_per_damper_keeps_the_base_law_where_it_is_zero(tmp_path) -> None:
     assert free.mean() > 0.9
     np.testing.assert_allclose(r[free, 0], 0.0, atol=1e-5)  # the residual is zero
     assert np.abs(r[:, 1:]).max() > 1e-3
+
+
+def test_the_frame_stack_is_the_past_observations() -> None:
+    """residual.history: the stacked entries at step t are the observations at t − s and
+    t − 2s (the first observation where the episode has no such past), and a reset by
+    mask starts only those members' stacks afresh."""
+    from agents.residual import ResidualAction, check_residual
+
+    cfg = _config()
+    task = cfg.make_task()
+    params = load_tuned()["SeatDamper"]["controllers"]["clipped_iso_lqr"]["params"]
+    res = {"family": "clipped_iso_lqr", "params": params, "scale": 2.0, "history": 2,
+           "history_stride": 3}
+    scen = imitation_scenarios(2, task, seed_base=5000)
+    acts, _ = record_actions(task, make_spec("passive"), scen)
+    data = record_observations(task, acts, scen, residual=res)
+    core = RideBatch(task, 2)
+    d = core.obs_dim
+    assert data.obs.shape[2] == 3 * d + 1
+    o = data.obs[:, :, :d]
+    steps = np.arange(o.shape[1])
+    for j, lag in ((1, 3), (2, 6)):
+        np.testing.assert_array_equal(data.obs[:, :, j * d:(j + 1) * d],
+                                      o[:, np.maximum(steps - lag, 0)])
+    np.testing.assert_array_equal(data.obs[:, :, -1:], data.base)
+    ra = ResidualAction(core, res)
+    x = [np.full((2, d), float(k), dtype=np.float32) for k in range(3)]
+    for k in range(2):
+        ra.augment(x[k], ra.base_action(x[k]))
+    ra.reset(np.array([False, True]))
+    out = ra.augment(x[2], ra.base_action(x[2]))
+    # member 0: the past is [1, 0] → lags 3 and 6 both before its start: 0; member 1: fresh
+    np.testing.assert_array_equal(out[0, d:3 * d], 0.0)
+    np.testing.assert_array_equal(out[1, d:3 * d], 2.0)
+    assert ra.extra_dim == 2 * d + 1 and ra.stateful
+    for bad in ({"history": -1}, {"history": 1.5}, {"history_stride": 2}):
+        with pytest.raises(ValueError, match=r"residual\.history"):
+            check_residual({"family": "passive", **bad})
