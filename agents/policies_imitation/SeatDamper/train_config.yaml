@@ -34,10 +34,12 @@ hyperparams:
   clip_range: 0.2
   ent_coef: 0.0
 residual:
-  family: clipped_iso_lqr
+  family: adaptive_iso_lqr
   params:
-    rho: 0.3
-    q_stroke: [0.1]
+    rho: 0.001
+    q_stroke: [0.05]
     w_x: 1.0
     road_pole_hz: 0.02
+    q_stroke_gain: 0.3
   scale: 2.0
+  severity: true
