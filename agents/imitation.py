@@ -250,7 +250,8 @@ class FitHistory:
     best_epoch: int
 
 
-def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, scale: float) -> Any:
+def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, _ow: Any,
+          scale: float) -> Any:
     import torch
 
     a_hat = base + scale * pred
@@ -262,16 +263,19 @@ def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, scale: float
     return (weight * err * err + over * over).mean()
 
 
-def _force_loss(pred: Any, target: Any, side: Any, weight: Any, sw: Any, _scale: float
-                ) -> Any:
+def _force_loss(pred: Any, target: Any, side: Any, weight: Any, sw: Any, ow: Any,
+                _scale: float) -> Any:
     """Force-space loss: (f̂ − f*)² with f̂ = ``weight`` (a residual base's force) +
     ``pred``, one-sided (only f̂ short of f* on ``side``) where the target coefficient
-    is saturated (``side`` = ±1; 0: interior), times the sample weights ``sw``."""
+    is saturated (``side`` = ±1; 0: interior), times the sample weights ``sw``, and
+    times 1 + |ow| where f̂ is softer than f* (err·ow < 0; ``ow`` = k·sign(Δ̇) near an end
+    stop while the stroke moves outward, else 0: :func:`fit_policy`'s end_stop_weight)."""
     import torch
 
     err = pred + weight - target  # weight: the residual base's force (0 without)
     short = torch.relu(-side * err)
-    return (sw * torch.where(side == 0, err * err, short * short)).mean()
+    soft = 1.0 + torch.where(err * ow < 0, ow.abs(), torch.zeros_like(ow))
+    return (sw * soft * torch.where(side == 0, err * err, short * short)).mean()
 
 
 def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike, *,
@@ -280,6 +284,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
                batch_size: int = 1024, learning_rate: float = 1e-3,
                holdout_episodes: int = 0, seed: int = 0,
                task: RideTask | str | None = None, stroke_weight: float = 0.0,
+               end_stop_weight: float = 0.0, end_stop_from: float = 0.7,
                log: Callable[[str], None] | None = None) -> FitHistory:
     """Regress the deterministic action of ``model``'s policy on ``target``.
 
@@ -302,6 +307,11 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
             ``base``, the network learns the force beyond the base action's.
         stroke_weight: force policies only: sample weight 1 + k·(|Δ|/limit)² per damper
             (Δ its stroke), so that the oracle's behaviour near the end stops counts more.
+        end_stop_weight, end_stop_from: force policies only: a one-sided weight near the
+            end stops: where |Δ| is beyond ``end_stop_from`` × the usable stroke and moving
+            outward (Δ·Δ̇ > 0), a force softer than the oracle's (less dissipation, more
+            stroke) costs 1 + ``end_stop_weight`` times as much as a stiffer one, so that
+            the clone's errors there spend no stroke.
     """
     import torch
 
@@ -327,6 +337,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
 
 
     sw = np.ones_like(t)  # sample weights of the force loss
+    ow = np.zeros_like(t)  # one-sided end-stop weights (signed by the stroke rate)
     pol = model.policy
     force = isinstance(pol, force_policy_class())
     loss_fn = _loss
@@ -372,6 +383,11 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
             u = np.abs(o.astype(np.float64) @ S.T) / lim
             sw = (1.0 + stroke_weight * u * u).astype(np.float32)
         sgn = np.sign(rate)
+        if end_stop_weight > 0.0:
+            lim = np.array([d.stroke_limit_m for d in task.dampers])
+            stroke = o.astype(np.float64) @ S.T  # m
+            out_ = (np.abs(stroke) > end_stop_from * lim) & (stroke * rate > 0)
+            ow = (float(end_stop_weight) * out_ * sgn).astype(np.float32)
         side = np.where(t >= _SATURATED, sgn, np.where(t <= -_SATURATED, -sgn, 0.0))
         t = f_star.astype(np.float32)  # the targets become forces
         b = side.astype(np.float32)    # ... and "base" the saturation side
@@ -380,9 +396,9 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
     def tensors(sl: slice) -> tuple[Any, ...]:
         x = vecnormalize.normalize_obs(o[sl].reshape(-1, o.shape[2])).astype(np.float32)
         return (torch.as_tensor(x), *(torch.as_tensor(v[sl].reshape(-1, t.shape[2]))
-                                      for v in (t, b, w, sw)))
+                                      for v in (t, b, w, sw, ow)))
 
-    x_tr, y_tr, b_tr, w_tr, sw_tr = tensors(slice(0, n_tr))
+    x_tr, y_tr, b_tr, w_tr, sw_tr, ow_tr = tensors(slice(0, n_tr))
     val = tensors(slice(n_tr, n_ep)) if holdout_episodes else None
     pol.set_training_mode(True)
 
@@ -407,7 +423,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
         for i in range(0, x_tr.shape[0], int(batch_size)):
             idx = perm[i:i + int(batch_size)]
             loss = loss_fn(actor(x_tr[idx]), y_tr[idx], b_tr[idx], w_tr[idx], sw_tr[idx],
-                           scale)
+                           ow_tr[idx], scale)
             opt.zero_grad()
             loss.backward()
             opt.step()

@@ -91,6 +91,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="the force-feedback policy (agents.imitation.force_policy_class)")
     ap.add_argument("--stroke-weight", type=float, default=0.0,
                     help="force policy: sample weight 1 + k (|stroke|/limit)^2")
+    ap.add_argument("--end-stop-weight", type=float, default=0.0,
+                    help="force policy: one-sided weight of a too-soft force near an end "
+                         "stop moving outward (agents.imitation.fit_policy)")
+    ap.add_argument("--end-stop-from", type=float, default=0.7,
+                    help="... beyond this fraction of the usable stroke")
     ap.add_argument("--alphas", default="1",
                     help="comma-separated alphas (share of the network's force) tried on "
                          "the validation roads; the best within --select-limit is kept; "
@@ -145,6 +150,8 @@ def main(argv: list[str] | None = None) -> int:
                       batch_size=args.batch_size, learning_rate=args.lr,
                       holdout_episodes=args.holdout_episodes, seed=args.seed, task=task,
                       stroke_weight=args.stroke_weight,
+                      end_stop_weight=args.end_stop_weight,
+                      end_stop_from=args.end_stop_from,
                       log=lambda s: print(s, flush=True))
     out = Path(args.out)
     meta = {"policy_class": "ForcePolicy" if args.force else cfg.policy,

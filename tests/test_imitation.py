@@ -290,3 +290,19 @@ def test_the_frame_stack_is_the_past_observations() -> None:
     for bad in ({"history": -1}, {"history": 1.5}, {"history_stride": 2}):
         with pytest.raises(ValueError, match=r"residual\.history"):
             check_residual({"family": "passive", **bad})
+
+
+def test_the_end_stop_weight_is_one_sided() -> None:
+    """Near an end stop moving outward (ow = k·sign(Δ̇)), a force softer than the
+    oracle's (|f̂| < |f*|) costs (1 + k)·err², a stiffer one err²; elsewhere (ow = 0)
+    both cost err²."""
+    torch = pytest.importorskip("torch")
+    from agents.imitation import _force_loss
+
+    target = torch.tensor([[1.0], [1.0], [-1.0], [-1.0], [1.0]])
+    pred = torch.tensor([[0.5], [1.5], [-0.5], [-1.5], [0.5]])  # soft, stiff, soft, stiff
+    zero = torch.zeros_like(target)
+    ow = torch.tensor([[4.0], [4.0], [-4.0], [-4.0], [0.0]])
+    per = [float(_force_loss(pred[i:i + 1], target[i:i + 1], zero[i:i + 1], zero[i:i + 1],
+                             torch.ones(1, 1), ow[i:i + 1], 1.0)) for i in range(5)]
+    np.testing.assert_allclose(per, [5 * 0.25, 0.25, 5 * 0.25, 0.25, 0.25])
