@@ -69,19 +69,24 @@ def test_same_seed_same_actions_same_trajectory():
     assert not np.array_equal(a[0], c[0])
 
 
-def test_vector_env_equals_single_envs_in_lockstep_with_next_step_autoreset():
+@pytest.mark.parametrize("mode", list(gym.vector.AutoresetMode))
+def test_vector_env_equals_single_envs_in_lockstep_in_every_autoreset_mode(mode):
+    """The native vector env against Gymnasium's SyncVectorEnv of single envs, in each of
+    Gymnasium's three autoreset modes (next step: the default; same step: with
+    ``final_obs``/``final_info``; disabled: ended members reset by ``reset_mask``)."""
     n, steps = 3, 25
     kw = dict(SHORT, sensor_noise=0.02)
+    extra = {} if mode is gym.vector.AutoresetMode.NEXT_STEP else {"autoreset_mode": mode}
     vec = gym.make_vec("ride_env/CabDampers-v0", num_envs=n,
-                       vectorization_mode="vector_entry_point", **kw)
+                       vectorization_mode="vector_entry_point", **kw, **extra)
     ref = gym.vector.SyncVectorEnv([lambda: RideEnv("CabDampers", **kw) for _ in range(n)],
-                                   autoreset_mode=gym.vector.AutoresetMode.NEXT_STEP)
-    assert vec.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP
+                                   autoreset_mode=mode)
+    assert vec.metadata["autoreset_mode"] == mode == vec.autoreset_mode
     o1, _ = vec.reset(seed=11)
     o2, _ = ref.reset(seed=11)
     np.testing.assert_allclose(o1, o2, rtol=1e-6, atol=1e-7)
     rng = np.random.default_rng(1)
-    n_trunc = 0
+    n_trunc = n_final = 0
     for _ in range(steps):
         a = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
         r1 = vec.step(a)
@@ -90,8 +95,36 @@ def test_vector_env_equals_single_envs_in_lockstep_with_next_step_autoreset():
         np.testing.assert_allclose(r1[1], r2[1], rtol=1e-6, atol=1e-9)
         np.testing.assert_array_equal(r1[2], r2[2])
         np.testing.assert_array_equal(r1[3], r2[3])
+        assert ("final_obs" in r1[4]) == ("final_obs" in r2[4])
+        if "final_obs" in r2[4]:
+            np.testing.assert_array_equal(r1[4]["_final_obs"], r2[4]["_final_obs"])
+            for i in np.flatnonzero(r2[4]["_final_obs"]):
+                np.testing.assert_allclose(r1[4]["final_obs"][i], r2[4]["final_obs"][i],
+                                           rtol=1e-6, atol=1e-7)
+                np.testing.assert_allclose(r1[4]["final_info"]["a_v_m_s2"][i],
+                                           r2[4]["final_info"]["a_v_m_s2"][i], rtol=1e-9)
+                n_final += 1
         n_trunc += int(r1[3].sum())
+        if mode is gym.vector.AutoresetMode.DISABLED and r1[3].any():
+            mask = r1[3].copy()
+            o1, _ = vec.reset(options={"reset_mask": mask})
+            o2, _ = ref.reset(options={"reset_mask": mask})
+            np.testing.assert_allclose(o1[mask], o2[mask], rtol=1e-6, atol=1e-7)
     assert n_trunc == 2 * n  # two autoresets of every member were compared
+    assert n_final == (2 * n if mode is gym.vector.AutoresetMode.SAME_STEP else 0)
+
+
+def test_vector_env_with_autoreset_disabled_refuses_to_step_an_ended_member():
+    vec = gym.make_vec("ride_env/SeatDamper-v0", num_envs=2,
+                       autoreset_mode=gym.vector.AutoresetMode.DISABLED, **SHORT)
+    vec.reset(seed=0)
+    for _ in range(10):
+        trunc = vec.step(np.zeros((2, 1), np.float32))[3]
+    assert trunc.all()
+    with pytest.raises(gym.error.ResetNeeded, match=r"members \[0, 1\] have ended.*reset_mask"):
+        vec.step(np.zeros((2, 1), np.float32))
+    with pytest.raises(ValueError, match="autoreset_mode must be one of"):
+        gym.make_vec("ride_env/SeatDamper-v0", num_envs=2, autoreset_mode="sometimes")
 
 
 def test_sb3_vecenv_equals_dummy_vec_env_in_lockstep_with_same_step_autoreset():
@@ -158,7 +191,7 @@ def test_reset_options_fix_the_scenario_and_bad_options_are_named():
         env.reset(options={"speed": 3})
     with pytest.raises(ValueError, match="road='mud' is not allowed"):
         env.reset(options={"road": "mud"})
-    with pytest.raises(TypeError, match=r"unknown environment argument 'episode_len'.*Did you "
+    with pytest.raises(TypeError, match=r"unexpected keyword argument 'episode_len'.*Did you "
                                          "mean 'episode_s'"):
         RideEnv("SeatDamper", episode_len=3)
     scen = evaluation_scenarios(12)

@@ -133,7 +133,7 @@ def test_static_equilibrium_is_checked():
 
 
 def test_unknown_env_kwarg_is_a_type_error_with_a_hint():
-    with pytest.raises(TypeError, match=r"unknown environment argument 'contrl_hz'.*allowed: "
+    with pytest.raises(TypeError, match=r"unexpected keyword argument 'contrl_hz'.*allowed: "
                                         r".*Did you mean 'control_hz'"):
         gym.make("ride_env/SeatDamper-v1", contrl_hz=50)
     with pytest.raises(TypeError, match="frameskip"):

@@ -230,8 +230,13 @@ class RideEnv(gym.Env[np.ndarray, np.ndarray]):
 
 class RideVectorEnv(VectorEnv):
     __doc__ = ("Native batched version of :class:`RideEnv` (Gymnasium ``VectorEnv``): one "
-               "batched simulation of ``num_envs`` environments, next-step autoreset, its "
-               "own time limit (truncation after ``episode_s``).\n" + _MANUAL)
+               "batched simulation of ``num_envs`` environments, its own time limit "
+               "(truncation after ``episode_s``), next-step autoreset by default; "
+               "``autoreset_mode=AutoresetMode.SAME_STEP`` (ended members reset in the same "
+               "step, their last observation and info in ``info['final_obs']`` and "
+               "``info['final_info']``, as Gymnasium's ``SyncVectorEnv``) and ``DISABLED`` "
+               "(reset ended members with ``reset(options={'reset_mask': mask})``) are "
+               "also available.\n" + _MANUAL)
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": [],
                                           "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -242,9 +247,17 @@ class RideVectorEnv(VectorEnv):
 
     def __init__(self, num_envs: int = 1, task: str | RideTask = "SeatDamper",
                  render_mode: str | None = None, *, backend: str = "auto",
-                 max_episode_steps: int | None = None, **kwargs: Any) -> None:
+                 max_episode_steps: int | None = None,
+                 autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+                 **kwargs: Any) -> None:
         if render_mode is not None:
             raise ValueError("RideVectorEnv does not render; render a single RideEnv")
+        try:
+            mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            raise ValueError(f"autoreset_mode must be one of "
+                             f"{', '.join(m.value for m in AutoresetMode)} (an AutoresetMode), "
+                             f"got {autoreset_mode!r}") from None
         if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer) \
                 or num_envs < 1:
             raise ValueError(f"num_envs must be >= 1 (a whole number), got {num_envs!r}")
@@ -259,7 +272,8 @@ class RideVectorEnv(VectorEnv):
             if max_episode_steps < self.task.episode_steps:
                 self.task = make_task(self.task,
                                       episode_s=int(max_episode_steps) / self.task.control_hz)
-        self.autoreset_mode = AutoresetMode.NEXT_STEP
+        self.autoreset_mode = mode
+        self.metadata = {**self.metadata, "autoreset_mode": mode}
         self.num_envs = int(num_envs)
         self.core = RideBatch(self.task, self.num_envs, backend=backend)
         n = self.core.n_act
@@ -312,6 +326,10 @@ class RideVectorEnv(VectorEnv):
                               "envs.reset(seed=...) first")
         a = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, -1).copy()
         resetting = np.flatnonzero(self._autoreset)
+        if resetting.size and self.autoreset_mode is AutoresetMode.DISABLED:
+            raise ResetNeeded(f"members {resetting.tolist()} have ended and autoreset_mode is "
+                              f"DISABLED: reset them with envs.reset(options={{'reset_mask': "
+                              f"mask}}) before the next step")
         if resetting.size:  # next-step autoreset: these members' actions are ignored
             a[resetting] = 0.0
         obs, rew, trunc, info = self.core.step(a, self._rngs, active=~self._autoreset)
@@ -323,7 +341,19 @@ class RideVectorEnv(VectorEnv):
                 continue
             d = {k: v[i] for k, v in info.items()}
             d.update(self.core.scenario_of(i))
+            if trunc[i] and self.autoreset_mode is AutoresetMode.SAME_STEP:
+                infos = self._add_info(infos, {"final_obs": obs[i].copy(), "final_info": d}, i)
+                continue  # its info is the reset's, added below
             infos = self._add_info(infos, d, i)
+        if self.autoreset_mode is AutoresetMode.SAME_STEP:
+            ended = np.flatnonzero(trunc)
+            if ended.size:
+                o = self.core.reset(list(ended), [self._rngs[i] for i in ended],
+                                    [None] * ended.size)
+                obs[ended] = o
+                for i in ended:
+                    infos = self._add_info(infos, self.core.scenario_of(int(i)), int(i))
+            return obs, rew, term, trunc, infos
         if resetting.size:
             o = self.core.reset(list(resetting), [self._rngs[i] for i in resetting],
                                 [None] * resetting.size)

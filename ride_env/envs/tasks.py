@@ -290,9 +290,12 @@ def make_task(task: str | RideTask, **changes: Any) -> RideTask:
             import difflib
 
             hint = difflib.get_close_matches(bad[0], sorted(names), n=1)
-            raise TypeError(f"unknown environment argument {bad[0]!r}; allowed: "
-                             f"{', '.join(sorted(names))}"
-                             + (f". Did you mean {hint[0]!r}?" if hint else ""))
+            # Python's own wording ("got an unexpected keyword argument 'x'"): clients such as
+            # torchrl's GymEnv recognise it and retry without their optional arguments.
+            raise TypeError(f"make_task() got an unexpected keyword argument {bad[0]!r} "
+                            f"(unknown environment argument); allowed: "
+                            f"{', '.join(sorted(names))}"
+                            + (f". Did you mean {hint[0]!r}?" if hint else ""))
         if isinstance(changes.get("overrides"), Mapping):  # as a train config writes it
             changes["overrides"] = tuple(changes["overrides"].items())
         for key in ("roads", "loads", "dampers", "speed_range_m_s", "overrides", "events",
