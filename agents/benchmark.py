@@ -55,7 +55,7 @@ from agents.evaluation import (
 from agents.policies import IMITATION_LABEL, imitation_policies, policy_spec, shipped_policies
 from agents.tuning import controller_specs, load_tuned, make_spec
 from ride_env import iso2631
-from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
+from ride_env._io import atomic_write_json, atomic_write_text, safe_filename, to_jsonable
 from ride_env.envs.scenarios import EVAL_SEED_BASE, evaluation_scenarios
 from ride_env.envs.tasks import TASKS, RideTask, make_task
 from ride_env.metrics import EXCEEDANCE, ISO_METRICS, STROKE_PEAK_RATIO, VDV_Z, metric
@@ -133,7 +133,7 @@ def _spec_key(task: RideTask, spec: ControllerSpec, episodes: int) -> str:
 def _evaluate(task: RideTask, spec: ControllerSpec, scen: list, cache: Path | None,
               fresh: bool) -> dict[str, Any]:
     key = _spec_key(task, spec, len(scen))
-    path = cache / f"{task.name}_{key}.json" if cache else None
+    path = cache / f"{safe_filename(task.name)}_{key}.json" if cache else None
     if path is not None and path.exists() and not fresh:
         try:
             cached = json.loads(path.read_text())
@@ -345,9 +345,9 @@ def _plots(results: Sequence[Mapping[str, Any]], out: Path) -> list[Path]:
 
     paths = []
     for res in results:
-        paths.append(plot_bars(res, out / f"bars_{res['task']}.png"))
-        paths.append(plot_spectra(res, out / f"spectra_{res['task']}.png"))
-        paths.append(plot_bump(res, out / f"bump_{res['task']}.png", BUMP))
+        paths.append(plot_bars(res, out / f"bars_{safe_filename(res['task'])}.png"))
+        paths.append(plot_spectra(res, out / f"spectra_{safe_filename(res['task'])}.png"))
+        paths.append(plot_bump(res, out / f"bump_{safe_filename(res['task'])}.png", BUMP))
     return paths
 
 

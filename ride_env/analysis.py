@@ -88,6 +88,10 @@ class RideMetrics:
     trailer_vertical_band_rms: np.ndarray
     response: FrequencyResponse = field(repr=False)
     road_psd_m2_per_hz: np.ndarray = field(repr=False)
+    #: True where the fifth wheel is conventional (a rigid joint): its stroke RMS is then
+    #: the deflection of the joint's penalty spring (nanometres), a constraint artefact
+    #: that reports and plots leave out
+    fifth_wheel_rigid: np.ndarray | None = None
 
     def psd(self, output: str) -> np.ndarray:
         """Response PSD |H|²·S_road of an output on the method's grid, (n_batch, n_f)."""
@@ -106,6 +110,8 @@ class RideMetrics:
                        "comfort": self.comfort[i]},
             "trailer": {A_WZ.key: float(self.trailer_a_wz[i])},
             "fifth_wheel_stroke_rms_m": float(self.fifth_wheel_stroke_rms_m[i]),
+            "fifth_wheel_rigid": (None if self.fifth_wheel_rigid is None
+                                  else bool(self.fifth_wheel_rigid[i])),
             "wheel_force_rms_N": (None if self.wheel_force_rms_N is None
                                   else [float(v) for v in self.wheel_force_rms_N[i]]),
         }
@@ -177,4 +183,6 @@ def ride_metrics(model: VehicleModel | VehicleConfig | Sequence[VehicleConfig],
         driver_vertical_band_rms=band(f, psd[:, 0], fc),
         driver_longitudinal_band_rms=band(f, psd[:, 1], fc),
         trailer_vertical_band_rms=band(f, psd[:, 2], fc),
-        response=resp, road_psd_m2_per_hz=s_road)
+        response=resp, road_psd_m2_per_hz=s_road,
+        fifth_wheel_rigid=(None if "fifth_wheel_rigid" not in model.params
+                           else np.asarray(model.params["fifth_wheel_rigid"]) > 0.5))

@@ -173,6 +173,8 @@ def resolve(cfg: VehicleConfig) -> dict[str, float]:
     fw_susp = o.fifth_wheel == "suspension"
     p["k_fifth_wheel"] = s.fifth_wheel_k_N_per_m.value if fw_susp else k_rigid
     p["c_fifth_wheel"] = s.fifth_wheel_c_N_s_per_m.value if fw_susp else 0.0
+    # 1.0: a conventional fifth wheel (a rigid joint, its "stroke" is the penalty spring's)
+    p["fifth_wheel_rigid"] = 0.0 if fw_susp else 1.0
     for n in range(1, 6):
         p[f"k_axle{n}"] = getattr(s, f"axle{n}_k_N_per_m").value
         p[f"c_axle{n}"] = getattr(s, f"axle{n}_c_N_s_per_m").value

@@ -11,6 +11,7 @@ up to 40,000 lb with a permit). The federal bridge formula is not checked.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -85,13 +86,15 @@ def _frame_rows(model: VehicleModel) -> np.ndarray:
     return np.stack(rows, axis=1)
 
 
-def check_equilibrium(st: StaticResult, names: tuple[str, ...] = (), rtol: float = 1e-6) -> None:
+def check_equilibrium(st: StaticResult, names: tuple[str, ...] = (), rtol: float = 1e-6,
+                      params: Mapping[str, np.ndarray] | None = None) -> None:
     """Refuse (``ValueError``) a static equilibrium that no vehicle has.
 
     Every axle load must be positive and finite and the axle loads must sum to the gross
     weight (within ``rtol``); otherwise the stiffness matrix is ill-conditioned or a
     parameter is far outside any physical range, and every later number would be
-    meaningless.
+    meaningless. With the model's resolved ``params``, the message names the parameters
+    that depart most from the nominal vehicle's.
     """
     loads = st.axle_load_N
     total = loads.sum(axis=1)
@@ -105,7 +108,38 @@ def check_equilibrium(st: StaticResult, names: tuple[str, ...] = (), rtol: float
             f"{who}: the static equilibrium is not physical (axle loads "
             + ", ".join(f"{v:.4g}" for v in loads[b]) + f" N sum to {total[b]:.6g} N, gross "
             f"weight {gross[b]:.6g} N; every load must be positive and they must sum to the "
-            "gross weight): a stiffness, mass or station is outside any physical range")
+            "gross weight): a stiffness, mass or station is outside any physical range"
+            + (_departures(params, b) if params else ""))
+
+
+def _departures(params: Mapping[str, np.ndarray], member: int, n: int = 3) -> str:
+    """The resolved model parameters of one batch member that depart most (by the log of
+    their ratio) from the nominal vehicle's: the likely cause of a failed check."""
+    from ride_env.config import load_config
+    from ride_env.model import build_model
+
+    nominal = build_model(load_config()).params
+    found = []
+    for key, ref in nominal.items():
+        if key not in params:
+            continue
+        a = float(np.asarray(ref, dtype=float).ravel()[0])
+        v = np.asarray(params[key], dtype=float)
+        if v.ndim != 1 or member >= v.shape[0]:
+            continue
+        x = float(v[member])
+        if a == x:
+            continue
+        if a > 0.0 and x > 0.0:
+            score = abs(np.log(x / a))
+        else:
+            score = np.inf
+        found.append((score, key, x, a))
+    if not found:
+        return ""
+    found.sort(key=lambda t: -t[0])
+    return ("; the model parameters furthest from the nominal vehicle's: "
+            + ", ".join(f"{k} = {x:.4g} (nominal {a:.4g})" for _, k, x, a in found[:n]))
 
 
 def static_analysis(model: VehicleModel, check: bool = True) -> StaticResult:
@@ -125,7 +159,7 @@ def static_analysis(model: VehicleModel, check: bool = True) -> StaticResult:
     res = StaticResult(X_m=X, axle_load_N=kt * z, gross_weight_N=gross,
                        frame_deflection_at_axle_m=frame)
     if check:
-        check_equilibrium(res, tuple(model.names))
+        check_equilibrium(res, tuple(model.names), params=model.params)
     return res
 
 

@@ -125,7 +125,8 @@ def test_static_equilibrium_is_checked():
     np.testing.assert_allclose(ok.axle_load_N.sum(axis=1), ok.gross_weight_N, rtol=1e-6)
     # within every parameter's sane range, but a structure no truck has
     bad = load_config(overrides={"rigid.k_N_per_m": 1.0})
-    with pytest.raises(ValueError, match="static equilibrium is not physical"):
+    with pytest.raises(ValueError, match=r"static equilibrium is not physical.*furthest from "
+                                         r"the nominal vehicle's: k_\w+ = 1 \(nominal 1\.6"):
         static_analysis(build_model(bad))
 
 
@@ -262,6 +263,9 @@ def test_sb3_get_attr_public_attributes():
     assert spec.id == "ride_env/SeatDamper-v0" and spec.max_episode_steps == 10
     single = gym.make(spec)
     assert single.unwrapped.task == env.task
+    assert env.get_attr("control_hz") == [100.0, 100.0]  # the task's settings
+    with pytest.raises(AttributeError, match=r"no attribute 'sim'; allowed: action_space"):
+        env.get_attr("sim")  # internals stay inside
 
 
 def test_gym_make_takes_overrides_as_a_train_config_writes_them():

@@ -179,3 +179,16 @@ def test_penalty_spring_modes_are_flagged_as_constraint_artefacts(nominal_model)
     report = analyze(load_config("nominal"), "exact")
     assert max(m["f_hz"] for m in report["modes"]) < 100.0
     assert report["constraint_modes_hz"] == pytest.approx(sorted(flagged))
+
+
+def test_a_rigid_fifth_wheels_stroke_is_flagged_and_left_out_of_the_report():
+    """The conventional (rigid) fifth wheel's 'stroke' is its penalty spring's nanometres."""
+    from ride_env.commands.analyze import analyze, format_report
+
+    rigid = analyze(load_config("nominal"), "exact")
+    assert rigid["fifth_wheel_rigid"] is True and rigid["fifth_wheel_stroke_rms_m"] < 1e-6
+    assert "fifth-wheel stroke RMS: none (a rigid fifth wheel" in format_report(rigid)
+    soft = analyze(load_config("adjusted_fifth_wheel"), "exact")
+    assert soft["fifth_wheel_rigid"] is False and soft["fifth_wheel_stroke_rms_m"] > 1e-4
+    mm = soft["fifth_wheel_stroke_rms_m"] * 1e3
+    assert f"fifth-wheel stroke RMS: {mm:.3f} mm" in format_report(soft)

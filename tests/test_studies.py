@@ -119,6 +119,28 @@ def test_reference_config(nominal):
     assert res.fifth_wheel_stroke_rms_m.min() > 1e-4  # a real suspension, not the penalty spring
 
 
+def test_rigid_fifth_wheel_points_are_flagged_and_left_out_of_the_stroke_plots(nominal,
+                                                                             tmp_path):
+    import json
+
+    from ride_env.plots.studies import plot_sweep
+
+    res = sweep(nominal, x="options.fifth_wheel=conventional,suspension", y=f"{K2}=4.1e5:7.6e5:2")
+    rigid = res.values["options.fifth_wheel"] == "conventional"
+    assert rigid.any() and not rigid.all()
+    np.testing.assert_array_equal(res.fifth_wheel_rigid, rigid)
+    assert res.fifth_wheel_stroke_rms_m[rigid].max() < 1e-6 < res.fifth_wheel_stroke_rms_m[
+        ~rigid].min()
+    paths = plot_sweep(res, tmp_path)
+    side = json.loads((tmp_path / "heatmaps.json").read_text())
+    assert np.array_equal(side["panels"]["fifth_wheel_rigid"], rigid) and paths
+    # a 1-D sweep of the rigid nominal vehicle: no stroke curve at all
+    res1 = sweep(nominal, x=f"{K2}=4.1e5:7.6e5:3")
+    assert res1.fifth_wheel_rigid.all()
+    plot_sweep(res1, tmp_path / "one")
+    assert (tmp_path / "one" / "curves.png").is_file()
+
+
 def test_j_at_other_weights_is_linear(nominal):
     res = sweep(nominal, x=f"{K2}=4.1e5:7.6e5:4", links=[f"{K3}={K2}"])
     a_v = res.driver_a_v / res.reference["driver_a_v_m_s2"]

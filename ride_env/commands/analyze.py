@@ -82,7 +82,10 @@ def format_report(d: dict[str, Any]) -> str:
                                 ("driver combined a_v", "driver", A_V),
                                 ("trailer CG vertical a_wz (Wk)", "trailer", A_WZ))),
         f"  comfort (ISO 2631-1 Annex C): {d['driver']['comfort']}",
-        f"  fifth-wheel stroke RMS: {d['fifth_wheel_stroke_rms_m']:.3e} m",
+        ("  fifth-wheel stroke RMS: none (a rigid fifth wheel; the "
+         f"{d['fifth_wheel_stroke_rms_m']:.1e} m of its penalty spring is left out)"
+         if d.get("fifth_wheel_rigid") else
+         f"  fifth-wheel stroke RMS: {d['fifth_wheel_stroke_rms_m'] * 1e3:.3f} mm"),
         "  wheel-force RMS (N): " + ", ".join(f"{v:.0f}" for v in d["wheel_force_rms_N"]),
         "",
         "static axle loads: " + ", ".join(f"{v:,.0f} lb" for v in d["static"]["axle_load_lb"])

@@ -16,6 +16,7 @@ still works: it overwrites ``info["episode"]`` with the same numbers.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
@@ -263,8 +264,12 @@ class RideSB3VecEnv(VecEnv):
                   "action_space": lambda: self.action_space}
         if attr_name in public:
             return [public[attr_name]() for _ in members]
-        target = self.task if hasattr(self.task, attr_name) else self.core
-        return [getattr(target, attr_name) for _ in self._indices(indices)]
+        fields = {f.name for f in dataclasses.fields(self.task)}
+        if attr_name in fields:  # the task's settings, shared by every member
+            return [getattr(self.task, attr_name) for _ in members]
+        raise AttributeError(f"RideSB3VecEnv.get_attr: no attribute {attr_name!r}; allowed: "
+                             f"{', '.join(sorted(public))} and the task's fields "
+                             f"({', '.join(sorted(fields))})")
 
     def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
         raise AttributeError(f"RideSB3VecEnv members share one simulation; set {attr_name!r} "

@@ -64,12 +64,24 @@ def axis_display(info: KeyInfo) -> tuple[float, str]:
 
 def length_display(values_m: Any) -> tuple[float, str]:
     """Display factor and unit for lengths in metres: mm, µm or nm by magnitude."""
-    peak = float(np.max(np.abs(values_m))) if np.size(values_m) else 0.0
+    finite = np.abs(np.asarray(values_m, dtype=float))
+    finite = finite[np.isfinite(finite)]
+    peak = float(np.max(finite)) if finite.size else 0.0
     if peak >= 1e-3 or peak == 0.0:
         return 1e3, "mm"
     if peak >= 1e-6:
         return 1e6, "µm"
     return 1e9, "nm"
+
+
+def _no_stroke(ax: Any) -> None:
+    """The stroke panel of a study whose fifth wheel is rigid everywhere."""
+    ax.set_title("fifth-wheel stroke")
+    ax.text(0.5, 0.5, "rigid fifth wheel: no stroke\n(its penalty spring's deflection is a\n"
+            "constraint artefact, left out)", ha="center", va="center",
+            transform=ax.transAxes, fontsize=9)
+    ax.set_xticks([])
+    ax.set_yticks([])
 
 
 def _coords(axis: Axis) -> tuple[np.ndarray, str, float]:
@@ -260,22 +272,28 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
     head = f"{title}: " if title else ""
     sub = f"{res.method}; J = 1 at {res.reference['config']}"
 
-    # --- heat maps of the metrics
-    sf, su = length_display(res.fifth_wheel_stroke_rms_m)
+    # --- heat maps of the metrics (no stroke where the fifth wheel is rigid: there the
+    # "stroke" is the joint's penalty spring, a constraint artefact)
+    stroke = np.where(res.fifth_wheel_rigid, np.nan, res.fifth_wheel_stroke_rms_m)
+    sf, su = length_display(stroke)
     rf, ru = length_display(res.max_abs_ride_height_change_m)
     fig, axes = new_figure(2, 2, figsize=(11, 8.6))
     panels = (
         (res.driver_a_v, A_V.title, A_V.description, None),
         (res.trailer_a_wz, TRAILER_A_WZ.title, TRAILER_A_WZ.description, None),
-        (res.fifth_wheel_stroke_rms_m * sf, f"fifth-wheel stroke RMS ({su})",
-         "fifth-wheel stroke RMS", None),
+        (stroke * sf, f"fifth-wheel stroke RMS ({su})",
+         "fifth-wheel stroke RMS" + (" (blank: rigid fifth wheel)"
+                                     if res.fifth_wheel_rigid.any() else ""), None),
         (res.max_abs_ride_height_change_m * rf, f"max |ride height change| ({ru})",
          "largest static ride height change vs base", None),
     )
     handles: list[Any] = []
     best = res.best()
     for ax, (Z, zl, t, lev) in zip(axes.flat, panels, strict=True):
-        handles += _heatmap(ax, fig, res, Z, zl, t, contour_levels=lev)
+        if np.isnan(Z).all():
+            _no_stroke(ax)
+            continue
+        handles += _heatmap(ax, fig, res, np.ma.masked_invalid(Z), zl, t, contour_levels=lev)
     fig.suptitle(f"{head}ride metrics ({sub})", fontsize=10)
     fig.tight_layout(rect=(0, 0.05, 1, 0.97))
     _legend(fig, handles)
@@ -284,6 +302,7 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
     written.append(_sidecar(path, res, {
         A_V.study_key: res.driver_a_v.tolist(), TRAILER_A_WZ.study_key: res.trailer_a_wz.tolist(),
         "fifth_wheel_stroke_rms_m": res.fifth_wheel_stroke_rms_m.tolist(),
+        "fifth_wheel_rigid": res.fifth_wheel_rigid.tolist(),
         "max_abs_ride_height_change_m": res.max_abs_ride_height_change_m.tolist()}))
 
     # --- J at the weightings
@@ -400,10 +419,15 @@ def _plot_1d(res: SweepResult, out: Path, title: str, weightings: Sequence[float
             a[2].plot([xc[b["index"][1]]], [b["J"]], "k*", ms=9)
     a[2].set_ylabel("J")
     a[2].set_title("J (★: best within constraints)")
-    sf, su = length_display(res.fifth_wheel_stroke_rms_m)
-    a[3].plot(xc, res.fifth_wheel_stroke_rms_m[0] * sf, "-o", ms=3)
-    a[3].set_ylabel(f"fifth-wheel stroke RMS ({su})")
-    a[3].set_title("fifth-wheel stroke")
+    stroke = np.where(res.fifth_wheel_rigid, np.nan, res.fifth_wheel_stroke_rms_m)[0]
+    if np.isnan(stroke).all():
+        _no_stroke(a[3])
+    else:
+        sf, su = length_display(stroke)
+        a[3].plot(xc, stroke * sf, "-o", ms=3)
+        a[3].set_ylabel(f"fifth-wheel stroke RMS ({su})")
+        a[3].set_title("fifth-wheel stroke" + (" (gaps: rigid fifth wheel)"
+                                               if np.isnan(stroke).any() else ""))
     for k in range(5):
         a[4].plot(xc, res.ride_height_change_m[0, :, k] * 1e3, label=f"axle {k + 1}")
     lim = res.constraints.max_ride_height_change_m
@@ -453,6 +477,7 @@ def _plot_1d(res: SweepResult, out: Path, title: str, weightings: Sequence[float
            for m in (A_V, A_WZ, A_WX, TRAILER_A_WZ)},
         "J_by_K1": {f"{k1:g}": res.j(k1)[0].tolist() for k1 in weightings},
         "fifth_wheel_stroke_rms_m": res.fifth_wheel_stroke_rms_m[0].tolist(),
+        "fifth_wheel_rigid": res.fifth_wheel_rigid[0].tolist(),
         "ride_height_change_m": res.ride_height_change_m[0].tolist(),
         "group_load_lb": {g: v[0].tolist() for g, v in res.group_load_lb.items()}}))
     return written

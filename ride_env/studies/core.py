@@ -423,7 +423,7 @@ class Constraints:
 FEASIBILITY_TOL = 1e-6
 
 _POINT_ARRAYS = (*SIM_KEYS, "fifth_wheel_stroke_rms_m", "axle_load_lb", "ride_height_change_m",
-                 "max_abs_ride_height_change_m", "J")
+                 "max_abs_ride_height_change_m", "J", "fifth_wheel_rigid")
 
 
 @dataclass(frozen=True)
@@ -449,6 +449,9 @@ class PointMetrics:
     slack: dict[str, np.ndarray]
     constraint_value: dict[str, np.ndarray]
     limits: dict[str, float] = field(default_factory=dict)
+    #: True where the fifth wheel is conventional (rigid): its stroke is a constraint
+    #: artefact (see :attr:`ride_env.analysis.RideMetrics.fifth_wheel_rigid`)
+    fifth_wheel_rigid: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
 
     def violated_mask(self, name: str) -> np.ndarray:
         """True where constraint ``name`` is violated (beyond the feasibility tolerance)."""
@@ -492,6 +495,7 @@ class PointMetrics:
         return {
             **{m.study_key: float(getattr(self, m.sim_key)[i]) for m in ISO_METRICS},
             "fifth_wheel_stroke_rms_m": float(self.fifth_wheel_stroke_rms_m[i]),
+            "fifth_wheel_rigid": bool(self.fifth_wheel_rigid[i]),
             "axle_load_lb": [float(v) for v in self.axle_load_lb[i]],
             "group_load_lb": {k: float(v[i]) for k, v in self.group_load_lb.items()},
             "ride_height_change_m": [float(v) for v in self.ride_height_change_m[i]],
@@ -588,7 +592,9 @@ class Evaluator:
             axle_load_lb=st.axle_load_lb, group_load_lb=groups, ride_height_change_m=rhc,
             max_abs_ride_height_change_m=max_rhc,
             J=self.j(rm.driver_a_v, rm.trailer_a_wz),
-            slack=slack, constraint_value=value, limits=c.limits())
+            slack=slack, constraint_value=value, limits=c.limits(),
+            fifth_wheel_rigid=(np.zeros(rm.driver_a_v.shape, dtype=bool)
+                               if rm.fifth_wheel_rigid is None else rm.fifth_wheel_rigid))
 
     def evaluate(self, cfgs: Sequence[VehicleConfig]) -> PointMetrics:
         """Metrics of a batch of configurations (one batched analysis)."""

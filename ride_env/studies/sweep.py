@@ -146,6 +146,11 @@ class SweepResult:
         return self.grid("trailer_a_wz")
 
     @property
+    def fifth_wheel_rigid(self) -> np.ndarray:
+        """True where the fifth wheel is conventional (rigid: no stroke), (ny, nx)."""
+        return self.grid("fifth_wheel_rigid")
+
+    @property
     def fifth_wheel_stroke_rms_m(self) -> np.ndarray:
         """Fifth-wheel stroke RMS (m), (ny, nx)."""
         return self.grid("fifth_wheel_stroke_rms_m")
