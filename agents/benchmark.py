@@ -5,20 +5,20 @@ and plots.
 Per task (:func:`run_task`):
 
 * controllers: the nominal passive vehicle, the best constant damping (tuned), every
-  tuned classical controller (:func:`agents.tuning.controller_specs`), the shipped learned
-  policy of the task (:mod:`agents.policies`) and, for tasks whose vehicle is not the
+  tuned classical controller (:func:`ride_env_agents.tuning.controller_specs`), the shipped learned
+  policy of the task (:mod:`ride_env_agents.policies`) and, for tasks whose vehicle is not the
   thesis's nominal one, the **thesis nominal passive vehicle** (the SeatDamper vehicle,
   passive) on the same roads, as a reference row;
 * episodes: :func:`ride_env.envs.evaluation_scenarios` (seeds from ``EVAL_SEED_BASE``,
   every road × load × speed once for 30 episodes), never used in training or tuning;
-* metrics: :mod:`agents.evaluation` (per episode, then mean ± 95 % t interval), and paired
+* metrics: :mod:`ride_env_agents.evaluation` (per episode, then mean ± 95 % t interval), and paired
   changes of the task's target metric versus passive and versus the best classical
   controller (the lowest target mean among the tuned classical controllers and the best
   constant damping that stay within the stroke limits);
 * recordings: the driver's vertical and longitudinal accelerations (one-third-octave band
   RMS from Welch PSDs averaged over the episodes, plotted against the ISO 2631 (1974)
   reduced-comfort boundaries) and a bump crossing (time traces);
-* the **clairvoyant ceiling** (:mod:`agents.oracle`, kind ``oracle``): damper commands
+* the **clairvoyant ceiling** (:mod:`ride_env_agents.oracle`, kind ``oracle``): damper commands
   optimised per held-out episode with the whole road known, replayed in the simulator. It
   is a reference, not a controller (nothing is tuned on it); it is read from the cache in
   the repository (``scripts/compute_oracle.py``) and shown only when that cache holds
@@ -44,7 +44,13 @@ from typing import Any
 
 import numpy as np
 
-from agents.evaluation import (
+from ride_env import iso2631
+from ride_env._io import atomic_write_json, atomic_write_text, safe_filename, to_jsonable
+from ride_env.envs.scenarios import EVAL_SEED_BASE, evaluation_scenarios
+from ride_env.envs.tasks import TASKS, RideTask, make_task
+from ride_env.metrics import EXCEEDANCE, ISO_METRICS, STROKE_PEAK_RATIO, VDV_Z, metric
+from ride_env.road import bump
+from ride_env_agents.evaluation import (
     STROKE_EXCEEDANCE_LIMIT,
     ControllerSpec,
     paired_change,
@@ -52,14 +58,13 @@ from agents.evaluation import (
     summarize,
     within_stroke_limits,
 )
-from agents.policies import IMITATION_LABEL, imitation_policies, policy_spec, shipped_policies
-from agents.tuning import controller_specs, load_tuned, make_spec
-from ride_env import iso2631
-from ride_env._io import atomic_write_json, atomic_write_text, safe_filename, to_jsonable
-from ride_env.envs.scenarios import EVAL_SEED_BASE, evaluation_scenarios
-from ride_env.envs.tasks import TASKS, RideTask, make_task
-from ride_env.metrics import EXCEEDANCE, ISO_METRICS, STROKE_PEAK_RATIO, VDV_Z, metric
-from ride_env.road import bump
+from ride_env_agents.policies import (
+    IMITATION_LABEL,
+    imitation_policies,
+    policy_spec,
+    shipped_policies,
+)
+from ride_env_agents.tuning import controller_specs, load_tuned, make_spec
 
 __all__ = ["BUMP", "TABLE_METRICS", "benchmark", "markdown_report", "run_task"]
 
@@ -115,7 +120,7 @@ def _spec_key(task: RideTask, spec: ControllerSpec, episodes: int) -> str:
     path = spec.params.get("path") if spec.kind == "learned" else None
     if path:  # a retrained or re-normalised policy must not hit an old rollout
         h = hashlib.sha256()
-        from agents.policies import POLICY_FILES
+        from ride_env_agents.policies import POLICY_FILES
 
         for name in POLICY_FILES:
             h.update((Path(path) / name).read_bytes())
@@ -207,7 +212,7 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
     scen = evaluation_scenarios(episodes, task, held_out_set)
     rows: list[dict[str, Any]] = []
     specs = _specs(task_name, tuned, policies, imitation)
-    from agents.oracle import oracle_spec
+    from ride_env_agents.oracle import oracle_spec
 
     oracle = oracle_spec(task, scen, oracle_dir)
     if oracle is not None:
@@ -341,7 +346,7 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
 
 
 def _plots(results: Sequence[Mapping[str, Any]], out: Path) -> list[Path]:
-    from agents.plots import plot_bars, plot_bump, plot_spectra
+    from ride_env_agents.plots import plot_bars, plot_bump, plot_spectra
 
     paths = []
     for res in results:

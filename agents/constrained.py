@@ -1,6 +1,6 @@
 """Stroke as a constraint: a Lagrange multiplier on the fraction of time beyond the usable stroke.
 
-The benchmark's stroke rule (:data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT`) asks that,
+The benchmark's stroke rule (:data:`ride_env_agents.evaluation.STROKE_EXCEEDANCE_LIMIT`) asks that,
 for every damper, the fraction of physics samples with |stroke| beyond the usable stroke
 (``RideTask.dampers[j].stroke_limit_m``) be at most 0.5 %. Constrained training poses
 that rule as the constraint of a constrained MDP,
@@ -23,7 +23,7 @@ the violation taken relative to the target d so that η (``lambda_lr``) is scale
 PPO updates λ after every rollout; SAC and TD3 every ``update_freq_steps`` timesteps.
 
 The cost uses the same samples and the same comparison (|Δ| > Δ_max) as the benchmark's
-:func:`agents.evaluation.rollout`, so the training signal is the rule itself. The cost of
+:func:`ride_env_agents.evaluation.rollout`, so the training signal is the rule itself. The cost of
 the whole episode is the mean of the per-step costs (every step has the same number of
 samples), so E[c_t] is the expected exceedance fraction.
 
@@ -55,7 +55,7 @@ OFF_POLICY_UPDATE_STEPS = 16_384
 
 @dataclass(frozen=True)
 class ConstraintConfig:
-    """The ``constraint`` block of a training config (checked by :mod:`agents.train`).
+    """The ``constraint`` block of a training config (checked by :mod:`ride_env_agents.train`).
 
     Attributes:
         exceedance_limit: target d of the expected exceedance fraction (max over
@@ -206,7 +206,7 @@ def _vec_env_wrapper() -> type:
 def StrokeCostVecEnv(venv: Any, constraint: StrokeConstraint,
                      core: RideBatch | None = None) -> Any:
     """Wrap a :class:`~ride_env.envs.sb3.RideSB3VecEnv` (or a wrapper of one, e.g.
-    :func:`agents.residual.ResidualVecEnv`) for constrained training; ``core`` defaults to
+    :func:`ride_env_agents.residual.ResidualVecEnv`) for constrained training; ``core`` defaults to
     ``venv.unwrapped.core``. Imports stable-baselines3 on use."""
     return _vec_env_wrapper()(venv, constraint, core)
 

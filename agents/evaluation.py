@@ -2,8 +2,9 @@
 metrics and their aggregation with confidence intervals.
 
 A **controller** is anything with ``__call__(obs (n, obs_dim)) -> actions (n, n_act)`` and
-``reset(mask=None)`` (the classical controllers of :mod:`agents.classical`, the clipped
-LQR of :mod:`agents.lqr`, a learned policy of :mod:`agents.policies`). It is described by a
+``reset(mask=None)`` (the classical controllers of :mod:`ride_env_agents.classical`, the clipped
+LQR of :mod:`ride_env_agents.lqr`, a learned policy of :mod:`ride_env_agents.policies`).
+It is described by a
 :class:`ControllerSpec`: a label, a factory that builds it for a
 :class:`~ride_env.envs.RideBatch`, and the observation it reads (``full_state``).
 

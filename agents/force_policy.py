@@ -1,9 +1,9 @@
-"""The oracle-imitation policy class (:mod:`agents.imitation`), in a module of its own.
+"""The oracle-imitation policy class (:mod:`ride_env_agents.imitation`), in a module of its own.
 
-``agents.policies`` builds shipped policies from their files and ``agents.imitation``
-trains them; both need the class, and neither may import the other at load time. The
-class derives from SB3's ``ActorCriticPolicy`` and is defined on first use, so importing
-this module imports neither torch nor SB3.
+``ride_env_agents.policies`` builds shipped policies from their files and
+``ride_env_agents.imitation`` trains them; both need the class, and neither may import the
+other at load time. The class derives from SB3's ``ActorCriticPolicy`` and is defined on
+first use, so importing this module imports neither torch nor SB3.
 """
 
 from __future__ import annotations
@@ -30,8 +30,8 @@ def force_policy_class() -> type:
     global _FORCE_POLICY
     if _FORCE_POLICY is None:
         _FORCE_POLICY = _make_force_policy()
-        # pickled models of training runs name it agents.imitation.ForcePolicy
-        _FORCE_POLICY.__module__ = "agents.imitation"
+        # pickled models of training runs name it ride_env_agents.imitation.ForcePolicy
+        _FORCE_POLICY.__module__ = "ride_env_agents.imitation"
         _FORCE_POLICY.__qualname__ = "ForcePolicy"
     return _FORCE_POLICY
 
@@ -62,7 +62,7 @@ def _make_force_policy() -> type:
             #: residual mode (residual_scale > 0): the observation ends with the base
             #: law's action a_b = base_w·x + base_b; the desired force is the base's
             #: force c(a_b)·Δ̇ plus alpha × the network's, and the output is the
-            #: residual (a − a_b)/residual_scale that agents.residual adds back
+            #: residual (a − a_b)/residual_scale that ride_env_agents.residual adds back
             self.register_buffer("base_w", th.zeros(n_act, d))
             self.register_buffer("base_b", th.zeros(n_act))
             self.register_buffer("alpha", th.tensor(1.0))

@@ -1,22 +1,22 @@
 """Imitation of the clairvoyant oracle (behaviour cloning, BC).
 
-The oracle (:mod:`agents.oracle`) optimises every damper command of an episode with the
+The oracle (:mod:`ride_env_agents.oracle`) optimises every damper command of an episode with the
 whole road known. It is not a controller, but on **training** roads its commands are
 targets a causal (or preview) policy can be taught to reproduce from what it observes:
 
 1. :func:`imitation_scenarios`: training episodes (seeds below the validation seeds);
-   ``scripts/oracle_training_data.py`` runs :func:`agents.oracle.compute_oracle` on them.
+   ``scripts/oracle_training_data.py`` runs :func:`ride_env_agents.oracle.compute_oracle` on them.
 2. :func:`record_observations`: the oracle's commands are replayed through the
-   environment (:func:`agents.evaluation.rollout`, the real simulator, sensor noise off),
+   environment (:func:`ride_env_agents.evaluation.rollout`, the real simulator, sensor noise off),
    logging the observation the policy would see before each command (and, for a
    residual policy, the base law's action on that observation).
 3. :func:`build_model` + :func:`fit_policy`: an SB3 PPO ``MlpPolicy`` whose deterministic
    action is regressed on the oracle's command (torch, one thread), the observations
    normalised by a frozen ``VecNormalize`` whose statistics are the data's.
 4. :func:`save_policy`: a policy directory of the shipped, pickle-free format
-   (:mod:`agents.policies`: ``policy.json``, ``policy.safetensors``,
+   (:mod:`ride_env_agents.policies`: ``policy.json``, ``policy.safetensors``,
    ``vecnormalize.json``, with ``train_config.yaml`` and ``meta.json``), evaluated with
-   :func:`agents.policies.policy_spec` like any learned policy.
+   :func:`ride_env_agents.policies.policy_spec` like any learned policy.
 
 Loss. A semi-active command sets a damping coefficient c, and the damper force is
 c·Δ̇: where the stroke rate Δ̇ is small the command hardly matters, and laws that are
@@ -47,11 +47,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from agents.evaluation import ControllerSpec, Rollout, rollout
-from agents.force_policy import force_policy_class
-from agents.oracle import ReplayController
 from ride_env.envs.core import VALIDATION_SEED_BASE, RideBatch
 from ride_env.envs.tasks import RideTask, make_task
+from ride_env_agents.evaluation import ControllerSpec, Rollout, rollout
+from ride_env_agents.force_policy import force_policy_class
+from ride_env_agents.oracle import ReplayController
 
 __all__ = ["FitHistory", "ImitationData", "build_model", "fit_policy", "force_policy_class",
            "imitation_scenarios", "load_oracle_chunks", "rate_map", "record_observations",
@@ -116,7 +116,7 @@ class ImitationData:
         base: (n_episodes, n_steps, n_act) float32 base-law actions, or None.
         weights: (n_episodes, n_steps, n_act) float32 force weights (module docstring):
             mean of Δ̇² over the command's physics samples, divided by its mean per damper.
-        rollout: the replay's :class:`~agents.evaluation.Rollout` (per-episode metrics).
+        rollout: the replay's :class:`~ride_env_agents.evaluation.Rollout` (per-episode metrics).
     """
 
     obs: NDArray[np.float32]
@@ -158,7 +158,8 @@ def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Sce
         task: the policy's task (e.g. ``AllDampersPreview``: the same physics as the
             ``AllDampers`` oracle, with the preview observation).
         full_state, observation_version: the observation (as the env's).
-        residual: ``{family, params, scale}`` of a residual policy (:mod:`agents.residual`):
+        residual: ``{family, params, scale}`` of a residual policy
+            (:mod:`ride_env_agents.residual`):
             the base action on each observation is logged and appended to it.
     """
     obs_log: list[FloatArray] = []
@@ -168,7 +169,7 @@ def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Sce
     def build(core: RideBatch) -> _ObservationLogger:
         res = None
         if residual:
-            from agents.residual import ResidualAction
+            from ride_env_agents.residual import ResidualAction
 
             res = ResidualAction(core, residual)
         return _ObservationLogger(a, res, obs_log, base_log)
@@ -195,8 +196,8 @@ def rate_map(task: RideTask | str, stroke: bool = False) -> FloatArray:
     version-1 full-state observation ``o`` (its velocity entries, un-scaled; the damper
     geometry averaged over the trailer loads, which the observation does not report);
     ``stroke``: the map of the stroke Δ (m) from the displacement entries instead."""
-    from agents.iso_lqr import ClippedISOLQR
     from ride_env.model import N_DOF
+    from ride_env_agents.iso_lqr import ClippedISOLQR
 
     task = make_task(task) if isinstance(task, str) else task
     core = RideBatch(make_task(task, full_state=True, observation_version=1), 1)
@@ -208,7 +209,7 @@ def rate_map(task: RideTask | str, stroke: bool = False) -> FloatArray:
     return G
 
 
-def __getattr__(name: str) -> Any:  # pickled models name agents.imitation.ForcePolicy
+def __getattr__(name: str) -> Any:  # pickled models name ride_env_agents.imitation.ForcePolicy
     if name == "ForcePolicy":
         return force_policy_class()
     raise AttributeError(name)
@@ -216,14 +217,14 @@ def __getattr__(name: str) -> Any:  # pickled models name agents.imitation.Force
 
 def build_model(config: Any, force: bool = False) -> tuple[Any, Any]:
     """An untrained SB3 model and a ``VecNormalize`` of a
-    :class:`~agents.train.TrainConfig` (its env, env_kwargs, residual, normalize,
+    :class:`~ride_env_agents.train.TrainConfig` (its env, env_kwargs, residual, normalize,
     policy_kwargs and hyperparams), on a one-member env (the model needs the spaces).
     ``force``: the :func:`force_policy_class` policy instead of ``config.policy``."""
     import torch
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.train import _algo_class, _sb3_kwargs, _wrap
     from ride_env.envs.sb3 import RideSB3VecEnv
+    from ride_env_agents.train import _algo_class, _sb3_kwargs, _wrap
 
     torch.set_num_threads(1)
     task = config.make_task()
@@ -431,11 +432,11 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
 def save_policy(out_dir: str | Path, model: Any, vecnormalize: Any, config: Any,
                 meta: Mapping[str, Any] | None = None) -> Path:
     """Write a policy directory (``policy.json``, ``policy.safetensors``,
-    ``vecnormalize.json``: :mod:`agents.policies`' format, nothing pickled; with
-    ``train_config.yaml`` and ``meta.json``) that :func:`agents.policies.policy_spec`
+    ``vecnormalize.json``: :mod:`ride_env_agents.policies`' format, nothing pickled; with
+    ``train_config.yaml`` and ``meta.json``) that :func:`ride_env_agents.policies.policy_spec`
     loads. Call it again after changing the policy (e.g. its ``alpha``)."""
-    from agents.policies import save_policy_files
     from ride_env._io import atomic_write_json, atomic_write_text
+    from ride_env_agents.policies import save_policy_files
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

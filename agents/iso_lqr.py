@@ -1,6 +1,6 @@
 """Clipped-optimal LQR on the ISO-weighted cost, designed in discrete time at the action rate.
 
-:class:`ClippedISOLQR` differs from :class:`agents.lqr.ClippedLQR` (continuous design on
+:class:`ClippedISOLQR` differs from :class:`ride_env_agents.lqr.ClippedLQR` (continuous design on
 unweighted accelerations, vehicle state only) in what it optimises and what it knows:
 
 * **the reward's own cost**: the driver's ISO 2631-1 Wk (vertical) and Wd (longitudinal)
@@ -47,7 +47,7 @@ taken nearest on a log grid of factors 1 … 1000. This controller is then state
 
 The controller reads the version-1 full-state observation (``observation_version=1``,
 ``full_state=True``): the vehicle state, the road under each axle and the driver's ISO
-filter states. Families (``agents.tuning``): ``clipped_iso_lqr`` (:class:`ClippedISOLQR`,
+filter states. Families (``ride_env_agents.tuning``): ``clipped_iso_lqr`` (:class:`ClippedISOLQR`,
 stateless), ``adaptive_iso_lqr`` (:class:`AdaptiveISOLQR`, the severity adaptation on)
 and ``preview_iso_lqr`` (:class:`PreviewISOLQR`: on the preview tasks, the road preview
 points ahead of axle 1 are states of the design model too).
@@ -61,11 +61,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import linalg
 
-from agents.classical import _EPS_V, ClassicalController
 from ride_env.envs.core import STATE_SCALES, RideBatch
 from ride_env.iso2631 import discrete_weighting_sos, sos_state_space
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
 from ride_env.sim.discretize import N_STATES, discretize, output_matrices
+from ride_env_agents.classical import _EPS_V, ClassicalController
 
 __all__ = ["AdaptiveISOLQR", "ClippedISOLQR", "PreviewISOLQR", "dare_doubling",
            "iso_lqr_design"]

@@ -29,9 +29,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import linalg
 
-from agents.classical import _EPS_V, ClassicalController
 from ride_env.envs.core import STATE_SCALES, RideBatch
 from ride_env.model import N_DOF, VehicleModel, output_table
+from ride_env_agents.classical import _EPS_V, ClassicalController
 
 __all__ = ["ClippedLQR", "lqr_gain"]
 

@@ -3,7 +3,7 @@ known, per held-out episode. A reference row of the benchmark, not a controller.
 
 For each episode (a ``(seed, options)`` pair) the episode's start is taken from the
 environment itself (a :class:`~ride_env.envs.RideBatch` reset exactly as
-:func:`agents.evaluation.rollout` resets it: the post-warm-up state, the ISO filter states,
+:func:`ride_env_agents.evaluation.rollout` resets it: the post-warm-up state, the ISO filter states,
 the road ahead, the trailer load), and the semi-active commands — one action per control
 step per damper, held over the physics steps of the control step, as the environment
 holds them — are optimised for the episode's target metric subject to the stroke rule.
@@ -36,7 +36,7 @@ Objective of episode b (lower is better)::
 
 (w_z, w_x) = (1, 0) for the seat task (target ``a_wz_m_s2``), (1, 1) otherwise
 (``a_v_m_s2``), m the margin (default 0.9) so that the replayed result keeps the stroke
-rule (:data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT`) with room, w the penalty
+rule (:data:`ride_env_agents.evaluation.STROKE_EXCEEDANCE_LIMIT`) with room, w the penalty
 weight. Actions are bounded to [−1, 1] (``scipy.optimize.minimize``, L-BFGS-B, analytic
 gradient); the episodes are independent, so all of them are optimised jointly (the sum
 of the J_b).
@@ -66,7 +66,6 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from agents.evaluation import STROKE_EXCEEDANCE_LIMIT, ControllerSpec, Rollout, rollout
 from ride_env._io import atomic_write_json, to_jsonable
 from ride_env.envs.core import RideBatch
 from ride_env.envs.tasks import RideTask, make_task
@@ -75,6 +74,7 @@ from ride_env.metrics import A_V, A_WX, A_WZ, EXCEEDANCE
 from ride_env.model import N_DOF
 from ride_env.sim.discretize import output_matrices, unique_members
 from ride_env.sim.road_input import RoadReader
+from ride_env_agents.evaluation import STROKE_EXCEEDANCE_LIMIT, ControllerSpec, Rollout, rollout
 
 __all__ = [
     "ORACLE_KIND",
@@ -411,7 +411,7 @@ class OracleProblem:
 
     Args:
         task: the task (name or :class:`RideTask`); its roads/speeds/loads are replaced by
-            each scenario's options, as in :func:`agents.evaluation.rollout`.
+            each scenario's options, as in :func:`ride_env_agents.evaluation.rollout`.
         scenarios: ``(seed, options)`` per episode (batch members in this order).
         margin: the stroke penalty starts at ``margin`` × each damper's usable stroke.
         penalty: weight w of the stroke penalty.
@@ -669,7 +669,7 @@ def optimize_episodes(task: RideTask | str, scenarios: Scenarios,
     """Optimise the actions of every episode (L-BFGS-B, bounds [−1, 1], analytic gradient).
 
     Args:
-        task, scenarios: the episodes (as :func:`agents.evaluation.rollout` takes them).
+        task, scenarios: the episodes (as :func:`ride_env_agents.evaluation.rollout` takes them).
         init_actions: (n_episodes, n_steps, n_act) start (e.g. a classical controller's
             recorded actions, :func:`record_actions`); default: passive.
         maxiter: L-BFGS-B iterations.
@@ -815,7 +815,7 @@ def record_actions(task: RideTask | str, spec: ControllerSpec, scenarios: Scenar
     """Roll a controller out on the scenarios and log its (clipped) actions.
 
     Returns the actions (n_episodes, n_steps, n_act) float64 — replayed open loop they
-    reproduce the run exactly — and the :class:`~agents.evaluation.Rollout`.
+    reproduce the run exactly — and the :class:`~ride_env_agents.evaluation.Rollout`.
     """
     log: list[FloatArray] = []
 
@@ -958,13 +958,13 @@ def compute_oracle(task: RideTask | str, scenarios: Scenarios, *,
                    progress: Callable[[int, float], None] | None = None,
                    log: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Record the init controllers, pick the best per episode (by J_b), optimise, replay
-    through :func:`agents.evaluation.rollout`; episodes whose replay breaks the stroke
+    through :func:`ride_env_agents.evaluation.rollout`; episodes whose replay breaks the stroke
     limit (any damper beyond its usable stroke more than
     :data:`STROKE_EXCEEDANCE_LIMIT` of the samples) are re-optimised with a 10× penalty
     (up to ``max_retries`` times).
 
     Args:
-        init: controller families of :mod:`agents.tuning` (tuned parameters; ``passive``
+        init: controller families of :mod:`ride_env_agents.tuning` (tuned parameters; ``passive``
             is the nominal vehicle) to start from.
         tuned: tuned parameters (default: ``configs/baselines/tuned.yaml``).
 
@@ -973,7 +973,7 @@ def compute_oracle(task: RideTask | str, scenarios: Scenarios, *,
     metrics from the replays, ``init_family`` per episode, ``init_means`` per family,
     ``exceedance`` (replayed, per episode), ``penalty`` per episode, ``iterations``.
     """
-    from agents.tuning import load_tuned, make_spec
+    from ride_env_agents.tuning import load_tuned, make_spec
 
     say = log or (lambda s: None)
     task = _as_task(task)
@@ -1027,7 +1027,7 @@ def compute_oracle(task: RideTask | str, scenarios: Scenarios, *,
 
 
 def _passive_spec() -> ControllerSpec:
-    from agents.tuning import make_spec
+    from ride_env_agents.tuning import make_spec
 
     return make_spec("passive", label="passive")
 

@@ -26,11 +26,17 @@ from typing import Any
 
 import numpy as np
 
-from agents.evaluation import rollout
-from agents.tuning import PREVIEW_FAMILIES, default_params, load_tuned, make_spec, physics_twin
 from ride_env.envs.core import RideBatch
 from ride_env.envs.tasks import RideTask, make_task
 from ride_env.metrics import metric
+from ride_env_agents.evaluation import rollout
+from ride_env_agents.tuning import (
+    PREVIEW_FAMILIES,
+    default_params,
+    load_tuned,
+    make_spec,
+    physics_twin,
+)
 
 __all__ = ["FACTORS", "KNOBS", "front", "interpolate_front", "pareto_task", "plot_fronts"]
 
@@ -103,7 +109,7 @@ def pareto_task(task: RideTask | str, scenarios: Sequence[tuple[int, Mapping[str
     """Sweep every family's knob on ``scenarios``; a JSON-ready dict (module docstring)."""
     task = make_task(task) if isinstance(task, str) else task
     tuned = load_tuned() if tuned is None else tuned
-    # a preview task's laws without preview are its twin's (agents.tuning.controller_specs)
+    # a preview task's laws without preview are its twin's (ride_env_agents.tuning.controller_specs)
     entry = dict(tuned.get(physics_twin(task.name), {}).get("controllers", {}))
     entry.update(tuned.get(task.name, {}).get("controllers", {}))
     if families is None:  # every family the task's sensors allow

@@ -1,6 +1,6 @@
 """Benchmark plots (matplotlib, Agg): bars per metric, driver band spectra, bump traces.
 
-Each takes one task's result of :func:`agents.benchmark.run_task`; the numbers plotted are
+Each takes one task's result of :func:`ride_env_agents.benchmark.run_task`; the numbers plotted are
 in ``benchmark.json`` beside the PNGs.
 """
 
@@ -79,7 +79,8 @@ def plot_bump(res: Mapping[str, Any], path: str | Path,
     """Driver vertical acceleration and the first damper's stroke over a bump.
 
     ``bump``: the bump's ``height_m``, ``length_m`` and ``speed_m_s`` for the title and
-    ``delay_s`` (when axle 1 reaches it) for the marked span (:data:`agents.benchmark.BUMP`;
+    ``delay_s`` (when axle 1 reaches it) for the marked span
+    (:data:`ride_env_agents.benchmark.BUMP`;
     passed in, so that the plots do not import the benchmark)."""
     rows = _highlight(res)
     fig, (a1, a2) = new_figure(2, 1, figsize=(10, 6), sharex=True)

@@ -10,11 +10,12 @@ folder) holds:
 ``policy.json``
     the metadata (:data:`FORMAT`): ``algo`` (``ppo``, ``sac``, ``td3``), ``policy_class``
     from an allow-list (:data:`POLICY_CLASSES`: SB3's ``MlpPolicy`` of the algo, and for PPO
-    the oracle-imitation ``ForcePolicy`` of :func:`agents.force_policy.force_policy_class`),
+    the oracle-imitation ``ForcePolicy`` of
+    :func:`ride_env_agents.force_policy.force_policy_class`),
     ``policy_kwargs`` (the class's constructor parameters: ``net_arch``, ``activation_fn``
     by name from :data:`ACTIVATIONS`, ``log_std_init``, ... ; classes only by allow-listed
     name), ``observation_space`` / ``action_space`` (Box: shape, dtype, low, high),
-    ``env_kwargs`` and ``residual`` (the training config's; :mod:`agents.residual`).
+    ``env_kwargs`` and ``residual`` (the training config's; :mod:`ride_env_agents.residual`).
 ``policy.safetensors``
     the policy's ``state_dict`` (weights and buffers) in the safetensors format (a header
     of names, dtypes and shapes and raw tensor bytes: reading it cannot run code).
@@ -33,7 +34,7 @@ anywhere (``ride-env benchmark --policies DIR``) cannot run code; an unknown cla
 malformed file is a ``ValueError`` naming the file and what is allowed. A folder that only
 holds SB3's ``model.zip`` / ``vecnormalize.pkl`` (pickles) is not a policy directory here.
 Those pickle-based files remain inside a user's own training runs (``--resume``,
-:func:`agents.train.load_run`): trusted files only. ``scripts/convert_policy.py`` converts
+:func:`ride_env_agents.train.load_run`): trusted files only. ``scripts/convert_policy.py`` converts
 such a (trusted) folder to this format and checks that the actions agree.
 
 Evaluation
@@ -44,7 +45,7 @@ forward pass:
     a = π_det((clip((o − μ)/√(σ² + ε), ±clip_obs))
 
 (the frozen VecNormalize's ``normalize_obs``, same arithmetic), and for a residual policy
-(:mod:`agents.residual`) the base action is appended to ``o`` first and added to the
+(:mod:`ride_env_agents.residual`) the base action is appended to ``o`` first and added to the
 output. Evaluation is deterministic: the same observations give the same actions, bit for
 bit (CPU torch, one thread).
 """
@@ -61,8 +62,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from agents.evaluation import ControllerSpec
 from ride_env.envs.core import RideBatch
+from ride_env_agents.evaluation import ControllerSpec
 
 __all__ = ["ACTIVATIONS", "FORMAT", "POLICY_CLASSES", "POLICY_FILES", "FrozenNormalize",
            "LearnedPolicy", "ModelPolicy", "PolicyFiles", "files_spec", "load_policy",
@@ -70,7 +71,7 @@ __all__ = ["ACTIVATIONS", "FORMAT", "POLICY_CLASSES", "POLICY_FILES", "FrozenNor
            "save_policy_files", "shipped_policies", "shipped_policy_dir"]
 
 SHIPPED_DIR = Path(__file__).resolve().parent / "policies"
-#: Policies cloned from the clairvoyant oracle (:mod:`agents.imitation`,
+#: Policies cloned from the clairvoyant oracle (:mod:`ride_env_agents.imitation`,
 #: ``scripts/train_imitation.py``; their ``meta.json`` has the reproducing command).
 IMITATION_DIR = Path(__file__).resolve().parent / "policies_imitation"
 #: Benchmark label of the imitation policies.
@@ -232,7 +233,7 @@ def _policy_class(algo: str, name: str, source: str) -> type:
         raise ValueError(f"{source}: algo {algo!r} with policy_class {name!r} is not allowed; "
                          f"allowed: {allowed}")
     if name == "ForcePolicy":
-        from agents.force_policy import force_policy_class
+        from ride_env_agents.force_policy import force_policy_class
 
         return force_policy_class()
     from stable_baselines3 import PPO, SAC, TD3
@@ -487,7 +488,7 @@ class LearnedPolicy(ModelPolicy):
     def __init__(self, files: Any, core: RideBatch) -> None:
         residual = None
         if files.residual:
-            from agents.residual import ResidualAction
+            from ride_env_agents.residual import ResidualAction
 
             residual = ResidualAction(core, files.residual)
         dim = core.obs_dim + (core.n_act if residual else 0)

@@ -9,12 +9,12 @@ policy that outputs zero reproduces the base controller exactly (residual reinfo
 learning, Johannink et al. 2019; Silver et al. 2018). The base must be stateless (its
 action a function of the current observation and trailer load only), so that the
 terminal observation of an episode can be completed exactly: the clipped LQR
-(:class:`agents.lqr.ClippedLQR`), the clipped ISO LQR without road-severity adaptation
-(:class:`agents.iso_lqr.ClippedISOLQR`), skyhook, groundhook, hybrid or passive.
+(:class:`ride_env_agents.lqr.ClippedLQR`), the clipped ISO LQR without road-severity adaptation
+(:class:`ride_env_agents.iso_lqr.ClippedISOLQR`), skyhook, groundhook, hybrid or passive.
 
 :class:`ResidualVecEnv` is the training-time wrapper (an SB3 ``VecEnvWrapper`` around
 :class:`ride_env.envs.sb3.RideSB3VecEnv`); :class:`ResidualAction` is the same arithmetic
-for deployment (used by :class:`agents.policies.LearnedPolicy`).
+for deployment (used by :class:`ride_env_agents.policies.LearnedPolicy`).
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ class ResidualAction:
     """The base controller of a residual policy, bound to a :class:`RideBatch`."""
 
     def __init__(self, core: RideBatch, spec: Mapping[str, Any]) -> None:
-        from agents.tuning import make_spec
+        from ride_env_agents.tuning import make_spec
 
         self.spec = check_residual(spec)
         self.base = make_spec(self.spec["family"], self.spec["params"]).build(core)

@@ -31,7 +31,7 @@ to 0); TD3's ``action_noise_std`` becomes a ``NormalActionNoise``. ``normalize.g
 defaults to ``hyperparams.gamma``. A resolved config (``train_config.yaml`` of a run) is
 the same format without ``algos``.
 
-An optional ``constraint`` block (:class:`agents.constrained.ConstraintConfig`) poses the
+An optional ``constraint`` block (:class:`ride_env_agents.constrained.ConstraintConfig`) poses the
 benchmark's stroke rule as a constraint::
 
     constraint: {exceedance_limit: 0.004, lambda_init: 0.0, lambda_lr: 0.05,
@@ -57,7 +57,7 @@ it). Output directory::
 
     out_dir/
       policy.json, policy.safetensors,       the shipped artefact: the BEST validation model
-        vecnormalize.json                    (agents.policies' format, nothing pickled)
+        vecnormalize.json                    (ride_env_agents.policies' format, nothing pickled)
       model.zip, vecnormalize.pkl            the same model as SB3 zip + pickle (trusted
                                              files only: load_run, fine-tuning)
       last_model.zip, last_vecnormalize.pkl  the model at the end of training
@@ -127,7 +127,7 @@ if TYPE_CHECKING:
     from stable_baselines3.common.base_class import BaseAlgorithm
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.constrained import ConstraintConfig, StrokeConstraint
+    from ride_env_agents.constrained import ConstraintConfig, StrokeConstraint
 
 __all__ = [
     "ACTIVATIONS",
@@ -366,7 +366,7 @@ _NORMALIZE_CHECKS: dict[str, Checker] = {"norm_obs": _bool, "norm_reward": _bool
                                          "gamma": _GAMMA}
 _EVAL_CHECKS: dict[str, Checker] = {"freq_steps": _int(0), "episodes": _int(1),
                                     "exceedance_limit": _float(0.0, 1.0, lo_open=True)}
-#: Allowed keys of the ``constraint`` block (:class:`agents.constrained.ConstraintConfig`).
+#: Allowed keys of the ``constraint`` block (:class:`ride_env_agents.constrained.ConstraintConfig`).
 CONSTRAINT_CHECKS: dict[str, Checker] = {
     "exceedance_limit": _float(0.0, 1.0, lo_open=True), "lambda_init": _float(0.0),
     "lambda_lr": _float(0.0, lo_open=True), "lambda_max": _float(0.0),
@@ -460,7 +460,7 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
     out["env_kwargs"] = _check_env_kwargs(out["env"], kw, at("env_kwargs"))
     out["residual"] = None
     if v.get("residual") is not None:
-        from agents.residual import check_residual
+        from ride_env_agents.residual import check_residual
 
         try:
             out["residual"] = check_residual(v["residual"])
@@ -492,7 +492,7 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
     out["eval"] = EvalConfig(**sub("eval", _EVAL_CHECKS, "validation settings"))
     out["constraint"] = None
     if v.get("constraint") is not None:
-        from agents.constrained import OFF_POLICY_UPDATE_STEPS, ConstraintConfig
+        from ride_env_agents.constrained import OFF_POLICY_UPDATE_STEPS, ConstraintConfig
 
         con = sub("constraint", CONSTRAINT_CHECKS, "constraint settings (exceedance_limit, "
                   "lambda_init, lambda_lr, lambda_max, cost_scale, update_freq_steps)")
@@ -544,10 +544,10 @@ class TrainConfig:
             ``log_std_init``, ...
         hyperparams: SB3 constructor arguments (see :data:`HYPERPARAMS`).
         residual: None, or a residual policy on top of a classical controller
-            (:mod:`agents.residual`): ``{family, params, scale}``; the agent's action is
+            (:mod:`ride_env_agents.residual`): ``{family, params, scale}``; the agent's action is
             then the correction, and its observation gets the base action appended.
         constraint: None, or the stroke rule as a constraint
-            (:class:`agents.constrained.ConstraintConfig`; a mapping is accepted): the
+            (:class:`ride_env_agents.constrained.ConstraintConfig`; a mapping is accepted): the
             reward is shaped by a Lagrange multiplier on the exceedance fraction.
         source: the file it was loaded from (informative; not compared).
     """
@@ -792,8 +792,8 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     """Mean ISO 2631-1 metrics (m/s²) and return of ``episodes`` validation episodes.
 
     The episodes are :func:`~ride_env.envs.validation_scenarios` (seeds from
-    ``VALIDATION_SEED_BASE``), run in one batch by :func:`agents.evaluation.rollout` with
-    the deterministic policy (:class:`agents.policies.ModelPolicy`: observations
+    ``VALIDATION_SEED_BASE``), run in one batch by :func:`ride_env_agents.evaluation.rollout` with
+    the deterministic policy (:class:`ride_env_agents.policies.ModelPolicy`: observations
     normalised by ``vecnorm``'s statistics, not updated; with ``residual``, a correction
     of that base law; sensor noise off), so training validates as the benchmark evaluates.
     Returns
@@ -801,13 +801,13 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     unnormalised), ``target`` (the mean of ``task.target_metric``) and ``exceedance`` (the
     largest mean fraction of physics samples a damper spends beyond its usable stroke).
     """
-    from agents.evaluation import ControllerSpec, rollout
-    from agents.policies import ModelPolicy
+    from ride_env_agents.evaluation import ControllerSpec, rollout
+    from ride_env_agents.policies import ModelPolicy
 
     def build(core: RideBatch) -> ModelPolicy:
         res = None
         if residual:
-            from agents.residual import ResidualAction
+            from ride_env_agents.residual import ResidualAction
 
             res = ResidualAction(core, residual)
         return ModelPolicy(model, vecnorm, res)
@@ -840,11 +840,11 @@ def _wrap(venv: Any, cfg: TrainConfig, constraint: StrokeConstraint | None = Non
     around the result, so its reward normaliser sees the shaped reward while the cost is
     computed from the raw physics)."""
     if cfg.residual:
-        from agents.residual import ResidualVecEnv
+        from ride_env_agents.residual import ResidualVecEnv
 
         venv = ResidualVecEnv(venv, cfg.residual)
     if constraint is not None:
-        from agents.constrained import StrokeCostVecEnv
+        from ride_env_agents.constrained import StrokeCostVecEnv
 
         venv = StrokeCostVecEnv(venv, constraint)
     return venv
@@ -858,7 +858,7 @@ def load_run(run_dir: str | Path, which: str = "model", n_envs: int = 1
     training) or ``best/model``. The VecNormalize wraps a fresh ``RideSB3VecEnv`` of
     ``n_envs`` and is set for evaluation (``training=False``, ``norm_reward=False``).
     It unpickles the run's SB3 zip and VecNormalize pickle: trusted files only (a policy
-    from elsewhere: :func:`agents.policies.load_policy`, which unpickles nothing).
+    from elsewhere: :func:`ride_env_agents.policies.load_policy`, which unpickles nothing).
     """
     from ride_env.envs.sb3 import RideSB3VecEnv
 
@@ -932,8 +932,8 @@ def _git_commit() -> str | None:
 
 def _rank(m: Mapping[str, Any], limit: float | None = None) -> tuple[bool, float]:
     """Model selection: within the stroke rule first (``limit``, default the benchmark's
-    :data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT`), then the target."""
-    from agents.evaluation import STROKE_EXCEEDANCE_LIMIT
+    :data:`ride_env_agents.evaluation.STROKE_EXCEEDANCE_LIMIT`), then the target."""
+    from ride_env_agents.evaluation import STROKE_EXCEEDANCE_LIMIT
 
     lim = STROKE_EXCEEDANCE_LIMIT if limit is None else limit
     return (m.get("exceedance", 0.0) > lim, m["target"])
@@ -956,7 +956,7 @@ class _Run:
         self.bar: Any = None
         self.constraint: StrokeConstraint | None = None
         if cfg.constraint is not None:
-            from agents.constrained import StrokeConstraint
+            from ride_env_agents.constrained import StrokeConstraint
 
             self.constraint = StrokeConstraint(cfg.constraint)
 
@@ -992,7 +992,7 @@ class _Run:
         shutil.rmtree(new, ignore_errors=True)
         atomic_write_bytes(new / "model.zip", _model_bytes(model))
         atomic_write_bytes(new / "vecnormalize.pkl", pickle.dumps(vecnorm))
-        from agents.policies import save_policy_files  # the pickle-free shipped format
+        from ride_env_agents.policies import save_policy_files  # the pickle-free shipped format
 
         save_policy_files(new, model.policy, vecnorm, algo=self.cfg.algo,
                           env_kwargs=self.cfg.env_kwargs, residual=self.cfg.residual)
@@ -1208,7 +1208,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
             # a fresh run logs to tensorboard/<ALGO>_1; a resumed one continues its latest
             callbacks = [_callback(run)]
             if run.constraint is not None:
-                from agents.constrained import lagrange_callback
+                from ride_env_agents.constrained import lagrange_callback
 
                 callbacks.append(lagrange_callback(run.constraint))
             model.learn(remaining, callback=callbacks, reset_num_timesteps=not ckpts,
@@ -1239,7 +1239,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
     atomic_write_bytes(out / "last_vecnormalize.pkl", pickle.dumps(model.get_vec_normalize_env()))
     atomic_write_bytes(out / "model.zip", (out / "best" / "model.zip").read_bytes())
     atomic_write_bytes(out / "vecnormalize.pkl", (out / "best" / "vecnormalize.pkl").read_bytes())
-    from agents.policies import POLICY_FILES, save_policy_files
+    from ride_env_agents.policies import POLICY_FILES, save_policy_files
 
     if all((out / "best" / f).is_file() for f in POLICY_FILES):
         for f in POLICY_FILES:

@@ -11,16 +11,17 @@ for the seat, a_v otherwise) on the **validation** roads
 (:func:`ride_env.envs.validation_scenarios`, never the held-out benchmark roads;
 ``episodes`` / ``episode_s`` shrink them for quick looks). The stroke rule is an Optuna
 constraint (``TPESampler(constraints_func=...)``): the trial's largest mean exceedance
-fraction of a damper minus :data:`agents.tuning.TUNING_EXCEEDANCE_LIMIT` (0.004, a margin
+fraction of a damper minus :data:`ride_env_agents.tuning.TUNING_EXCEEDANCE_LIMIT` (0.004, a margin
 below the benchmark's 0.005), feasible when ≤ 0.
 
-* ``classical:FAMILY``: the family's parameters of :data:`agents.tuning.SEARCH_SPACES`,
+* ``classical:FAMILY``: the family's parameters of :data:`ride_env_agents.tuning.SEARCH_SPACES`,
   each (each damper's separately for a per-damper parameter) log-uniform over its grid's
   range, or uniform where the grid starts at 0 (a stroke weight, a blend factor). A trial is
   one batched rollout of the validation episodes.
 * ``ppo``: the space of ``configs/tune/ppo.yaml`` (learning rate, n_steps, gamma, ent_coef,
   net_arch width) on top of the task's ``configs/train/<Task>.yaml``; a trial trains
-  :func:`agents.train.train` for a short ``timesteps`` per seed and its objective is the best
+  :func:`ride_env_agents.train.train` for a short ``timesteps`` per seed and its objective is
+  the best
   validation model's target. Every validation of the run is reported to Optuna and a
   ``MedianPruner`` stops poor trials early.
 
@@ -48,17 +49,17 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.evaluation import rollout
-from agents.tuning import (
+from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
+from ride_env.envs.scenarios import validation_scenarios
+from ride_env.envs.tasks import TASKS, RideTask, make_task
+from ride_env_agents.evaluation import rollout
+from ride_env_agents.tuning import (
     FAMILIES,
     PREVIEW_FAMILIES,
     SEARCH_SPACES,
     TUNING_EXCEEDANCE_LIMIT,
     make_spec,
 )
-from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
-from ride_env.envs.scenarios import validation_scenarios
-from ride_env.envs.tasks import TASKS, RideTask, make_task
 
 __all__ = ["LEARNED_ALGOS", "TuneResult", "classical_distributions", "classical_params",
            "default_storage_url", "load_ppo_space", "parse_algo", "run_tune", "storage"]
@@ -272,10 +273,10 @@ def _ppo_config(base: Any, sampled: Mapping[str, Any], space: Mapping[str, Any],
 @contextlib.contextmanager
 def _on_validation(fn: Callable[[dict[str, Any], int], None]) -> Iterator[None]:
     """Call ``fn(record, target_timesteps)`` after every validation of
-    :func:`agents.train.train` (its ``_Run.evaluate``, the one place validations happen);
+    :func:`ride_env_agents.train.train` (its ``_Run.evaluate``, the one place validations happen);
     an exception from ``fn`` (``optuna.TrialPruned``) ends the training run. Trials run one
     after another in a worker, so the hook is never shared by two runs."""
-    import agents.train as tr
+    import ride_env_agents.train as tr
 
     orig = tr._Run.evaluate
 
@@ -527,7 +528,7 @@ def _ppo(task_name: str, space: Mapping[str, Any], timesteps: int | None,
          out: Path) -> tuple[Callable[[Any], float], Callable[..., tuple[str, str]]]:
     import optuna
 
-    from agents.train import default_config_path, load_train_config, train
+    from ride_env_agents.train import default_config_path, load_train_config, train
 
     base = load_train_config(default_config_path(task_name), algo="ppo")
     steps = int(timesteps or space.get("timesteps", 200_000))

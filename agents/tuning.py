@@ -13,7 +13,7 @@ episodes, ``m`` the task's ``target_metric`` (driver a_wz for the seat, a_v othe
 and ``m_passive`` the nominal passive vehicle on the same episode; a candidate whose mean
 exceedance fraction of any damper is above the tuning limit
 (:data:`TUNING_EXCEEDANCE_LIMIT`, 0.4 % of the time: a margin below the benchmark's 0.5 %
-rule, :data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT`, so that a controller tuned to
+rule, :data:`ride_env_agents.evaluation.STROKE_EXCEEDANCE_LIMIT`, so that a controller tuned to
 the edge does not drop out of the rule on another road set) scores
 ``1 + ratio + excess/limit``, so any feasible candidate beats every infeasible one.
 (Families tuned before the margin was introduced record ``exceedance_limit`` 0.005 in
@@ -37,16 +37,16 @@ from typing import Any
 
 import numpy as np
 
-from agents.classical import CONTROLLERS, ClassicalController
-from agents.evaluation import (
-    ControllerSpec,
-    rollout,
-)
-from agents.iso_lqr import AdaptiveISOLQR, ClippedISOLQR, PreviewISOLQR
-from agents.lqr import ClippedLQR
 from ride_env.envs.core import RideBatch
 from ride_env.envs.scenarios import validation_scenarios
 from ride_env.envs.tasks import TASKS, RideTask, make_task
+from ride_env_agents.classical import CONTROLLERS, ClassicalController
+from ride_env_agents.evaluation import (
+    ControllerSpec,
+    rollout,
+)
+from ride_env_agents.iso_lqr import AdaptiveISOLQR, ClippedISOLQR, PreviewISOLQR
+from ride_env_agents.lqr import ClippedLQR
 
 __all__ = ["FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "TUNING_EXCEEDANCE_LIMIT",
            "Candidate", "controller_specs", "default_params", "default_tuned_path",
@@ -128,7 +128,7 @@ _GRID_START: dict[str, dict[str, list[float]]] = {
 }
 
 #: Tuning keeps this margin below the benchmark's stroke rule
-#: (:data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT`, 0.5 % of the time): a candidate is
+#: (:data:`ride_env_agents.evaluation.STROKE_EXCEEDANCE_LIMIT`, 0.5 % of the time): a candidate is
 #: feasible when every damper is beyond its usable stroke at most 0.4 % of the time on
 #: the validation roads, so that the verdict does not flip on another road set.
 TUNING_EXCEEDANCE_LIMIT = 0.004

@@ -3,7 +3,7 @@
 For each task: record the init controllers (tuned parameters of
 ``configs/baselines/tuned.yaml``) on ``evaluation_scenarios(episodes, task)``, start each
 episode from the best of them (by the oracle's objective), optimise the damper commands
-with L-BFGS-B, replay them through :func:`agents.evaluation.rollout` (the real simulator)
+with L-BFGS-B, replay them through :func:`ride_env_agents.evaluation.rollout` (the real simulator)
 and write ``<out>/<Task>.npz`` + ``<Task>.json``. Episodes whose replay exceeds the
 stroke limit are re-optimised with a raised penalty automatically.
 
@@ -22,17 +22,17 @@ import time
 
 import numpy as np
 
-from agents.evaluation import STROKE_EXCEEDANCE_LIMIT
-from agents.oracle import (
+from ride_env.envs import evaluation_scenarios
+from ride_env.envs.tasks import TASKS, make_task
+from ride_env_agents.evaluation import STROKE_EXCEEDANCE_LIMIT
+from ride_env_agents.oracle import (
     cache_key,
     compute_oracle,
     default_cache_dir,
     load_oracle,
     save_oracle,
 )
-from agents.tuning import FAMILIES
-from ride_env.envs import evaluation_scenarios
-from ride_env.envs.tasks import TASKS, make_task
+from ride_env_agents.tuning import FAMILIES
 
 
 def main(argv: list[str] | None = None) -> int:

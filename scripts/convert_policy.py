@@ -5,7 +5,7 @@
 
 Reads ``model.zip`` (SB3's zip, whose ``data`` entry is cloudpickle), ``vecnormalize.pkl``
 (pickle) and ``train_config.yaml`` of a folder, writes ``policy.json``,
-``policy.safetensors`` and ``vecnormalize.json`` (:mod:`agents.policies`) next to them,
+``policy.safetensors`` and ``vecnormalize.json`` (:mod:`ride_env_agents.policies`) next to them,
 and checks that the converted policy is the original one:
 
 * the deterministic actions of both on ``--n-obs`` observations (drawn around the
@@ -35,14 +35,14 @@ PICKLES = ("model.zip", "vecnormalize.pkl")
 
 
 class PickledPolicy:
-    """A pickle-based policy folder, loaded as the old ``agents.policies`` did
+    """A pickle-based policy folder, loaded as the old ``ride_env_agents.policies`` did
     (trusted files only)."""
 
     def __init__(self, path: str | Path) -> None:
         import torch
         from stable_baselines3 import PPO, SAC, TD3
 
-        import agents.imitation  # noqa: F401  (pickled ForcePolicy models name it)
+        import ride_env_agents.imitation  # noqa: F401  (pickled ForcePolicy models name it)
 
         torch.set_num_threads(1)
         self.path = Path(path)
@@ -69,9 +69,9 @@ def sample_observations(vecnormalize: Any, n: int, seed: int = 0) -> np.ndarray:
 def check(old: PickledPolicy, new_dir: Path, task: str, n_obs: int = 500,
           episodes: int = 2, episode_s: float = 2.0) -> dict[str, Any]:
     """Compare the pickled and the converted policy (module docstring); the numbers."""
-    from agents.evaluation import rollout
-    from agents.policies import files_spec, load_policy, policy_spec
     from ride_env.envs import make_task, validation_scenarios
+    from ride_env_agents.evaluation import rollout
+    from ride_env_agents.policies import files_spec, load_policy, policy_spec
 
     new = load_policy(new_dir)
     x = sample_observations(old.vecnormalize, n_obs)
@@ -94,7 +94,7 @@ def check(old: PickledPolicy, new_dir: Path, task: str, n_obs: int = 500,
 def convert(path: str | Path, dest: str | Path | None = None) -> tuple[Path, PickledPolicy]:
     """Write the pickle-free files of the pickled policy folder ``path`` into ``dest``
     (default: ``path``); trusted files only."""
-    from agents.policies import save_policy_files
+    from ride_env_agents.policies import save_policy_files
 
     old = PickledPolicy(path)
     out = Path(dest) if dest is not None else old.path

@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.evaluation import STROKE_EXCEEDANCE_LIMIT, paired_change, rollout, summarize
-from agents.policies import policy_spec
-from agents.tuning import load_tuned, make_spec
 from ride_env.envs import evaluation_scenarios, validation_scenarios
 from ride_env.envs.tasks import TASKS
+from ride_env_agents.evaluation import STROKE_EXCEEDANCE_LIMIT, paired_change, rollout, summarize
+from ride_env_agents.policies import policy_spec
+from ride_env_agents.tuning import load_tuned, make_spec
 
 
 def main(argv: list[str] | None = None) -> int:

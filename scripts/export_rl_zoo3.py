@@ -1,6 +1,6 @@
 """Write the rl-zoo3 hyperparameter files ``configs/rl_zoo3/{ppo,sac,td3}.yml``.
 
-They are generated from ``configs/train/*.yaml`` by :func:`agents.train.rl_zoo3_yaml`;
+They are generated from ``configs/train/*.yaml`` by :func:`ride_env_agents.train.rl_zoo3_yaml`;
 run ``python scripts/export_rl_zoo3.py`` after changing a training config. ``--check``
 writes nothing and exits 1 if a file is out of date (the tests check the same).
 """
@@ -14,8 +14,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # agents/ is a top-level package of the repository
 
-from agents.train import ALGOS, rl_zoo3_yaml  # noqa: E402
 from ride_env._io import atomic_write_text  # noqa: E402
+from ride_env_agents.train import ALGOS, rl_zoo3_yaml  # noqa: E402
 
 OUT = ROOT / "configs" / "rl_zoo3"
 

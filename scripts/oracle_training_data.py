@@ -1,9 +1,9 @@
 """Compute clairvoyant oracle commands on TRAINING roads, chunk by chunk (imitation data).
 
-The episodes are :func:`agents.imitation.imitation_scenarios` (training seeds from
+The episodes are :func:`ride_env_agents.imitation.imitation_scenarios` (training seeds from
 ``--seed-base``, far below the validation seeds; roads x loads cycled, speeds drawn
 uniformly over the task's range). Each chunk of ``--chunk`` episodes is optimised by
-:func:`agents.oracle.compute_oracle` and written to ``<out>/<Task>_<first seed>.npz``
+:func:`ride_env_agents.oracle.compute_oracle` and written to ``<out>/<Task>_<first seed>.npz``
 at once (actions float32 (n, steps, n_act), seeds, options as JSON, the replayed target
 metric and exceedance), so an interrupted run keeps every finished chunk; finished chunks
 are skipped on a rerun.
@@ -26,9 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.imitation import imitation_scenarios
-from agents.oracle import compute_oracle
 from ride_env.envs.tasks import TASKS, make_task
+from ride_env_agents.imitation import imitation_scenarios
+from ride_env_agents.oracle import compute_oracle
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -17,10 +17,10 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from agents.pareto import FACTORS, KNOBS, pareto_task, plot_fronts
 from ride_env._io import atomic_write_json
 from ride_env.envs import evaluation_scenarios, make_task
 from ride_env.envs.tasks import TASKS
+from ride_env_agents.pareto import FACTORS, KNOBS, pareto_task, plot_fronts
 
 
 def main(argv: list[str] | None = None) -> int:

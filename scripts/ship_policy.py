@@ -2,7 +2,7 @@
 
     python scripts/ship_policy.py results/train/SeatDamper_ppo_seed0
 
-Copies the best validation model in the pickle-free format of :mod:`agents.policies`
+Copies the best validation model in the pickle-free format of :mod:`ride_env_agents.policies`
 (``policy.json``, ``policy.safetensors``, ``vecnormalize.json``), ``train_config.yaml``,
 ``meta.json`` and ``evaluations.json``, and writes a ``README.md`` with the command that
 reproduces the run and its wall clock. The run's SB3 ``model.zip`` / ``vecnormalize.pkl``
@@ -20,8 +20,8 @@ from pathlib import Path
 
 import yaml
 
-from agents.policies import POLICY_FILES
 from ride_env._io import atomic_write_bytes, atomic_write_text
+from ride_env_agents.policies import POLICY_FILES
 
 FILES = (*POLICY_FILES, "train_config.yaml", "meta.json", "evaluations.json")
 #: never shipped (pickles)

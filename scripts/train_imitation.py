@@ -25,19 +25,19 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.evaluation import paired_change, rollout, summarize
-from agents.imitation import (
+from ride_env.envs import validation_scenarios
+from ride_env.envs.tasks import TASKS
+from ride_env_agents.evaluation import paired_change, rollout, summarize
+from ride_env_agents.imitation import (
     build_model,
     fit_policy,
     load_oracle_chunks,
     record_observations,
     save_policy,
 )
-from agents.policies import policy_spec
-from agents.train import TrainConfig, default_config_path, load_train_config
-from agents.tuning import load_tuned, make_spec
-from ride_env.envs import validation_scenarios
-from ride_env.envs.tasks import TASKS
+from ride_env_agents.policies import policy_spec
+from ride_env_agents.train import TrainConfig, default_config_path, load_train_config
+from ride_env_agents.tuning import load_tuned, make_spec
 
 
 def _validate(task_name: str, spec, episodes: int) -> tuple[dict, np.ndarray]:
@@ -68,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--eval-episodes", type=int, default=30)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--force", action="store_true",
-                    help="the force-feedback policy (agents.imitation.force_policy_class)")
+                    help="the force-feedback policy (ride_env_agents.imitation.force_policy_class)")
     ap.add_argument("--stroke-weight", type=float, default=0.0,
                     help="force policy: sample weight 1 + k (|stroke|/limit)^2")
     ap.add_argument("--alphas", default="1",

@@ -4,11 +4,11 @@
     python scripts/tune_baselines.py --tasks SeatDamper --families clipped_lqr
 
 A preview task tunes only the laws that read its preview sensor unless ``--families``
-says otherwise: its other laws are its twin's (``agents.tuning.physics_twin``).
+says otherwise: its other laws are its twin's (``ride_env_agents.tuning.physics_twin``).
 
 Writes ``configs/baselines/tuned.yaml`` (atomically; tasks not tuned in this run are kept
 from the existing file). The search, its objective and the episodes are described in
-:mod:`agents.tuning`; the held-out benchmark roads are never used.
+:mod:`ride_env_agents.tuning`; the held-out benchmark roads are never used.
 """
 
 from __future__ import annotations
@@ -22,7 +22,9 @@ from pathlib import Path
 import yaml
 from tqdm import tqdm
 
-from agents.tuning import (
+from ride_env._io import atomic_write_text, to_jsonable
+from ride_env.envs.tasks import TASKS
+from ride_env_agents.tuning import (
     FAMILIES,
     PREVIEW_FAMILIES,
     TUNING_EXCEEDANCE_LIMIT,
@@ -31,8 +33,6 @@ from agents.tuning import (
     physics_twin,
     tune_task,
 )
-from ride_env._io import atomic_write_text, to_jsonable
-from ride_env.envs.tasks import TASKS
 
 
 def main(argv: list[str] | None = None) -> int:

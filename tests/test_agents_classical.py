@@ -9,7 +9,9 @@ import json
 import numpy as np
 import pytest
 
-from agents import (
+from ride_env.envs import RideEnv, RideVectorEnv
+from ride_env.model import IDX, N_DOF
+from ride_env_agents import (
     ADD,
     CONTROLLERS,
     Groundhook,
@@ -21,8 +23,6 @@ from agents import (
     element_points,
     element_sign,
 )
-from ride_env.envs import RideEnv, RideVectorEnv
-from ride_env.model import IDX, N_DOF
 
 SHORT = {"full_state": True, "episode_s": 0.1, "warmup_s": 0.1}
 SEAT = (200.0, 4000.0)  # seat c_min, c_max (N s/m)

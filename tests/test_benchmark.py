@@ -12,11 +12,11 @@ import yaml
 
 pytest.importorskip("stable_baselines3")
 
-from agents.benchmark import run_task
-from agents.evaluation import paired_change, rollout
-from agents.policies import LearnedPolicy, load_policy, policy_spec, save_policy_files
-from agents.tuning import make_spec
 from ride_env.envs import evaluation_scenarios, make_task, validation_scenarios
+from ride_env_agents.benchmark import run_task
+from ride_env_agents.evaluation import paired_change, rollout
+from ride_env_agents.policies import LearnedPolicy, load_policy, policy_spec, save_policy_files
+from ride_env_agents.tuning import make_spec
 
 TINY = {"episode_s": 0.5, "warmup_s": 0.5}
 
@@ -27,8 +27,8 @@ def save_untrained_policy(path, task="SeatDamper", residual=None, seed=0):
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.residual import ResidualVecEnv
     from ride_env.envs.sb3 import RideSB3VecEnv
+    from ride_env_agents.residual import ResidualVecEnv
 
     torch.set_num_threads(1)
     venv = RideSB3VecEnv(2, task, seed=seed, full_state=True, **TINY)
@@ -118,7 +118,7 @@ def test_benchmark_tiny(tmp_path, cli):
     labels = [r["label"] for r in seat["rows"]]
     assert labels[0] == "passive" and "clipped_lqr" in labels and "learned" in labels
     # the shipped oracle-imitation policy is a row too, and the verdict is about it
-    from agents.policies import IMITATION_LABEL
+    from ride_env_agents.policies import IMITATION_LABEL
 
     assert IMITATION_LABEL in labels
     imit = next(r for r in seat["rows"] if r["label"] == IMITATION_LABEL)
@@ -197,10 +197,10 @@ def test_run_task_without_policy_has_no_verdict():
 
 
 def test_shipped_policies_load_evaluate_deterministically_and_match_their_configs():
-    from agents.policies import shipped_policies
-    from agents.train import load_train_config
-    from agents.tuning import load_tuned
     from ride_env.envs import TASKS
+    from ride_env_agents.policies import shipped_policies
+    from ride_env_agents.train import load_train_config
+    from ride_env_agents.tuning import load_tuned
 
     shipped = shipped_policies()
     assert set(shipped) == {t for t, v in TASKS.items() if not v.preview_s}, \
@@ -226,7 +226,7 @@ def test_shipped_policies_load_evaluate_deterministically_and_match_their_config
 def test_oracle_row_and_headroom_share(tmp_path):
     """A cached oracle for exactly these episodes is a row of kind oracle, and every row's
     headroom share is (passive − x)/(passive − oracle) of the target means."""
-    from agents.oracle import record_actions, save_oracle
+    from ride_env_agents.oracle import record_actions, save_oracle
 
     task = make_task("SeatDamper", **TINY)
     from ride_env.envs import evaluation_scenarios
@@ -259,7 +259,7 @@ def test_oracle_row_and_headroom_share(tmp_path):
 
 
 def test_without_the_train_extra_the_learned_rows_are_left_out_with_a_warning(monkeypatch):
-    import agents.benchmark as bm
+    import ride_env_agents.benchmark as bm
 
     def missing(*args, **kwargs):
         raise ModuleNotFoundError("No module named 'torch'", name="torch")
@@ -271,7 +271,8 @@ def test_without_the_train_extra_the_learned_rows_are_left_out_with_a_warning(mo
     assert specs and all(s.kind != "learned" for s in specs)
 
     def broken(*args, **kwargs):
-        raise ModuleNotFoundError("No module named 'agents.nothing'", name="agents.nothing")
+        raise ModuleNotFoundError("No module named 'ride_env_agents.nothing'",
+                                  name="ride_env_agents.nothing")
 
     monkeypatch.setattr(bm, "policy_spec", broken)
     with pytest.raises(ModuleNotFoundError):  # anything else is not hidden
@@ -279,7 +280,7 @@ def test_without_the_train_extra_the_learned_rows_are_left_out_with_a_warning(mo
 
 
 def test_a_damaged_cache_file_is_named_and_recomputed(tmp_path):
-    from agents.benchmark import _evaluate, _spec_key
+    from ride_env_agents.benchmark import _evaluate, _spec_key
 
     task = make_task("SeatDamper", **TINY)
     scen = evaluation_scenarios(2, task)

@@ -139,14 +139,27 @@ def test_configs_ship_in_the_wheel(tmp_path):
     root = Path(__file__).parents[1]
     r = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w",
                         str(tmp_path), str(root)], capture_output=True, text=True)
-    if r.returncode != 0 and "hatchling" in r.stderr and "No matching distribution" in r.stderr:
-        pytest.skip("the build backend (hatchling) is not installable here")
+    if r.returncode != 0 and "setuptools" in r.stderr and "No matching distribution" in r.stderr:
+        pytest.skip("the build backend (setuptools) is not installable here")
     assert r.returncode == 0, r.stderr
     (wheel,) = tmp_path.glob("ride_env-*.whl")
-    names = set(zipfile.ZipFile(wheel).namelist())
-    for cfg in (root / "configs").rglob("*.yaml"):
+    zf = zipfile.ZipFile(wheel)
+    names = set(zf.namelist())
+    for cfg in [*(root / "configs").rglob("*.yaml"), *(root / "configs").rglob("*.yml")]:
         assert f"ride_env/_configs/{cfg.relative_to(root / 'configs').as_posix()}" in names
     assert "ride_env/data/iso2631_table3.csv" in names and "ride_env/py.typed" in names
+    # every module of both packages; the agents/ folder as ride_env_agents, no top-level
+    # "agents" package (openai-agents installs one)
+    for folder, pkg in (("ride_env", "ride_env"), ("agents", "ride_env_agents")):
+        for py in (root / folder).rglob("*.py"):
+            assert f"{pkg}/{py.relative_to(root / folder).as_posix()}" in names, py
+    assert not any(n.startswith("agents/") for n in names)
+    for shipped in (root / "agents").glob("policies*/*/*"):
+        assert f"ride_env_agents/{shipped.relative_to(root / 'agents').as_posix()}" in names
+    for cached in (root / "agents" / "oracle").iterdir():
+        assert f"ride_env_agents/oracle/{cached.name}" in names
+    entry = next(n for n in names if n.endswith("entry_points.txt"))
+    assert "ride_env_agents.commands.train:register" in zf.read(entry).decode()
 
 
 def test_reconstruction_doc_is_in_sync_with_the_config():

@@ -1,4 +1,4 @@
-"""Stroke as a constraint (agents.constrained, TrainConfig.constraint): the cost is the
+"""Stroke as a constraint (ride_env_agents.constrained, TrainConfig.constraint): the cost is the
 benchmark's exceedance fraction recomputed from the raw physics, the shaped reward is
 r − λ·s·c under VecNormalize, λ follows dual ascent (up when violated, down to 0 when
 slack), the config is strict, and λ survives a checkpoint and --resume."""
@@ -14,17 +14,17 @@ import pytest
 import yaml
 from test_train import ROOT, tiny, write_yaml
 
-from agents import train as T
-from agents.constrained import (
+from ride_env.config import ConfigError
+from ride_env.envs import make_task
+from ride_env.envs.sb3 import RideSB3VecEnv
+from ride_env_agents import train as T
+from ride_env_agents.constrained import (
     OFF_POLICY_UPDATE_STEPS,
     ConstraintConfig,
     StrokeConstraint,
     StrokeCostVecEnv,
 )
-from agents.train import TrainConfig, load_train_config
-from ride_env.config import ConfigError
-from ride_env.envs import make_task
-from ride_env.envs.sb3 import RideSB3VecEnv
+from ride_env_agents.train import TrainConfig, load_train_config
 
 TINY_STROKE_M = 0.002  # a usable stroke every damper exceeds often: the cost is positive
 

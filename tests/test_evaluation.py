@@ -9,16 +9,6 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from agents import SkyhookOnOff
-from agents.evaluation import (
-    ControllerSpec,
-    paired_change,
-    rollout,
-    summarize,
-    within_stroke_limits,
-)
-from agents.lqr import ClippedLQR, lqr_gain
-from agents.tuning import make_spec, tune_controller
 from ride_env.envs import RideEnv, make_task
 from ride_env.envs.scenarios import (
     EVAL_SEED_BASE,
@@ -29,6 +19,16 @@ from ride_env.envs.scenarios import (
 )
 from ride_env.model import N_DOF, output_table
 from ride_env.road import bump
+from ride_env_agents import SkyhookOnOff
+from ride_env_agents.evaluation import (
+    ControllerSpec,
+    paired_change,
+    rollout,
+    summarize,
+    within_stroke_limits,
+)
+from ride_env_agents.lqr import ClippedLQR, lqr_gain
+from ride_env_agents.tuning import make_spec, tune_controller
 
 TINY = {"episode_s": 0.5, "warmup_s": 0.5}
 
@@ -237,8 +237,8 @@ def test_c_off_of_on_off_laws():
 
 def test_zero_residual_reproduces_the_base_controller():
     pytest.importorskip("stable_baselines3")
-    from agents.residual import ResidualVecEnv
     from ride_env.envs.sb3 import RideSB3VecEnv
+    from ride_env_agents.residual import ResidualVecEnv
 
     spec = {"family": "clipped_lqr", "params": {"rho": 10.0}, "scale": 1.0}
     venv = ResidualVecEnv(RideSB3VecEnv(2, "SeatDamper", seed=3, full_state=True, **TINY), spec)
@@ -253,7 +253,7 @@ def test_zero_residual_reproduces_the_base_controller():
     got = np.array([i["a_wz_m_s2"] for i in infos])
     np.testing.assert_allclose(got, ref.metrics["a_wz_m_s2"], rtol=1e-9)
     assert infos[0]["terminal_observation"].shape == obs.shape[1:]
-    from agents.residual import check_residual
+    from ride_env_agents.residual import check_residual
 
     with pytest.raises(ValueError, match=r"residual\.family"):
         check_residual({"family": "add"})
@@ -302,7 +302,7 @@ def test_tune_baselines_script_writes_a_loadable_file(tmp_path):
     import sys
     from pathlib import Path
 
-    from agents.tuning import controller_specs, load_tuned
+    from ride_env_agents.tuning import controller_specs, load_tuned
 
     root = Path(__file__).parents[1]
     out = tmp_path / "tuned.yaml"

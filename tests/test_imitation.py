@@ -1,4 +1,4 @@
-"""Behaviour cloning (agents.imitation): the training scenarios stay on training seeds,
+"""Behaviour cloning (ride_env_agents.imitation): the training scenarios stay on training seeds,
 observations are recorded along a replay, and cloning a known law (the tuned clipped ISO
 LQR, a clipped linear state feedback) reproduces its actions and its comfort."""
 
@@ -7,21 +7,21 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.evaluation import ControllerSpec
-from agents.imitation import (
+from ride_env.envs import VALIDATION_SEED_BASE
+from ride_env.envs.core import RideBatch
+from ride_env.envs.tasks import make_task
+from ride_env_agents.evaluation import ControllerSpec
+from ride_env_agents.imitation import (
     build_model,
     fit_policy,
     imitation_scenarios,
     record_observations,
     save_policy,
 )
-from agents.oracle import record_actions
-from agents.policies import ModelPolicy, policy_spec
-from agents.train import TrainConfig
-from agents.tuning import load_tuned, make_spec
-from ride_env.envs import VALIDATION_SEED_BASE
-from ride_env.envs.core import RideBatch
-from ride_env.envs.tasks import make_task
+from ride_env_agents.oracle import record_actions
+from ride_env_agents.policies import ModelPolicy, policy_spec
+from ride_env_agents.train import TrainConfig
+from ride_env_agents.tuning import load_tuned, make_spec
 
 SHORT = {"full_state": True, "observation_version": 1, "episode_s": 3.0, "warmup_s": 1.0}
 

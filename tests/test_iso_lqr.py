@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 from scipy import linalg, signal
 
-from agents.evaluation import rollout
-from agents.iso_lqr import ClippedISOLQR, dare_doubling, iso_lqr_design
-from agents.tuning import make_spec
 from ride_env.envs import RideBatch, make_task, validation_scenarios
 from ride_env.iso2631 import discrete_weighting_sos, sos_state_space
+from ride_env_agents.evaluation import rollout
+from ride_env_agents.iso_lqr import ClippedISOLQR, dare_doubling, iso_lqr_design
+from ride_env_agents.tuning import make_spec
 
 
 @pytest.mark.parametrize("weighting", ["Wk", "Wd"])
@@ -134,7 +134,7 @@ def test_preview_design_adds_the_preview_points_as_states():
 
 
 def test_preview_lqr_uses_the_road_ahead_to_ride_better():
-    from agents.iso_lqr import PreviewISOLQR
+    from ride_env_agents.iso_lqr import PreviewISOLQR
 
     task = make_task("SeatDamperPreview", episode_s=4.0)
     scen = validation_scenarios(6, task)

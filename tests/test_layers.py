@@ -45,8 +45,14 @@ class Import:
     module_level: bool  # False: inside a function or an ``if TYPE_CHECKING:`` block
 
 
+#: Import name of each package folder (pyproject.toml's package-dir: the repository's
+#: agents/ folder is the package ride_env_agents).
+IMPORT_NAMES = {"ride_env": "ride_env", "agents": "ride_env_agents"}
+
+
 def module_name(path: Path, root: Path = ROOT) -> str:
     parts = list(path.relative_to(root).with_suffix("").parts)
+    parts[0] = IMPORT_NAMES.get(parts[0], parts[0])
     if parts[-1] == "__init__":
         parts.pop()
     return ".".join(parts)
@@ -188,12 +194,12 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from q import Thing
 def f():
-    from agents.x import y
+    from ride_env_agents.x import y
 """
     imps = imports_of("p.m", src, known)
     got = {(i.target, i.module_level) for i in imps}
     assert got == {("q", True), ("p.a", True), ("p", True), ("p.b", True), ("p.sub.c", True),
-                   ("typing", True), ("q", False), ("agents.x", False)}
+                   ("typing", True), ("q", False), ("ride_env_agents.x", False)}
     # the cycle of a synthetic module graph is found (module-level imports only)
     imps = [*imports_of("p.a", "from p import b", known),
             *imports_of("p.b", "import p.a", known),
@@ -213,8 +219,8 @@ def imports() -> list[Import]:
 
 
 def test_ride_env_never_imports_agents(imports):
-    bad = [i for i in imports if _within(i.source, ["ride_env"]) and _within(i.target,
-                                                                              ["agents"])]
+    bad = [i for i in imports if _within(i.source, ["ride_env"]) and _within(
+        i.target, ["ride_env_agents", "agents"])]
     assert not bad, "\n".join(f"{i.source}:{i.line} imports {i.target}" for i in bad)
 
 
@@ -242,7 +248,7 @@ def test_core_modules_do_not_import_gym_plotting_or_torch(imports):
 def test_no_import_cycles(imports):
     cycle = find_cycle(_graph(imports, _modules()))
     assert cycle is None, "import cycle: " + " -> ".join(cycle or [])
-    # nor through the deferred imports (agents.benchmark <-> agents.plots used to be one)
+    # nor through the deferred imports (ride_env_agents.benchmark <-> .plots used to be one)
     cycle = find_cycle(_graph(imports, _modules(), deferred=True))
     assert cycle is None, "import cycle (with imports in functions): " + " -> ".join(
         cycle or [])

@@ -102,9 +102,9 @@ def _choices(parser) -> list[str]:
 def test_agents_commands_come_from_the_entry_points(capsys):
     eps = declared_commands()
     assert {e.name: e.value for e in eps} == {
-        "benchmark": "agents.commands.benchmark:register",
-        "train": "agents.commands.train:register",
-        "tune": "agents.commands.tune:register"}
+        "benchmark": "ride_env_agents.commands.benchmark:register",
+        "train": "ride_env_agents.commands.train:register",
+        "tune": "ride_env_agents.commands.tune:register"}
     p = build_parser(eps)
     assert _choices(p) == ["analyze", "sweep", "optimize", "spectra-check", "rollover",
                            "benchmark", "train", "tune"]

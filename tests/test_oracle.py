@@ -9,8 +9,9 @@ import json
 import numpy as np
 import pytest
 
-from agents.evaluation import STROKE_EXCEEDANCE_LIMIT, rollout
-from agents.oracle import (
+from ride_env.envs import RideBatch, make_task
+from ride_env_agents.evaluation import STROKE_EXCEEDANCE_LIMIT, rollout
+from ride_env_agents.oracle import (
     ORACLE_KIND,
     ORACLE_LABEL,
     OracleProblem,
@@ -23,8 +24,7 @@ from agents.oracle import (
     replay_spec,
     save_oracle,
 )
-from agents.tuning import load_tuned, make_spec
-from ride_env.envs import RideBatch, make_task
+from ride_env_agents.tuning import load_tuned, make_spec
 
 SCEN = [(11, {"road": "iso_c", "trailer_load": "loaded", "speed_m_s": 27.0}),
         (12, {"road": "iso_b", "trailer_load": "unloaded", "speed_m_s": 18.0})]
@@ -167,7 +167,7 @@ def test_bad_input_raises(seat):
 
 
 def test_compute_oracle_end_to_end():
-    from agents.oracle import compute_oracle
+    from ride_env_agents.oracle import compute_oracle
 
     task = _task("AllDampers")
     res = compute_oracle(task, SCEN, init=("passive", "hybrid"), maxiter=15)

@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from agents.pareto import front, interpolate_front, pareto_task
 from ride_env.envs import make_task, validation_scenarios
+from ride_env_agents.pareto import front, interpolate_front, pareto_task
 
 
 def test_front_keeps_the_non_dominated_points():

@@ -16,7 +16,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 pytest.importorskip("safetensors")
 
-from agents.policies import (
+from ride_env_agents.policies import (
     POLICY_FILES,
     imitation_policies,
     load_policy,
@@ -152,8 +152,8 @@ def test_save_load_round_trip_gives_identical_actions(tmp_path):
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.residual import ResidualVecEnv
     from ride_env.envs.sb3 import RideSB3VecEnv
+    from ride_env_agents.residual import ResidualVecEnv
 
     torch.set_num_threads(1)
     res = {"family": "clipped_lqr", "params": {"rho": 10.0}, "scale": 0.5}

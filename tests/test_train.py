@@ -1,4 +1,4 @@
-"""Training (agents.train, ``ride-env train``): strict configs, PPO and SAC runs with
+"""Training (ride_env_agents.train, ``ride-env train``): strict configs, PPO and SAC runs with
 validation, checkpoints, resume after an interruption, reloading, the CLI, and the rl-zoo3
 files in sync with the training configs."""
 
@@ -14,8 +14,10 @@ import numpy as np
 import pytest
 import yaml
 
-from agents import train as T
-from agents.train import (
+from ride_env.config import ConfigError
+from ride_env.envs import TASKS, VALIDATION_SEED_BASE
+from ride_env_agents import train as T
+from ride_env_agents.train import (
     ALGOS,
     TrainConfig,
     evaluate_on_validation,
@@ -24,8 +26,6 @@ from agents.train import (
     rl_zoo3_hyperparams,
     rl_zoo3_yaml,
 )
-from ride_env.config import ConfigError
-from ride_env.envs import TASKS, VALIDATION_SEED_BASE
 
 ROOT = Path(__file__).parents[1]
 TINY_ENV = {"full_state": True, "episode_s": 1.0, "warmup_s": 0.5}  # 100 control steps
@@ -71,7 +71,7 @@ def test_every_shipped_config_loads_for_every_algo(task):
     assert load_train_config(path, algo="sac").normalize.norm_reward is False
     # a residual policy sits on the tuned controller of configs/baselines/tuned.yaml
     if ppo.residual:
-        from agents.tuning import load_tuned
+        from ride_env_agents.tuning import load_tuned
 
         tuned = load_tuned()[task]["controllers"][ppo.residual["family"]]["params"]
         assert ppo.residual["params"] == tuned
@@ -177,7 +177,7 @@ def test_ppo_trains_validates_checkpoints_and_resumes_to_a_larger_target(tmp_pat
                  "best/policy.json", "best/policy.safetensors", "best/vecnormalize.json"):
         assert (out / name).is_file(), name
     # the pickle-free shipped files are the best model
-    from agents.policies import load_policy
+    from ride_env_agents.policies import load_policy
 
     shipped = load_policy(out)
     best, vn, _ = T.load_run(out)
@@ -330,7 +330,7 @@ def test_other_commands_do_not_import_torch_or_the_training_code():
             "['ride_env.commands']; "
             "p = build_parser([EntryPoint(k, v, 'ride_env.commands') for k, v in eps.items()]); "
             "assert {'train', 'benchmark'} <= set(p._subparsers._group_actions[0].choices); "
-            "print(sorted(m for m in ('torch', 'stable_baselines3', 'agents.train') "
+            "print(sorted(m for m in ('torch', 'stable_baselines3', 'ride_env_agents.train') "
             "if m in sys.modules))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        cwd=ROOT)
@@ -375,10 +375,10 @@ def test_export_script_check_mode():
 
 def test_residual_policy_trains_and_validates_like_the_benchmark(tmp_path):
     """A residual PPO run: the wrapper trains, the saved policy evaluates through
-    agents.policies exactly as the training's own validation did."""
-    from agents.evaluation import rollout
-    from agents.policies import policy_spec
+    ride_env_agents.policies exactly as the training's own validation did."""
     from ride_env.envs import make_task, validation_scenarios
+    from ride_env_agents.evaluation import rollout
+    from ride_env_agents.policies import policy_spec
 
     res = {"family": "clipped_lqr", "params": {"rho": 3.0}, "scale": 0.5}
     cfg = tiny(residual=res, timesteps=256, eval={"freq_steps": 256, "episodes": 2})
@@ -398,7 +398,7 @@ def test_residual_policy_trains_and_validates_like_the_benchmark(tmp_path):
 def test_the_progress_total_is_the_steps_sb3_really_makes(tmp_path):
     """PPO collects whole rollouts (2 envs × 64 steps here): asked for 300 it makes 384,
     and the progress bar's total says so (not 300)."""
-    from agents.train import planned_steps
+    from ride_env_agents.train import planned_steps
 
     cfg = tiny("ppo", timesteps=300, eval={"freq_steps": 0, "episodes": 2})
     assert planned_steps(cfg) == 384

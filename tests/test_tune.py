@@ -42,7 +42,7 @@ def _two_workers(url: str, study: str, tmp: Path, trials: tuple[int, int] = (3, 
     for p in procs:
         _, err = p.communicate(timeout=240)
         assert p.returncode == 0, err[-3000:]
-    from agents.tune import storage
+    from ride_env_agents.tune import storage
 
     st = optuna.load_study(study_name=study, storage=storage(url))
     done = st.get_trials()
@@ -57,9 +57,9 @@ def test_two_workers_share_a_sqlite_study(tmp_path):
 
 
 def test_objective_sees_validation_roads_only_and_resume(tmp_path, monkeypatch, cli):
-    import agents.tune as tune
-    from agents.tuning import load_tuned
+    import ride_env_agents.tune as tune
     from ride_env.envs.scenarios import EVAL_SEED_BASE, VALIDATION_SEED_BASE
+    from ride_env_agents.tuning import load_tuned
 
     seen: list[int] = []
     real = tune.rollout
@@ -88,7 +88,7 @@ def test_objective_sees_validation_roads_only_and_resume(tmp_path, monkeypatch, 
     best = min(doc["trials"], key=lambda t: t["value"])
     assert doc["best_trial"] == best["number"]
     assert (tmp_path / "o" / "optimization_history.png").stat().st_size > 0
-    from agents.tuning import make_spec
+    from ride_env_agents.tuning import make_spec
 
     make_spec("skyhook_continuous", entry["params"])  # a usable controller
 
@@ -173,7 +173,7 @@ def test_two_workers_share_a_postgresql_study(postgres, tmp_path):
 def test_ppo_trial_reports_validations(tmp_path, cli):
     pytest.importorskip("stable_baselines3")
     pytest.importorskip("torch")
-    from agents.train import load_train_config
+    from ride_env_agents.train import load_train_config
 
     space = tmp_path / "space.yaml"
     space.write_text(

@@ -1,5 +1,5 @@
 """``ride-env benchmark``: passive, the tuned classical controllers and the shipped learned
-policies on the held-out roads (:mod:`agents.benchmark`)."""
+policies on the held-out roads (:mod:`ride_env_agents.benchmark`)."""
 
 from __future__ import annotations
 
@@ -49,8 +49,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from agents.benchmark import benchmark, markdown_report
     from ride_env.envs.tasks import TASKS
+    from ride_env_agents.benchmark import benchmark, markdown_report
 
     bad = [t for t in args.tasks if t not in TASKS]
     if bad:
@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
         root = Path(args.policies)
         if not root.is_dir():
             raise ValueError(f"--policies {args.policies!r} is not a directory")
-        from agents.policies import policy_dirs
+        from ride_env_agents.policies import policy_dirs
 
         policies = policy_dirs(root)  # folders with a policy.json; pickles are never read
     imitation = None
@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
         if args.imitation_policies == "none":
             imitation = {}
         else:
-            from agents.policies import policy_dirs
+            from ride_env_agents.policies import policy_dirs
 
             if not Path(args.imitation_policies).is_dir():
                 raise ValueError(f"--imitation-policies {args.imitation_policies!r} is not a "

@@ -2,7 +2,7 @@
 
 Registered through the ``ride_env.commands`` entry point (``pyproject.toml``).
 
-The training code (:mod:`agents.train`, torch, Stable-Baselines3) is imported only when
+The training code (:mod:`ride_env_agents.train`, torch, Stable-Baselines3) is imported only when
 the command runs, so the other commands never import torch.
 """
 
@@ -14,7 +14,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-ALGOS = ("ppo", "sac", "td3")  # = agents.train.ALGOS (not imported here: it needs the extra)
+# = ride_env_agents.train.ALGOS (not imported here: it needs the extra)
+ALGOS = ("ppo", "sac", "td3")
 
 _EPILOG = """\
 configs:  configs/train/<Task>.yaml holds every algorithm of a task (--algo picks one);
@@ -62,13 +63,13 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sub-command."""
-    from agents.commands import missing_train_extra
+    from ride_env_agents.commands import missing_train_extra
 
     code = missing_train_extra("train", ("stable_baselines3", "torch"))
     if code is not None:
         return code
-    from agents.train import default_config_path, load_train_config, task_name, train
     from ride_env.config import ConfigError
+    from ride_env_agents.train import default_config_path, load_train_config, task_name, train
 
     if args.config is None and args.env is None:
         raise ConfigError("give --env (e.g. SeatDamper) or --config")

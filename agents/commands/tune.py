@@ -1,5 +1,5 @@
 """``ride-env tune``: an Optuna study of a classical controller family or PPO on one task,
-shared by every worker with the same ``--storage`` and ``--study`` (:mod:`agents.tune`).
+shared by every worker with the same ``--storage`` and ``--study`` (:mod:`ride_env_agents.tune`).
 
 Registered through the ``ride_env.commands`` entry point (``pyproject.toml``); Optuna (the
 ``train`` extra) is imported only when the command runs.
@@ -68,12 +68,12 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sub-command."""
-    from agents.commands import missing_train_extra
+    from ride_env_agents.commands import missing_train_extra
 
     code = missing_train_extra("tune", ("optuna", "sqlalchemy"))
     if code is not None:
         return code
-    from agents.tune import parse_algo, run_tune
+    from ride_env_agents.tune import parse_algo, run_tune
 
     kind, _ = parse_algo(args.algo)
     if kind != "classical":
