@@ -8,21 +8,23 @@ so the policy observes the environment's observation followed by the base action
 policy that outputs zero reproduces the base controller exactly (residual reinforcement
 learning, Johannink et al. 2019; Silver et al. 2018). The base is a stateless law (its
 action a function of the current observation and trailer load only: the clipped LQR
-(:class:`agents.lqr.ClippedLQR`), the clipped ISO LQR without road-severity adaptation
-(:class:`agents.iso_lqr.ClippedISOLQR`), skyhook, groundhook, hybrid or passive) or the
-stateful adaptive ISO LQR (:class:`agents.iso_lqr.AdaptiveISOLQR`, :data:`STATEFUL_FAMILIES`:
-it keeps a running road-severity estimate per environment). A stateful base is reset with
-the policy (:meth:`ResidualAction.reset`, per episode, by mask in a batch); in the
-training wrapper its state is cleared for every member whose episode ended, and the
-terminal observation of such a member (used only to bootstrap the value of a truncated
-episode) is completed with the base action of the step before, since evaluating the
-base on it would advance the estimate.
+(:class:`ride_env_agents.lqr.ClippedLQR`), the clipped ISO LQR without road-severity
+adaptation (:class:`ride_env_agents.iso_lqr.ClippedISOLQR`), skyhook, groundhook, hybrid or
+passive) or the stateful adaptive ISO LQR
+(:class:`ride_env_agents.iso_lqr.AdaptiveISOLQR`, :data:`STATEFUL_FAMILIES`: it keeps a
+running road-severity estimate per environment). A stateful base is reset with the policy
+(:meth:`ResidualAction.reset`, per episode, by mask in a batch); in the training wrapper
+its state is cleared for every member whose episode ended, and the terminal observation
+of such a member (used only to bootstrap the value of a truncated episode) is completed
+with the base action of the step before, since evaluating the base on it would advance
+the estimate.
 
 With ``severity: true`` (adaptive base only) the policy also observes the base's
 road-severity estimate, ``õ = [o, s, a_base]`` with ``s`` the scheduled stroke-weight
-factor's log10 per member (:meth:`agents.iso_lqr.ClippedISOLQR.severity_feature`): the
-information the adaptive law has and the instantaneous observation lacks (a memory of
-the road's roughness).
+factor's log10 per member
+(:meth:`ride_env_agents.iso_lqr.ClippedISOLQR.severity_feature`): the information the
+adaptive law has and the instantaneous observation lacks (a memory of the road's
+roughness).
 
 With ``history: k`` (and ``history_stride: s``, default 1) the policy also observes a
 frame stack of its past observations, ``õ = [o_t, o_{t−s}, …, o_{t−ks}, (s,) a_base]``
@@ -32,7 +34,7 @@ base, kept per member and reset with the policy.
 
 :class:`ResidualVecEnv` is the training-time wrapper (an SB3 ``VecEnvWrapper`` around
 :class:`ride_env.envs.sb3.RideSB3VecEnv`); :class:`ResidualAction` is the same arithmetic
-for deployment (used by :class:`agents.policies.LearnedPolicy`).
+for deployment (used by :class:`ride_env_agents.policies.LearnedPolicy`).
 """
 
 from __future__ import annotations
@@ -100,7 +102,7 @@ class ResidualAction:
     """The base controller of a residual policy, bound to a :class:`RideBatch`."""
 
     def __init__(self, core: RideBatch, spec: Mapping[str, Any]) -> None:
-        from agents.tuning import make_spec
+        from ride_env_agents.tuning import make_spec
 
         self.spec = check_residual(spec)
         self.base = make_spec(self.spec["family"], self.spec["params"]).build(core)

@@ -1,4 +1,4 @@
-"""Choose the alpha of a fitted force-policy residual (agents.imitation) on the VALIDATION
+"""Choose the alpha of a fitted force-policy residual (ride_env_agents.imitation) on the VALIDATION
 roads, without refitting: the share of the network's force, a scalar or one per damper.
 
 Copies the policy directory to ``--out``, tries every ``--alphas`` entry there (the
@@ -24,12 +24,12 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.evaluation import paired_change, rollout, summarize
-from agents.imitation import set_policy_alpha as set_alpha
-from agents.policies import policy_spec
-from agents.tuning import load_tuned, make_spec
 from ride_env.envs import validation_scenarios
 from ride_env.envs.tasks import TASKS
+from ride_env_agents.evaluation import paired_change, rollout, summarize
+from ride_env_agents.imitation import set_policy_alpha as set_alpha
+from ride_env_agents.policies import policy_spec
+from ride_env_agents.tuning import load_tuned, make_spec
 
 
 def main(argv: list[str] | None = None) -> int:

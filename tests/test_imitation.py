@@ -1,4 +1,4 @@
-"""Behaviour cloning (agents.imitation): the training scenarios stay on training seeds,
+"""Behaviour cloning (ride_env_agents.imitation): the training scenarios stay on training seeds,
 observations are recorded along a replay, and cloning a known law (the tuned clipped ISO
 LQR, a clipped linear state feedback) reproduces its actions and its comfort."""
 
@@ -7,21 +7,21 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.evaluation import ControllerSpec
-from agents.imitation import (
+from ride_env.envs import VALIDATION_SEED_BASE
+from ride_env.envs.core import RideBatch
+from ride_env.envs.tasks import make_task
+from ride_env_agents.evaluation import ControllerSpec
+from ride_env_agents.imitation import (
     build_model,
     fit_policy,
     imitation_scenarios,
     record_observations,
     save_policy,
 )
-from agents.oracle import record_actions
-from agents.policies import ModelPolicy, policy_spec
-from agents.train import TrainConfig
-from agents.tuning import load_tuned, make_spec
-from ride_env.envs import VALIDATION_SEED_BASE
-from ride_env.envs.core import RideBatch
-from ride_env.envs.tasks import make_task
+from ride_env_agents.oracle import record_actions
+from ride_env_agents.policies import ModelPolicy, policy_spec
+from ride_env_agents.train import TrainConfig
+from ride_env_agents.tuning import load_tuned, make_spec
 
 SHORT = {"full_state": True, "observation_version": 1, "episode_s": 3.0, "warmup_s": 1.0}
 
@@ -159,9 +159,9 @@ def test_adaptive_base_and_its_severity_estimate_are_logged_per_episode() -> Non
 
 def test_zero_residual_on_the_adaptive_base_is_the_adaptive_law_and_resets() -> None:
     pytest.importorskip("stable_baselines3")
-    from agents.evaluation import rollout
-    from agents.residual import ResidualVecEnv, check_residual
     from ride_env.envs.sb3 import RideSB3VecEnv
+    from ride_env_agents.evaluation import rollout
+    from ride_env_agents.residual import ResidualVecEnv, check_residual
 
     tiny = {"full_state": True, "observation_version": 1, "episode_s": 0.5, "warmup_s": 0.5}
     params = _adaptive()
@@ -198,7 +198,7 @@ def test_zero_residual_on_the_adaptive_base_is_the_adaptive_law_and_resets() -> 
 def test_a_learned_policy_resets_its_stateful_base() -> None:
     """ModelPolicy.reset clears the base's estimate (by mask), so a policy run twice on the
     same episode gives the same commands."""
-    from agents.residual import ResidualAction
+    from ride_env_agents.residual import ResidualAction
 
     task = make_task("SeatDamper", **SHORT)
     core = RideBatch(task, 2)
@@ -223,8 +223,8 @@ def test_alpha_per_damper_keeps_the_base_law_where_it_is_zero(tmp_path) -> None:
     """A force residual with alpha 0 on the seat and 1 elsewhere commands the seat's base
     action (wherever the stroke rate is not clamped) and the others' clone; the per-damper
     alpha survives saving and loading."""
-    from agents.imitation import set_policy_alpha
-    from agents.policies import load_policy
+    from ride_env_agents.imitation import set_policy_alpha
+    from ride_env_agents.policies import load_policy
 
     cfg = _config(env="AllDampers")
     task = cfg.make_task()
@@ -258,7 +258,7 @@ def test_the_frame_stack_is_the_past_observations() -> None:
     """residual.history: the stacked entries at step t are the observations at t − s and
     t − 2s (the first observation where the episode has no such past), and a reset by
     mask starts only those members' stacks afresh."""
-    from agents.residual import ResidualAction, check_residual
+    from ride_env_agents.residual import ResidualAction, check_residual
 
     cfg = _config()
     task = cfg.make_task()
@@ -297,7 +297,7 @@ def test_the_end_stop_weight_is_one_sided() -> None:
     oracle's (|f̂| < |f*|) costs (1 + k)·err², a stiffer one err²; elsewhere (ow = 0)
     both cost err²."""
     torch = pytest.importorskip("torch")
-    from agents.imitation import _force_loss
+    from ride_env_agents.imitation import _force_loss
 
     target = torch.tensor([[1.0], [1.0], [-1.0], [-1.0], [1.0]])
     pred = torch.tensor([[0.5], [1.5], [-0.5], [-1.5], [0.5]])  # soft, stiff, soft, stiff
