@@ -19,7 +19,8 @@ Quantities (axle i = 1..5; unit j = tractor (axles 1-3) or trailer (axles 4, 5))
   ``M_ti = k_ti T_i² φ_ai / 2``; inside load ``F_in,i = W_i/2 − M_ti/T_i``. Lift-off when
   ``F_in,i = 0``: from then on ``M_ti = W_i T_i / 2`` (the axle pivots on its outside
   tires; the equations switch because ``M_ti`` saturates).
-* Lateral tire compliance: the axle translates ``u_i = W_i a_y g / k_yi``, with
+* Lateral tire compliance: the axle translates ``u_i = W_i a_y / k_yi`` (its side force
+  ``W_i a_y``: ``W_i`` in N, ``a_y`` in g), with
   ``k_yi = k_y,side (1 + 2 F_in,i / W_i)`` (both sides, falling continuously to the
   outside tires alone at lift-off: the inside tire's side force follows its load).
 * Suspension roll: ``Δ_i = φ_j − φ_ai``; initial stiffness ``K_i = k_si s_i² / 4 +
@@ -78,7 +79,8 @@ from scipy.optimize import root
 if TYPE_CHECKING:
     from ride_env.config import VehicleConfig
 
-__all__ = ["RollParams", "RollResult", "roll_params", "rollover_analysis", "solve_at_ay"]
+__all__ = ["BatchRollResult", "RollParams", "RollResult", "roll_params", "roll_params_batch",
+           "rollover_analysis", "rollover_thresholds", "solve_at_ay"]
 
 G_M_S2 = 9.80665
 N_AXLES = 5
@@ -153,15 +155,22 @@ class RollParams:
         return float(self.axle_load_N.sum())
 
 
-def roll_params(cfg: VehicleConfig) -> RollParams:
+def roll_params(cfg: VehicleConfig, axle_load_N: np.ndarray | None = None) -> RollParams:
     """The roll-model inputs of a vehicle configuration: masses, axle loads, vertical tire
-    and suspension stiffness from the ride model, the rest from ``cfg.rollover``."""
+    and suspension stiffness from the ride model, the rest from ``cfg.rollover``.
+
+    Args:
+        cfg: the vehicle.
+        axle_load_N: its static axle loads (5,) when already known (a batched
+            :func:`~ride_env.static.static_analysis`); computed here otherwise.
+    """
     from ride_env.model import build_model, resolve
     from ride_env.static import static_analysis
 
     p = resolve(cfg)
     r = cfg.rollover
-    loads = static_analysis(build_model(cfg)).axle_load_N[0]
+    loads = (static_analysis(build_model(cfg)).axle_load_N[0] if axle_load_N is None
+             else np.asarray(axle_load_N, dtype=float))
     loaded = cfg.options.trailer_load == "loaded"
 
     def ax(suffix: str) -> np.ndarray:
@@ -215,7 +224,7 @@ def _state(p: RollParams, ay: float, phi_tr: float, phi_tl: float,
     f_in = W / 2.0 - m_tire / T
     f_out = W / 2.0 + m_tire / T
     k_lat = p.tire_lateral_k_side_N_per_m * (1.0 + 2.0 * np.minimum(f_in, f_out) / W)
-    u = W * ay * G_M_S2 / k_lat
+    u = W * ay / k_lat  # side force W a_y (W in N, a_y in g)
     h_r, h_u = p.roll_centre_height_m, p.wheel_centre_height_m
     y_r = h_r * phi_a + u
     y_u = h_u * phi_a + u
@@ -372,6 +381,8 @@ def rollover_analysis(p: RollParams, step_deg: float = 0.02, max_roll_deg: float
                          f"{phis[-1] * 180 / math.pi:.1f} deg of trailer roll (path stopped "
                          f"at {ay[-1]:.3f} g); the vehicle did not reach its threshold")
     f_in = np.array([s["inside_load_N"] for s in states])
+    # the linear tire's inside load (negative past lift-off) locates the crossing
+    f_lin = p.axle_load_N / 2.0 - p.tire_k_side_N_per_m * p.track_m * X[:, 2:] / 2.0
     liftoff: dict[str, float | None] = {}
     for i in range(N_AXLES):
         hit = np.nonzero(f_in[: i_max + 1, i] <= 1e-9 * p.axle_load_N[i])[0]
@@ -379,7 +390,7 @@ def rollover_analysis(p: RollParams, step_deg: float = 0.02, max_roll_deg: float
             liftoff[f"axle{i + 1}"] = None
             continue
         j = int(hit[0])
-        a0, a1, f0, f1 = ay[j - 1], ay[j], f_in[j - 1, i], f_in[j, i]
+        a0, a1, f0, f1 = ay[j - 1], ay[j], f_lin[j - 1, i], f_lin[j, i]
         liftoff[f"axle{i + 1}"] = float(a0 + (a1 - a0) * f0 / (f0 - f1)) if f0 != f1 else float(a1)
     rock = np.nonzero([s["fifth_wheel_rocking"] for s in states[: i_max + 1]])[0]
     resid = max(float(np.abs(s["residual"]).max()) for s in states)
@@ -391,3 +402,300 @@ def rollover_analysis(p: RollParams, step_deg: float = 0.02, max_roll_deg: float
         outside_load_N=np.array([s["outside_load_N"] for s in states]),
         fifth_wheel_moment_N_m=np.array([s["fifth_wheel_moment_N_m"] for s in states]),
         max_residual_N_m=resid, static_axle_load_N=p.axle_load_N.copy())
+
+
+# --------------------------------------------------------------------------- batched
+
+
+def roll_params_batch(cfgs: list[VehicleConfig] | tuple[VehicleConfig, ...]) -> list[RollParams]:
+    """:func:`roll_params` of many configurations, their static axle loads from one batched
+    :func:`~ride_env.static.static_analysis`."""
+    from ride_env.model import assemble, resolve
+    from ride_env.static import static_analysis
+
+    if not cfgs:
+        raise ValueError("rollover: the batch of configurations is empty")
+    loads = static_analysis(assemble([resolve(c) for c in cfgs],
+                                     names=[c.name for c in cfgs])).axle_load_N
+    return [roll_params(c, axle_load_N=loads[i]) for i, c in enumerate(cfgs)]
+
+
+_SCALARS = ("tractor_kg", "trailer_kg", "tractor_cg_height_m", "trailer_cg_height_m",
+            "secondary_roll_ratio", "fifth_wheel_height_m", "fifth_wheel_width_m",
+            "fifth_wheel_roll_k_N_m_per_rad", "kingpin_load_N")
+_AXLE_ARRAYS = ("axle_load_N", "unsprung_kg", "wheel_centre_height_m", "roll_centre_height_m",
+                "track_m", "tire_k_side_N_per_m", "tire_lateral_k_side_N_per_m",
+                "roll_k_init_N_m_per_rad", "lash_rad", "sprung_load_N")
+
+
+def _stack(params: list[RollParams]) -> dict[str, np.ndarray]:
+    """Scalars as (N,), axle arrays as (N, 5)."""
+    out = {k: np.array([getattr(p, k) for p in params], dtype=float) for k in _SCALARS}
+    out.update({k: np.stack([getattr(p, k) for p in params]) for k in _AXLE_ARRAYS})
+    out["scale"] = np.array([_scale(p) for p in params])
+    return out
+
+
+def _take(P: dict[str, np.ndarray], idx: np.ndarray) -> dict[str, np.ndarray]:
+    return {k: v[idx] for k, v in P.items()}
+
+
+def _residual_batch(P: dict[str, np.ndarray], ay: np.ndarray, phi_tr: np.ndarray,
+                    phi_tl: np.ndarray, phi_a: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The seven balances of :func:`_state` for a batch: (residual (N, 7) scaled by
+    :func:`_scale`, inside loads (N, 5) in N, fifth wheel rocking (N,) bool). The same
+    equations as :func:`_state`, written with a leading batch axis (tested against it)."""
+    W, T, V = P["axle_load_N"], P["track_m"], P["sprung_load_N"]
+    m_tire = np.clip(P["tire_k_side_N_per_m"] * T**2 * phi_a / 2.0, -W * T / 2.0, W * T / 2.0)
+    f_in = W / 2.0 - m_tire / T
+    f_out = W / 2.0 + m_tire / T
+    k_lat = P["tire_lateral_k_side_N_per_m"] * (1.0 + 2.0 * np.minimum(f_in, f_out) / W)
+    u = W * ay[:, None] / k_lat
+    h_r, h_u = P["roll_centre_height_m"], P["wheel_centre_height_m"]
+    y_r = h_r * phi_a + u
+    y_u = h_u * phi_a + u
+    phi_unit = np.concatenate([np.repeat(phi_tr[:, None], 3, axis=1),
+                               np.repeat(phi_tl[:, None], 2, axis=1)], axis=1)
+    d = phi_unit - phi_a
+    k, lash = P["roll_k_init_N_m_per_rad"], P["lash_rad"]
+    a = np.abs(d)
+    m_s = np.sign(d) * np.where(a <= lash, k * a, k * lash + P["secondary_roll_ratio"][:, None]
+                                * k * (a - lash))
+    m_u_g = P["unsprung_kg"] * G_M_S2
+    ay2 = ay[:, None]
+    axle_res = m_s + V * (ay2 * h_r + y_r) + m_u_g * (ay2 * h_u + y_u) - m_tire
+    h_fw = P["fifth_wheel_height_m"]
+    h1, h2 = P["tractor_cg_height_m"], P["trailer_cg_height_m"]
+    wt = V[:, :3] / V[:, :3].sum(axis=1, keepdims=True)
+    y_tr_cg = np.sum(wt * (y_r[:, :3] + (h1[:, None] - h_r[:, :3]) * phi_tr[:, None]), axis=1)
+    wd = V[:, 1:3] / V[:, 1:3].sum(axis=1, keepdims=True)
+    y_fw = np.sum(wd * (y_r[:, 1:3] + (h_fw[:, None] - h_r[:, 1:3]) * phi_tr[:, None]), axis=1)
+    kp = P["kingpin_load_N"]
+    sup_V = np.stack([kp, V[:, 3], V[:, 4]], axis=1)
+    sup_y = np.stack([y_fw, y_r[:, 3], y_r[:, 4]], axis=1)
+    sup_h = np.stack([h_fw, h_r[:, 3], h_r[:, 4]], axis=1)
+    y_tl_cg = np.sum(sup_V / sup_V.sum(axis=1, keepdims=True)
+                     * (sup_y + (h2[:, None] - sup_h) * phi_tl[:, None]), axis=1)
+    m_rock = kp * P["fifth_wheel_width_m"] / 2.0
+    m_fw = np.clip(P["fifth_wheel_roll_k_N_m_per_rad"] * (phi_tl - phi_tr), -m_rock, m_rock)
+    W1, W2 = P["tractor_kg"] * G_M_S2, P["trailer_kg"] * G_M_S2
+    support = V * (ay2 * h_r + y_r) + m_s
+    tractor_res = (W1 * (ay * h1 + y_tr_cg) + kp * (ay * h_fw + y_fw) + m_fw
+                   - support[:, :3].sum(axis=1))
+    trailer_res = (W2 * (ay * h2 + y_tl_cg) - kp * (ay * h_fw + y_fw) - m_fw
+                   - support[:, 3:].sum(axis=1))
+    res = np.concatenate([axle_res, tractor_res[:, None], trailer_res[:, None]], axis=1)
+    return res / P["scale"][:, None], f_in, np.abs(m_fw) >= m_rock * (1.0 - 1e-12)
+
+
+def _newton_batch(P: dict[str, np.ndarray], phi_tl: np.ndarray, x0: np.ndarray,
+                  tol: float = 1e-10, max_iter: int = 40) -> tuple[np.ndarray, np.ndarray]:
+    """Solve the balances for x = [ay, phi_tr, phi_a1..5] (N, 7) at prescribed trailer roll:
+    Newton with a forward-difference Jacobian and step halving (the equations are piecewise
+    smooth). Returns (x, converged (N,))."""
+    def r_of(x: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        Pi = P if idx is None else _take(P, idx)
+        pt = phi_tl if idx is None else phi_tl[idx]
+        return _residual_batch(Pi, x[:, 0], x[:, 1], pt, x[:, 2:])[0]
+
+    x = x0.copy()
+    n = x.shape[0]
+    r = r_of(x, None)
+    norm = np.abs(r).max(axis=1)
+    done = norm < tol
+    h = 1e-8
+    for _ in range(max_iter):
+        act = np.nonzero(~done)[0]
+        if act.size == 0:
+            break
+        xa, ra = x[act], r[act]
+        Pa = _take(P, act)
+        pa = phi_tl[act]
+        J = np.empty((act.size, 7, 7))
+        for j in range(7):
+            xp = xa.copy()
+            xp[:, j] += h
+            J[:, :, j] = (_residual_batch(Pa, xp[:, 0], xp[:, 1], pa, xp[:, 2:])[0] - ra) / h
+        try:
+            dx = np.linalg.solve(J, -ra[:, :, None])[:, :, 0]
+        except np.linalg.LinAlgError:
+            dx = np.stack([np.linalg.lstsq(Jk, -rk, rcond=None)[0] for Jk, rk in zip(J, ra,
+                                                                                      strict=True)])
+        na = np.abs(ra).max(axis=1)
+        lam = np.ones(act.size)
+        best_x, best_r, best_n = xa.copy(), ra.copy(), na.copy()
+        pending = np.ones(act.size, dtype=bool)
+        for _half in range(6):
+            xt = xa + lam[:, None] * dx
+            rt = _residual_batch(Pa, xt[:, 0], xt[:, 1], pa, xt[:, 2:])[0]
+            nt = np.abs(rt).max(axis=1)
+            better = pending & (nt < best_n)
+            best_x[better], best_r[better], best_n[better] = xt[better], rt[better], nt[better]
+            pending &= ~better
+            if not pending.any():
+                break
+            lam[pending] *= 0.5
+        # no decrease at all: take the full step anyway (leaves a kink's dead end)
+        stuck = pending
+        if stuck.any():
+            xt = xa[stuck] + dx[stuck]
+            best_x[stuck] = xt
+            Ps = _take(Pa, np.nonzero(stuck)[0])
+            best_r[stuck] = _residual_batch(Ps, xt[:, 0], xt[:, 1], pa[stuck], xt[:, 2:])[0]
+            best_n[stuck] = np.abs(best_r[stuck]).max(axis=1)
+        x[act], r[act] = best_x, best_r
+        done[act] = best_n < tol
+    return x, done | (np.abs(r).max(axis=1) < tol) if n else done
+
+
+@dataclass
+class BatchRollResult:
+    """Rollover thresholds of a batch of configurations (leading axis = configuration).
+
+    Attributes:
+        names: the configurations' names.
+        threshold_g: rollover threshold (g), (N,).
+        liftoff_g: inside-wheel lift-off of each axle (g), (N, 5); NaN where an axle does
+            not lift before the threshold.
+        rocking_g: lateral acceleration where the trailer starts to rock on the fifth wheel
+            (g), (N,); NaN when it does not before the threshold.
+        step_deg: the trailer roll step of the continuation.
+        fallback: configurations whose batched continuation failed and that were traced by
+            the single-configuration path (:func:`rollover_analysis`) instead.
+    """
+
+    names: list[str]
+    threshold_g: np.ndarray
+    liftoff_g: np.ndarray
+    rocking_g: np.ndarray
+    step_deg: float
+    fallback: list[int] = field(default_factory=list)
+
+    def liftoff_dict(self, i: int) -> dict[str, float | None]:
+        """Lift-off of configuration ``i`` as :attr:`RollResult.liftoff_g` has it."""
+        return {f"axle{k + 1}": (None if np.isnan(v) else float(v))
+                for k, v in enumerate(self.liftoff_g[i])}
+
+
+def rollover_thresholds(params: list[RollParams] | tuple[RollParams, ...] | RollParams,
+                        step_deg: float = 0.1, refine: int = 10, max_roll_deg: float = 25.0
+                        ) -> BatchRollResult:
+    """Rollover thresholds of many configurations at once (vectorised continuation).
+
+    The same path as :func:`rollover_analysis` (trailer roll prescribed in steps, a_y
+    unknown), solved for every configuration together by a batched Newton iteration;
+    the step around each path's maximum is then retraced ``refine`` times finer, so the
+    threshold is resolved to ``step_deg / refine`` of trailer roll. A configuration whose
+    batched path fails is traced by :func:`rollover_analysis` instead (listed in
+    :attr:`BatchRollResult.fallback`).
+
+    Args:
+        params: the model inputs (:func:`roll_params_batch`), or one :class:`RollParams`.
+        step_deg: trailer roll step (deg) of the coarse path.
+        refine: subdivisions of the fine pass around the maximum (1: none).
+        max_roll_deg: the longest path (deg of trailer roll).
+    """
+    plist = [params] if isinstance(params, RollParams) else list(params)
+    if not plist:
+        raise ValueError("rollover: the batch of configurations is empty")
+    if not (math.isfinite(step_deg) and 0.0 < step_deg <= 1.0):
+        raise ValueError(f"rollover: step_deg must lie in (0, 1], got {step_deg!r}")
+    if not (isinstance(refine, int) and 1 <= refine <= 100):
+        raise ValueError(f"rollover: refine must be a whole number in [1, 100], got {refine!r}")
+    if not (math.isfinite(max_roll_deg) and step_deg < max_roll_deg <= 60.0):
+        raise ValueError(f"rollover: max_roll_deg must lie in (step_deg, 60], got "
+                         f"{max_roll_deg!r}")
+    P = _stack(plist)
+    n = len(plist)
+    step = math.radians(step_deg)
+    n_max = math.ceil(max_roll_deg / step_deg)
+    X = np.zeros((n_max + 1, n, 7))
+    AY = np.full((n_max + 1, n), np.nan)
+    FIN = np.full((n_max + 1, n, 5), np.nan)
+    ROCK = np.zeros((n_max + 1, n), dtype=bool)
+    AY[0] = 0.0
+    FIN[0] = P["axle_load_N"] / 2.0
+    last = np.zeros(n, dtype=int)       # last good step per configuration
+    active = np.ones(n, dtype=bool)
+    failed = np.zeros(n, dtype=bool)
+    for k in range(1, n_max + 1):
+        idx = np.nonzero(active)[0]
+        if idx.size == 0:
+            break
+        guess = X[k - 1, idx] if k == 1 else 2.0 * X[k - 1, idx] - X[k - 2, idx]
+        Pi = _take(P, idx)
+        phi = np.full(idx.size, k * step)
+        x, ok = _newton_batch(Pi, phi, guess)
+        if not ok.all():  # retry from the previous point
+            bad = np.nonzero(~ok)[0]
+            xb, okb = _newton_batch(_take(Pi, bad), phi[bad], X[k - 1, idx[bad]])
+            x[bad], ok[bad] = xb, okb
+        failed[idx[~ok]] = True
+        active[idx[~ok]] = False
+        good = idx[ok]
+        X[k, good] = x[ok]
+        AY[k, good] = x[ok, 0]
+        _, f_in, rock = _residual_batch(_take(P, good), x[ok, 0], x[ok, 1],
+                                        np.full(good.size, k * step), x[ok, 2:])
+        FIN[k, good] = f_in
+        ROCK[k, good] = rock
+        last[good] = k
+        peak = np.nanmax(AY[: k + 1, good], axis=0)
+        active[good[(x[ok, 0] < 0.9 * peak) & (peak > 0.0)]] = False
+    i_max = np.array([int(np.nanargmax(AY[: last[j] + 1, j])) for j in range(n)])
+    no_peak = (i_max == last) | (i_max == 0)
+    failed |= no_peak & ~failed
+    ay_max = AY[i_max, np.arange(n)]
+    # fine pass from the step before the maximum to the step after it
+    if refine > 1:
+        ok_fine = ~failed
+        idx = np.nonzero(ok_fine)[0]
+        if idx.size:
+            Pi = _take(P, idx)
+            x_prev = X[i_max[idx] - 1, idx]
+            x_prev2 = X[np.maximum(i_max[idx] - 2, 0), idx]
+            phi0 = (i_max[idx] - 1) * step
+            fine_step = step / refine
+            dxs = (x_prev - x_prev2) / refine
+            best = ay_max[idx].copy()
+            alive = np.ones(idx.size, dtype=bool)
+            for m in range(1, 2 * refine):
+                guess = x_prev + dxs
+                phi = phi0 + m * fine_step
+                x, ok = _newton_batch(Pi, phi, guess)
+                ok &= alive
+                alive &= ok
+                best = np.where(ok, np.maximum(best, x[:, 0]), best)
+                dxs = np.where(ok[:, None], x - x_prev, dxs)
+                x_prev = np.where(ok[:, None], x, x_prev)
+            ay_max[idx] = best
+    liftoff = np.full((n, 5), np.nan)
+    rocking = np.full(n, np.nan)
+    for j in range(n):
+        if failed[j]:
+            continue
+        ay_j, fin_j = AY[: i_max[j] + 1, j], FIN[: i_max[j] + 1, j]
+        W = P["axle_load_N"][j]
+        # the inside load of the linear tire (negative past lift-off) to interpolate the
+        # crossing; the clipped load stays at 0 and would bias it by up to a step
+        lin = W / 2.0 - P["tire_k_side_N_per_m"][j] * P["track_m"][j] * X[: i_max[j] + 1, j,
+                                                                             2:] / 2.0
+        for a in range(5):
+            hit = np.nonzero(fin_j[:, a] <= 1e-9 * W[a])[0]
+            if hit.size:
+                q = int(hit[0])
+                a0, a1, f0, f1 = ay_j[q - 1], ay_j[q], lin[q - 1, a], lin[q, a]
+                liftoff[j, a] = a0 + (a1 - a0) * f0 / (f0 - f1) if f0 != f1 else a1
+        rk = np.nonzero(ROCK[: i_max[j] + 1, j])[0]
+        if rk.size:
+            rocking[j] = AY[rk[0], j]
+    fallback = [int(j) for j in np.nonzero(failed)[0]]
+    for j in fallback:
+        r = rollover_analysis(plist[j], step_deg=min(step_deg, 0.05))
+        ay_max[j] = r.threshold_g
+        liftoff[j] = [np.nan if v is None else v for v in r.liftoff_g.values()]
+        rocking[j] = np.nan if r.rocking_g is None else r.rocking_g
+    return BatchRollResult(names=[p.name for p in plist], threshold_g=ay_max,
+                           liftoff_g=liftoff, rocking_g=rocking, step_deg=float(step_deg),
+                           fallback=fallback)
