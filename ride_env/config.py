@@ -372,6 +372,10 @@ class Rollover:
     fifth_wheel_height_m: Param = P("m")
     fifth_wheel_width_m: Param = P("m", doc="the width the trailer can rock over")
     fifth_wheel_roll_k_N_m_per_rad: Param = P("N m/rad")
+    fifth_wheel_spring_spacing_m: Param = P(
+        "m", doc="lateral spacing of the two springs of a fifth-wheel suspension "
+                 "(options.fifth_wheel = suspension): roll stiffness k_fw s^2/4 in series with "
+                 "the plate's, rocking once a spring unloads")
     secondary_roll_ratio: Param = P("1", lo=1.0, lo_open=False)
     steer_tire_lateral_stiffness_N_per_m: Param = P("N/m")
     drive_tire_lateral_stiffness_N_per_m: Param = P("N/m")

@@ -30,7 +30,11 @@ Quantities (axle i = 1..5; unit j = tractor (axles 1-3) or trailer (axles 4, 5))
   ``sign(Δ) (K_i λ + r K_i (|Δ| − λ))``.
 * Fifth wheel: ``M_fw = clip(K_fw (φ_trailer − φ_tractor), ±V_kp w_fw / 2)``: torsionally
   stiff until the trailer rocks on the edge of the plate (width ``w_fw``); then the
-  moment stays at the rocking limit.
+  moment stays at the rocking limit. A fifth-wheel *suspension* (``options.fifth_wheel =
+  suspension``; the thesis had no roll program for it) is two springs of the ride
+  model's total ``k_fw`` a spacing ``s_fw`` apart under the plate: ``K_fw`` becomes the
+  plate's in series with ``k_fw s_fw² / 4`` and the rocking width ``min(w_fw, s_fw)``
+  (the trailer rocks once the inside spring unloads; no bump stop modelled).
 
 Kinematics (small angles; a point at height z on a body rolling by φ about any ground
 point moves laterally by z φ): roll centre ``y_ri = h_ri φ_ai + u_i``; wheel centre
@@ -181,6 +185,15 @@ def roll_params(cfg: VehicleConfig, axle_load_N: np.ndarray | None = None) -> Ro
     groups = ("steer", "drive", "drive", "trailer", "trailer")
     per_axle = np.array([getattr(cfg.tires, g).per_axle for g in groups], dtype=float)
     lat = np.array([getattr(r, f"{g}_tire_lateral_stiffness_N_per_m").value for g in groups])
+    k_fw = r.fifth_wheel_roll_k_N_m_per_rad.value
+    w_fw = r.fifth_wheel_width_m.value
+    if cfg.options.fifth_wheel == "suspension":
+        # the suspended plate: two springs (the ride model's k_fw in total) s apart, in
+        # series with the plate; the trailer rocks once a spring unloads (V_kp s / 2)
+        s_fw = r.fifth_wheel_spring_spacing_m.value
+        k_springs = p["k_fifth_wheel"] * s_fw**2 / 4.0
+        k_fw = 1.0 / (1.0 / k_fw + 1.0 / k_springs)
+        w_fw = min(w_fw, s_fw)
     return RollParams(
         name=cfg.name,
         tractor_kg=p["m_s"] + p["m_c"] + p["m_e"] + p["m_t"],
@@ -199,8 +212,8 @@ def roll_params(cfg: VehicleConfig, axle_load_N: np.ndarray | None = None) -> Ro
         lash_rad=np.radians(ax("lash_deg")),
         secondary_roll_ratio=r.secondary_roll_ratio.value,
         fifth_wheel_height_m=r.fifth_wheel_height_m.value,
-        fifth_wheel_width_m=r.fifth_wheel_width_m.value,
-        fifth_wheel_roll_k_N_m_per_rad=r.fifth_wheel_roll_k_N_m_per_rad.value,
+        fifth_wheel_width_m=w_fw,
+        fifth_wheel_roll_k_N_m_per_rad=k_fw,
     )
 
 
@@ -579,14 +592,16 @@ class BatchRollResult:
 
 
 def rollover_thresholds(params: list[RollParams] | tuple[RollParams, ...] | RollParams,
-                        step_deg: float = 0.1, refine: int = 10, max_roll_deg: float = 25.0
+                        step_deg: float = 0.05, refine: int = 10, max_roll_deg: float = 25.0
                         ) -> BatchRollResult:
     """Rollover thresholds of many configurations at once (vectorised continuation).
 
     The same path as :func:`rollover_analysis` (trailer roll prescribed in steps, a_y
     unknown), solved for every configuration together by a batched Newton iteration;
     the step around each path's maximum is then retraced ``refine`` times finer, so the
-    threshold is resolved to ``step_deg / refine`` of trailer roll. A configuration whose
+    threshold is resolved to ``step_deg / refine`` of trailer roll (about 0.1 % against
+    :func:`rollover_analysis` at 0.02 deg); the lift-offs are interpolated on the coarse
+    steps (about 0.01 g: the step that holds a lift-off has a kink). A configuration whose
     batched path fails is traced by :func:`rollover_analysis` instead (listed in
     :attr:`BatchRollResult.fallback`).
 
@@ -690,6 +705,7 @@ def rollover_thresholds(params: list[RollParams] | tuple[RollParams, ...] | Roll
         rk = np.nonzero(ROCK[: i_max[j] + 1, j])[0]
         if rk.size:
             rocking[j] = AY[rk[0], j]
+    liftoff = np.minimum(liftoff, ay_max[:, None])
     fallback = [int(j) for j in np.nonzero(failed)[0]]
     for j in fallback:
         r = rollover_analysis(plist[j], step_deg=min(step_deg, 0.05))

@@ -162,3 +162,135 @@ def test_a_vehicle_file_without_the_rollover_section_still_loads(tmp_path):
     with pytest.warns(UserWarning, match="no 'rollover' section"):
         cfg = load_config(path)
     assert cfg.rollover == load_config("nominal").rollover
+
+
+# --------------------------------------------------------------------------- calibration
+
+
+def test_nominal_threshold_and_liftoff_order_match_the_thesis(thesis, nominal_result):
+    """Calibrated (scripts/calibrate_rollover.py) to the thesis's sec. 4.8 result, copied
+    with its source into tests/data/thesis_reference.json."""
+    lo_band, hi_band = thesis["rollover_threshold_band_g"]
+    r = nominal_result
+    assert lo_band <= r.threshold_g <= hi_band
+    assert r.threshold_g == pytest.approx(thesis["rollover_threshold_g"], abs=0.005)
+    lo = r.liftoff_g
+    assert thesis["rollover_first_liftoff_axle"] == "axle5"
+    assert lo["axle5"] is not None and lo["axle4"] is not None
+    assert lo["axle5"] < lo["axle4"]
+    assert lo["axle4"] == pytest.approx(thesis["rollover_axle4_liftoff_g"], abs=0.02)
+    for k in ("axle1", "axle2", "axle3"):
+        assert lo[k] is None or lo[k] > lo["axle4"]
+
+
+def test_roll_parameters_lie_in_their_documented_ranges():
+    cfg = load_config("nominal")
+    n_cal = 0
+    for key, p in cfg.params().items():
+        if not key.startswith("rollover.") or p.provenance == "thesis":
+            continue
+        assert p.range is not None, key
+        assert p.range[0] <= p.value <= p.range[1], key
+        if p.provenance == "calibrated":
+            n_cal += 1
+            assert "scripts/calibrate_rollover.py" in p.source and "estimate" in p.source
+    assert n_cal >= 20
+    # the ride model's parameters are not touched by the roll calibration
+    assert not any("calibrate_rollover" in p.source for k, p in cfg.params().items()
+                   if not k.startswith("rollover."))
+
+
+def test_lateral_tire_compliance_closed_form(nominal_params):
+    """Rigid but for the lateral tire compliance, k_side = c W per axle: every axle slides
+    u = a_y / c at lift-off, so the threshold is T / (2 (h + 1/c)) (a_y in g)."""
+    h, t, inv_c = 1.5, 1.9, 0.05
+    p = _rigid(nominal_params, h, t)
+    p = dataclasses.replace(p, tire_lateral_k_side_N_per_m=p.axle_load_N / inv_c)
+    r = rollover_analysis(p, step_deg=0.01)
+    assert r.threshold_g == pytest.approx(t / (2.0 * (h + inv_c)), rel=2e-3)
+
+
+# --------------------------------------------------------------------------- batched
+
+
+def test_batched_residuals_equal_the_single_state(nominal_params):
+    from ride_env.rollover import _residual_batch, _scale, _stack
+
+    rng = np.random.default_rng(3)
+    p2 = dataclasses.replace(nominal_params, trailer_cg_height_m=2.2,
+                             lash_rad=np.full(5, 0.01), fifth_wheel_width_m=0.3)
+    P = _stack([nominal_params, p2, nominal_params])
+    ay = rng.uniform(0.0, 0.5, 3)
+    tr, tl = rng.uniform(-0.02, 0.12, 3), rng.uniform(0.0, 0.15, 3)
+    pa = rng.uniform(0.0, 0.08, (3, 5))
+    res, f_in, rock = _residual_batch(P, ay, tr, tl, pa)
+    for i, p in enumerate([nominal_params, p2, nominal_params]):
+        s = _state(p, ay[i], tr[i], tl[i], pa[i])
+        np.testing.assert_allclose(res[i], s["residual"] / _scale(p), rtol=1e-10, atol=1e-13)
+        np.testing.assert_allclose(f_in[i], s["inside_load_N"], rtol=1e-12)
+        assert bool(rock[i]) == s["fifth_wheel_rocking"]
+
+
+def test_batched_thresholds_match_the_single_path():
+    """rollover_thresholds (vectorised Newton, coarse steps, refined maximum) against
+    rollover_analysis (scipy root per step) on configurations that differ in load, axle,
+    tire and fifth-wheel parameters."""
+    from ride_env.rollover import roll_params_batch, rollover_thresholds
+
+    names = ("nominal", "unloaded", "adjusted_full", "adjusted_fifth_wheel")
+    cfgs = [load_config(n) for n in names]
+    cfgs.append(cfgs[0].with_values({"rollover.trailer_loaded_cg_height_m": 2.25,
+                                     "rollover.axle4_lash_deg": 6.0}))
+    ps = roll_params_batch(cfgs)
+    for p, c in zip(ps, cfgs, strict=True):  # the batched static loads are the single ones
+        np.testing.assert_allclose(p.axle_load_N, roll_params(c).axle_load_N, rtol=1e-12)
+    b = rollover_thresholds(ps)
+    assert b.fallback == []
+    for i, p in enumerate(ps):
+        s = rollover_analysis(p, step_deg=0.02)
+        assert b.threshold_g[i] == pytest.approx(s.threshold_g, rel=1e-3), names[i:i + 1]
+        for k, v in s.liftoff_g.items():
+            bv = b.liftoff_dict(i)[k]
+            if v is not None and bv is not None:
+                assert bv == pytest.approx(v, abs=0.015)
+            elif v is not None or bv is not None:  # one path saw it, right at the peak
+                assert (v or bv) == pytest.approx(s.threshold_g, abs=0.01)
+
+
+def test_batched_api_errors(nominal_params):
+    from ride_env.rollover import rollover_thresholds
+
+    with pytest.raises(ValueError, match="empty"):
+        rollover_thresholds([])
+    with pytest.raises(ValueError, match="step_deg"):
+        rollover_thresholds(nominal_params, step_deg=2.0)
+    with pytest.raises(ValueError, match="refine"):
+        rollover_thresholds(nominal_params, refine=0)
+
+
+def test_fifth_wheel_suspension_roll():
+    """options.fifth_wheel = suspension: the plate's roll stiffness in series with the two
+    springs (the ride model's k_fw, s apart), rocking width min(plate, s); softer
+    springs roll the trailer off earlier."""
+    from ride_env.rollover import roll_params_batch, rollover_thresholds
+
+    conv = load_config("nominal")
+    susp = load_config("adjusted_fifth_wheel")
+    r = susp.rollover
+    k_springs = susp.get("suspension.fifth_wheel_k_N_per_m") * \
+        r.fifth_wheel_spring_spacing_m.value**2 / 4.0
+    p = roll_params(susp)
+    k_plate = r.fifth_wheel_roll_k_N_m_per_rad.value
+    assert p.fifth_wheel_roll_k_N_m_per_rad == pytest.approx(
+        k_plate * k_springs / (k_plate + k_springs), rel=1e-12)
+    assert p.fifth_wheel_width_m == min(r.fifth_wheel_width_m.value,
+                                        r.fifth_wheel_spring_spacing_m.value)
+    assert roll_params(conv).fifth_wheel_roll_k_N_m_per_rad == k_plate
+    softer = susp.with_values({"suspension.fifth_wheel_k_N_per_m": 4e5})
+    stiffer = susp.with_values({"suspension.fifth_wheel_k_N_per_m": 1e9,
+                                "rollover.fifth_wheel_spring_spacing_m": 5.0})
+    b = rollover_thresholds(roll_params_batch([conv, susp, softer, stiffer]))
+    t_conv, t_susp, t_soft, t_stiff = b.threshold_g
+    assert t_soft < t_susp < t_conv
+    # very stiff, widely spaced springs: the conventional plate again
+    assert t_stiff == pytest.approx(t_conv, abs=2e-3)
