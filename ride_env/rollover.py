@@ -673,17 +673,36 @@ def rollover_thresholds(params: list[RollParams] | tuple[RollParams, ...] | Roll
             phi0 = (i_max[idx] - 1) * step
             fine_step = step / refine
             dxs = (x_prev - x_prev2) / refine
-            best = ay_max[idx].copy()
+            n_f = 2 * refine + 1
+            FA = np.full((n_f, idx.size), np.nan)   # fine samples of a_y, m = 0..2 refine
+            FA[0] = x_prev[:, 0]
+            FA[-1] = AY[np.minimum(i_max[idx] + 1, last[idx]), idx]
             alive = np.ones(idx.size, dtype=bool)
-            for m in range(1, 2 * refine):
+            for m in range(1, n_f - 1):
                 guess = x_prev + dxs
                 phi = phi0 + m * fine_step
                 x, ok = _newton_batch(Pi, phi, guess)
                 ok &= alive
                 alive &= ok
-                best = np.where(ok, np.maximum(best, x[:, 0]), best)
+                FA[m] = np.where(ok, x[:, 0], np.nan)
                 dxs = np.where(ok[:, None], x - x_prev, dxs)
                 x_prev = np.where(ok[:, None], x, x_prev)
+            best = np.maximum(ay_max[idx], np.nanmax(FA, axis=0))
+            # the maximum is usually a kink (a lift-off, the rocking, a bump stop): the
+            # lines through the two fine samples either side of the largest one meet there,
+            # which makes the threshold a smooth function of the parameters (gradients)
+            for jj in np.nonzero(alive)[0]:
+                col = FA[:, jj]
+                m = int(np.argmax(col))
+                if 2 <= m <= n_f - 3:
+                    sl, sr = col[m - 1] - col[m - 2], col[m + 2] - col[m + 1]
+                    if sl > 0.0 and sr < 0.0 and sl != sr:
+                        # a(t) = col[m-1] + sl (t - (m-1)) = col[m+1] + sr (t - (m+1))
+                        t = (col[m + 1] - col[m - 1] + sl * (m - 1) - sr * (m + 1)) / (sl - sr)
+                        if m - 1 <= t <= m + 1:
+                            peak = col[m - 1] + sl * (t - (m - 1))
+                            if col[m] <= peak <= col[m] + abs(sl) + abs(sr):
+                                best[jj] = peak
             ay_max[idx] = best
     liftoff = np.full((n, 5), np.nan)
     rocking = np.full(n, np.nan)

@@ -70,12 +70,16 @@ def format_report(d: dict[str, Any], config: str) -> str:
                        ("fifth_wheel_stroke_rms_m", "fifth-wheel stroke RMS (m)"),
                        ("max_abs_ride_height_change_m", "max |ride height change| (m)")):
         lines.append(f"  {label:32s} {b0[key]:11.4g} {m[key]:11.4g}")
+    if m.get("rollover_threshold_g") is not None and b0.get("rollover_threshold_g") is not None:
+        lines.append(f"  {'rollover threshold (g)':32s} {b0['rollover_threshold_g']:11.4g} "
+                     f"{m['rollover_threshold_g']:11.4g}")
     lines.append(f"  improvement over the base: {d['improvement_pct']:.2f} %")
     lines.append("  constraints:")
     if not d["constraints_table"]:
         lines.append("    none")
     for c in d["constraints_table"]:
-        lines.append(f"    {c['name']:22s} {c['value']:12.5g} <= {c['limit']:<10g} "
+        op = ">=" if c["name"] == "rollover" else "<="
+        lines.append(f"    {c['name']:22s} {c['value']:12.5g} {op} {c['limit']:<10g} "
                      f"slack {c['slack']:+.4g}  {c['status']}")
     lines.append("  active: " + (", ".join(d["active"]) or "none"))
     if d["violated"]:
@@ -98,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
                    method=args.method,
                    strategy="global" if args.global_ else "multistart",
                    n_samples=args.samples, n_starts=args.starts, maxiter=args.maxiter,
-                   seed=args.seed, n_exact=args.n_exact)
+                   seed=args.seed, n_exact=args.n_exact, rollover=args.rollover)
     d = to_jsonable(res.to_dict())
     d["config"] = base.name
     if args.out:

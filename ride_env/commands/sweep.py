@@ -56,6 +56,12 @@ def add_common_arguments(p: argparse.ArgumentParser) -> None:
                         "(m)")
     p.add_argument("--max-stroke-rms", type=float, default=None, metavar="M",
                    help="largest fifth-wheel stroke RMS (m)")
+    p.add_argument("--min-rollover-g", type=float, default=None, metavar="G",
+                   help="smallest steady-cornering rollover threshold (g) of the roll model "
+                        "(ride-env rollover); computes it at every point")
+    p.add_argument("--rollover", action="store_true",
+                   help="report the rollover threshold (g) at every point (batched roll "
+                        "model, a few ms per point)")
     p.add_argument("--json", action="store_true", help="print exactly one JSON object")
     p.add_argument("--out", metavar="FILE", help="also write the JSON result to FILE")
 
@@ -65,6 +71,8 @@ def load_base(args: argparse.Namespace) -> VehicleConfig:
     check_option("--n-exact", args.n_exact, lo=10)
     check_option("--max-ride-height-change", args.max_ride_height_change, lo=0.0, lo_open=True)
     check_option("--max-stroke-rms", args.max_stroke_rms, lo=0.0, lo_open=True)
+    check_option("--min-rollover-g", args.min_rollover_g, lo=0.0, lo_open=True, hi=2.0,
+                 hi_open=True)
     return config_from_args(args)
 
 
@@ -73,7 +81,7 @@ def constraints_from(args: argparse.Namespace) -> Any:
     from ride_env.studies import Constraints
 
     return Constraints.from_cli(args.load_limits, args.max_ride_height_change,
-                                args.max_stroke_rms)
+                                args.max_stroke_rms, args.min_rollover_g)
 
 
 def register(sub: Any) -> None:
@@ -106,6 +114,8 @@ def _fmt_point(p: dict[str, Any] | None) -> list[str]:
     lines.append(f"    max |ride height change| {1000 * p['max_abs_ride_height_change_m']:.1f} mm;"
                  f" fifth-wheel stroke RMS {p['fifth_wheel_stroke_rms_m']:.3g} m; axle loads "
                  + ", ".join(f"{v:,.0f}" for v in p["axle_load_lb"]) + " lb")
+    if p.get("rollover_threshold_g") is not None:
+        lines.append(f"    rollover threshold {p['rollover_threshold_g']:.3f} g")
     if p["violated"]:
         lines.append("    violates: " + ", ".join(p["violated"]))
     return lines
@@ -162,7 +172,8 @@ def run(args: argparse.Namespace) -> int:
     res = sweep(base, x=args.x, y=args.y, links=args.links, reference=args.reference,
                 method=args.method,
                 weights=args.weights, constraints=constraints_from(args), n_exact=args.n_exact,
-                progress=False if args.no_progress or args.json else None)
+                progress=False if args.no_progress or args.json else None,
+                rollover=args.rollover)
     d = to_jsonable(res.to_dict())
     written: list[Path] = []
     if args.plots:

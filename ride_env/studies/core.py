@@ -374,11 +374,14 @@ class Constraints:
         max_ride_height_change_m: largest allowed |static frame height change| above any
             axle relative to the base config (m), or None.
         max_stroke_rms_m: largest allowed fifth-wheel stroke RMS (m), or None.
+        min_rollover_g: smallest allowed steady-cornering rollover threshold (g) of the
+            roll model (:mod:`ride_env.rollover`), or None (thesis recommendation 5).
     """
 
     load_limits: Literal["federal", "sc"] | None = "sc"
     max_ride_height_change_m: float | None = None
     max_stroke_rms_m: float | None = None
+    min_rollover_g: float | None = None
 
     def __post_init__(self) -> None:
         if self.load_limits is not None and self.load_limits not in LOAD_LIMITS_LB:
@@ -388,13 +391,19 @@ class Constraints:
             v = getattr(self, name)
             if v is not None and not (math.isfinite(v) and v > 0):
                 raise ValueError(f"{name}: {v!r} is not allowed; must be a positive number (m)")
+        v = self.min_rollover_g
+        if v is not None and not (math.isfinite(v) and 0.0 < v < 2.0):
+            raise ValueError(f"min_rollover_g: {v!r} is not allowed; must be a number in "
+                             "(0, 2) g")
 
     @classmethod
     def from_cli(cls, load_limits: str | None, max_ride_height_change: float | None,
-                 max_stroke_rms: float | None) -> Constraints:
+                 max_stroke_rms: float | None, min_rollover_g: float | None = None
+                 ) -> Constraints:
         """From the CLI options (``--load-limits none`` disables the load check)."""
         ll = None if load_limits in (None, "none") else load_limits
-        return cls(ll, max_ride_height_change, max_stroke_rms)  # type: ignore[arg-type]
+        return cls(ll, max_ride_height_change, max_stroke_rms,  # type: ignore[arg-type]
+                   min_rollover_g)
 
     def limits(self) -> dict[str, float]:
         """Every active constraint's limit, by name (lb for loads, m otherwise)."""
@@ -406,6 +415,8 @@ class Constraints:
             out["ride_height_change"] = self.max_ride_height_change_m
         if self.max_stroke_rms_m is not None:
             out["stroke_rms"] = self.max_stroke_rms_m
+        if self.min_rollover_g is not None:
+            out["rollover"] = self.min_rollover_g
         return out
 
     def to_dict(self) -> dict[str, Any]:
@@ -413,6 +424,7 @@ class Constraints:
         return {"load_limits": self.load_limits,
                 "max_ride_height_change_m": self.max_ride_height_change_m,
                 "max_stroke_rms_m": self.max_stroke_rms_m,
+                "min_rollover_g": self.min_rollover_g,
                 "limits": self.limits()}
 
 
@@ -423,7 +435,7 @@ class Constraints:
 FEASIBILITY_TOL = 1e-6
 
 _POINT_ARRAYS = (*SIM_KEYS, "fifth_wheel_stroke_rms_m", "axle_load_lb", "ride_height_change_m",
-                 "max_abs_ride_height_change_m", "J")
+                 "max_abs_ride_height_change_m", "J", "rollover_threshold_g")
 
 
 @dataclass(frozen=True)
@@ -434,6 +446,9 @@ class PointMetrics:
     ``slack`` holds, per constraint name, limit − value (positive = satisfied);
     ``constraint_value`` the constrained quantity itself; ``limits`` the limit. A
     constraint counts as met when its slack is ≥ −:data:`FEASIBILITY_TOL` · limit.
+    ``rollover_threshold_g`` is the steady-cornering rollover threshold (g), NaN where it
+    was not computed (an :class:`Evaluator` without ``rollover``). The rollover
+    constraint's slack is threshold − minimum (g, positive = satisfied).
     """
 
     driver_a_wz: np.ndarray
@@ -449,6 +464,11 @@ class PointMetrics:
     slack: dict[str, np.ndarray]
     constraint_value: dict[str, np.ndarray]
     limits: dict[str, float] = field(default_factory=dict)
+    rollover_threshold_g: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def __post_init__(self) -> None:
+        if self.rollover_threshold_g.shape != self.J.shape:
+            object.__setattr__(self, "rollover_threshold_g", np.full(self.J.shape, np.nan))
 
     def violated_mask(self, name: str) -> np.ndarray:
         """True where constraint ``name`` is violated (beyond the feasibility tolerance)."""
@@ -497,6 +517,8 @@ class PointMetrics:
             "ride_height_change_m": [float(v) for v in self.ride_height_change_m[i]],
             "max_abs_ride_height_change_m": float(self.max_abs_ride_height_change_m[i]),
             "J": float(self.J[i]),
+            "rollover_threshold_g": (None if np.isnan(self.rollover_threshold_g[i])
+                                     else float(self.rollover_threshold_g[i])),
             "feasible": bool(self.feasible[i]),
             "violated": [k for k in self.slack if self.violated_mask(k)[i]],
             "slack": {k: float(s[i]) for k, s in self.slack.items()},
@@ -522,6 +544,9 @@ class Evaluator:
         constraints: the design constraints.
         n_exact: grid size of the exact method.
         freq_method: ``modal`` (fast, default) or ``direct`` frequency responses.
+        rollover: also compute every point's rollover threshold (one batched
+            :func:`~ride_env.rollover.rollover_thresholds`); always on when
+            ``constraints.min_rollover_g`` is set.
     """
 
     base: VehicleConfig
@@ -531,6 +556,7 @@ class Evaluator:
     constraints: Constraints = field(default_factory=Constraints)
     n_exact: int = 4000
     freq_method: str = "modal"
+    rollover: bool = False
     n_evaluated: int = 0
 
     def __post_init__(self) -> None:
@@ -542,6 +568,7 @@ class Evaluator:
                              "modal, direct")
         if int(self.n_exact) < 2:
             raise ValueError(f"n_exact must be at least 2, got {self.n_exact!r}")
+        self.rollover = bool(self.rollover or self.constraints.min_rollover_g is not None)
         self.weights = parse_weights(self.weights)
         if self.reference is None:
             self.reference = self.base
@@ -553,7 +580,9 @@ class Evaluator:
         self.ref_static: StaticResult = static_analysis(model)
         self.ref_driver_a_v = float(rm.driver_a_v[0])
         self.ref_trailer_a_wz = float(rm.trailer_a_wz[0])
-        self.ref_metrics: PointMetrics = self._metrics(rm, self.ref_static)
+        self.ref_metrics: PointMetrics = self._metrics(rm, self.ref_static,
+                                                       self._rollover([self.reference],
+                                                                      self.ref_static))
         self.base_metrics: PointMetrics = (self.ref_metrics if self.base is self.reference
                                            else self.evaluate([self.base]))
         self.n_evaluated = 0
@@ -565,7 +594,17 @@ class Evaluator:
         return j_penalty(driver_a_v, trailer_a_wz, self.ref_driver_a_v,
                          self.ref_trailer_a_wz, w)
 
-    def _metrics(self, rm: Any, st: StaticResult) -> PointMetrics:
+    def _rollover(self, cfgs: Sequence[VehicleConfig], st: StaticResult) -> np.ndarray | None:
+        """Rollover thresholds (g) of a batch, or None when not computed."""
+        if not self.rollover:
+            return None
+        from ride_env.rollover import roll_params, rollover_thresholds
+
+        params = [roll_params(c, axle_load_N=st.axle_load_N[i]) for i, c in enumerate(cfgs)]
+        return rollover_thresholds(params).threshold_g
+
+    def _metrics(self, rm: Any, st: StaticResult,
+                 rollover_g: np.ndarray | None = None) -> PointMetrics:
         rhc = ride_height_change(self.ref_static, st)
         max_rhc = np.max(np.abs(rhc), axis=1)
         groups = st.group_loads_lb()
@@ -582,13 +621,19 @@ class Evaluator:
         if c.max_stroke_rms_m is not None:
             value["stroke_rms"] = rm.fifth_wheel_stroke_rms_m
             slack["stroke_rms"] = c.max_stroke_rms_m - rm.fifth_wheel_stroke_rms_m
+        if c.min_rollover_g is not None:
+            assert rollover_g is not None
+            value["rollover"] = rollover_g
+            slack["rollover"] = rollover_g - c.min_rollover_g
         return PointMetrics(
             driver_a_wz=rm.driver_a_wz, driver_a_wx=rm.driver_a_wx, driver_a_v=rm.driver_a_v,
             trailer_a_wz=rm.trailer_a_wz, fifth_wheel_stroke_rms_m=rm.fifth_wheel_stroke_rms_m,
             axle_load_lb=st.axle_load_lb, group_load_lb=groups, ride_height_change_m=rhc,
             max_abs_ride_height_change_m=max_rhc,
             J=self.j(rm.driver_a_v, rm.trailer_a_wz),
-            slack=slack, constraint_value=value, limits=c.limits())
+            slack=slack, constraint_value=value, limits=c.limits(),
+            rollover_threshold_g=(np.full(rm.driver_a_v.shape, np.nan) if rollover_g is None
+                                  else np.asarray(rollover_g, dtype=float)))
 
     def evaluate(self, cfgs: Sequence[VehicleConfig]) -> PointMetrics:
         """Metrics of a batch of configurations (one batched analysis)."""
@@ -601,7 +646,7 @@ class Evaluator:
                           wheel_forces=False)
         st = static_analysis(model)
         self.n_evaluated += len(cfgs)
-        return self._metrics(rm, st)
+        return self._metrics(rm, st, self._rollover(cfgs, st))
 
     def reference_info(self) -> dict[str, Any]:
         """The reference of J: its name, a_v and trailer a_wz (m/s²)."""
@@ -618,6 +663,7 @@ class Evaluator:
         return {"method": self.method,
                 "n_exact": self.n_exact if self.method == "exact" else None,
                 "freq_method": self.freq_method, "weights": list(self.weights),
+                "rollover": self.rollover,
                 "reference": self.reference_info(), "base": self.base_info(),
                 "constraints": self.constraints.to_dict()}
 

@@ -6,7 +6,8 @@ Variables are numeric config keys with bounds ``[lo, hi]``; linked keys follow t
 are equally scaled. Constraints (:class:`~ride_env.studies.core.Constraints`) enter as
 smooth inequalities normalised by their limits: each axle-group load ≤ its legal limit,
 −limit ≤ ride height change ≤ +limit at each of the five axles, fifth-wheel stroke RMS ≤
-its limit.
+its limit, rollover threshold ≥ its minimum (``Constraints.min_rollover_g``, the roll
+model of :mod:`ride_env.rollover`, batched).
 
 Strategies:
 
@@ -164,6 +165,8 @@ class _Problem:
                       for s in ("up", "down")]
         if c.max_stroke_rms_m is not None:
             names.append("stroke_rms")
+        if c.min_rollover_g is not None:
+            names.append("rollover")
         self.g_names = tuple(names)
 
     def values(self, u: np.ndarray) -> list[float]:
@@ -183,6 +186,8 @@ class _Problem:
                 cols.append((lim + m.ride_height_change_m[:, k]) / lim)
         if c.max_stroke_rms_m is not None:
             cols.append((c.max_stroke_rms_m - m.fifth_wheel_stroke_rms_m) / c.max_stroke_rms_m)
+        if c.min_rollover_g is not None:
+            cols.append((m.rollover_threshold_g - c.min_rollover_g) / c.min_rollover_g)
         if not cols:
             return np.zeros((m.J.shape[0], 0))
         return np.stack(cols, axis=1)
@@ -305,7 +310,8 @@ def optimize(base_cfg: VehicleConfig | str,
              strategy: str = "multistart", n_samples: int = 64, n_starts: int = 4,
              seed: int = 0, maxiter: int = 100, active_tol: float = 1e-3,
              n_exact: int = 4000, freq_method: str = "modal", popsize: int = 15,
-             initial: Sequence[Mapping[str, float]] = ()) -> OptimizationResult:
+             initial: Sequence[Mapping[str, float]] = (), rollover: bool = False
+             ) -> OptimizationResult:
     """Minimise J over bounded config values under the design constraints.
 
     Args:
@@ -329,6 +335,9 @@ def optimize(base_cfg: VehicleConfig | str,
         popsize: population multiplier of differential evolution.
         initial: extra starting points ``{key: value}`` for the screen (e.g. the best
             points of a sweep).
+        rollover: report the rollover threshold (g) of the optimum and the base
+            (``metrics["rollover_threshold_g"]``); always on with
+            ``constraints.min_rollover_g``.
 
     Raises:
         ConfigError: unknown key; ValueError: bad bounds, weights, strategy or method.
@@ -348,7 +357,7 @@ def optimize(base_cfg: VehicleConfig | str,
     ev = Evaluator(base, reference=ref, method=method,
                    weights=parse_weights(weights),  # type: ignore[arg-type]
                    constraints=constraints or Constraints(), n_exact=n_exact,
-                   freq_method=freq_method)
+                   freq_method=freq_method, rollover=rollover)
     prob = _Problem(ev, builder, variables)
     n = len(variables)
 

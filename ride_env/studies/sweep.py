@@ -121,7 +121,8 @@ class SweepResult:
         return (1 if self.y is None else self.y.n, self.x.n)
 
     def grid(self, name: str) -> np.ndarray:
-        """A per-point metric reshaped to the grid (``axle_load_lb`` → (ny, nx, 5))."""
+        """A per-point metric reshaped to the grid (``axle_load_lb`` → (ny, nx, 5)); also
+        ``rollover_threshold_g``."""
         arr = getattr(self.points, name)
         return np.asarray(arr).reshape(self.shape + arr.shape[1:])
 
@@ -169,6 +170,16 @@ class SweepResult:
     def max_abs_ride_height_change_m(self) -> np.ndarray:
         """Largest |ride height change| over the five axles (m), (ny, nx)."""
         return self.grid("max_abs_ride_height_change_m")
+
+    @property
+    def rollover_threshold_g(self) -> np.ndarray:
+        """Steady-cornering rollover threshold (g), (ny, nx); NaN when not computed."""
+        return self.grid("rollover_threshold_g")
+
+    @property
+    def has_rollover(self) -> bool:
+        """True when the rollover threshold was computed."""
+        return bool(np.all(np.isfinite(self.points.rollover_threshold_g)))
 
     @property
     def J(self) -> np.ndarray:
@@ -247,6 +258,8 @@ class SweepResult:
             "group_load_lb": {k: lst(v) for k, v in self.group_load_lb.items()},
             "ride_height_change_m": lst(self.ride_height_change_m),
             "max_abs_ride_height_change_m": lst(self.max_abs_ride_height_change_m),
+            "rollover_threshold_g": (lst(self.rollover_threshold_g) if self.has_rollover
+                                     else None),
             "J": lst(self.J),
             "J_by_K1": {f"{k1:g}": lst(self.j(k1)) for k1 in weightings},
             "feasible": lst(self.feasible),
@@ -322,7 +335,7 @@ def sweep(base_cfg: VehicleConfig | str, x: str | tuple[str, Any],
           weights: Sequence[float] | str | float = (0.5, 0.5),
           constraints: Constraints | None = None, n_exact: int = 4000,
           freq_method: str = "modal", chunk: int | None = None,
-          progress: bool | None = None) -> SweepResult:
+          progress: bool | None = None, rollover: bool = False) -> SweepResult:
     """Sweep one or two config values; ride metrics, loads, ride height and J at every point.
 
     Args:
@@ -344,6 +357,9 @@ def sweep(base_cfg: VehicleConfig | str, x: str | tuple[str, Any],
         chunk: points per batched analysis (default :func:`default_chunk`).
         progress: tqdm bar over chunks: None = when there are several chunks and stderr is
             a terminal, True/False to force.
+        rollover: also compute the rollover threshold of every point
+            (:attr:`SweepResult.rollover_threshold_g`; a few ms per point, batched); always
+            on with ``constraints.min_rollover_g``.
 
     Raises:
         ConfigError: unknown key (with a "did you mean"), a value the config rejects.
@@ -367,7 +383,7 @@ def sweep(base_cfg: VehicleConfig | str, x: str | tuple[str, Any],
     evaluator = Evaluator(base, reference=ref, method=method,
                           weights=parse_weights(weights),  # type: ignore[arg-type]
                           constraints=constraints or Constraints(), n_exact=n_exact,
-                          freq_method=freq_method)
+                          freq_method=freq_method, rollover=rollover)
     ny, nx = (1 if y_axis is None else y_axis.n), x_axis.n
     grid_points: list[list[Any]] = []
     for iy in range(ny):
