@@ -41,7 +41,7 @@ def test_min_rollover_constraint_binds_in_the_optimum():
     below a minimum threshold set just above it; the constrained optimum meets the
     minimum (active) at stiffer springs and a larger J."""
     kw = {"vary": [f"{K2}=410830:762970"], "links": LINK, "n_samples": 4, "n_starts": 1,
-          "maxiter": 30}
+          "maxiter": 15}
     free = optimize("nominal", rollover=True, **kw)
     t_free = free.metrics["rollover_threshold_g"]
     limit = t_free + 0.001

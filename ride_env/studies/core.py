@@ -601,7 +601,7 @@ class Evaluator:
         from ride_env.rollover import roll_params, rollover_thresholds
 
         params = [roll_params(c, axle_load_N=st.axle_load_N[i]) for i, c in enumerate(cfgs)]
-        return rollover_thresholds(params).threshold_g
+        return rollover_thresholds(params, step_deg=0.1).threshold_g
 
     def _metrics(self, rm: Any, st: StaticResult,
                  rollover_g: np.ndarray | None = None) -> PointMetrics:
