@@ -43,6 +43,9 @@ from ride_env.studies.cases import (
 )
 
 ROOT = Path(__file__).resolve().parent.parent
+#: Studies that also report the rollover threshold (ride_env.rollover) at every point and
+#: at the optima (thesis recommendation 5: ride against roll stability).
+ROLLOVER_STUDIES = ("axle_stiffness",)
 
 
 def _git(*args: str) -> str:
@@ -80,8 +83,10 @@ def run_study(study: CaseStudy, nominal: Any, cons: Constraints, n: int, figdir:
     t0 = time.perf_counter()
     base = study.base_config(nominal)
     axes = study.axes(base, n)
+    roll = study.name in ROLLOVER_STUDIES
     res = sweep(base, x=axes[0], y=axes[1] if len(axes) > 1 else None, links=study.links,
-                reference=nominal, method=method, constraints=cons, progress=False)
+                reference=nominal, method=method, constraints=cons, progress=False,
+                rollover=roll)
     figs = plot_sweep(res, figdir / study.name, title=study.name.replace("_", " "), dpi=90,
                       compact=True)
     keys = [a[0] for a in axes]
@@ -94,7 +99,7 @@ def run_study(study: CaseStudy, nominal: Any, cons: Constraints, n: int, figdir:
             seeds = [{k: p["values"][k] for k in keys} for p in (best, free) if p is not None]
             o = optimize(base, bounds, links=study.links, weights=k1, constraints=cons,
                          reference=nominal, method=method, n_samples=16, n_starts=3,
-                         initial=seeds)
+                         initial=seeds, rollover=roll)
             entry["optimum"] = o.to_dict()
         per_k1.append(entry)
     dt = time.perf_counter() - t0
@@ -173,6 +178,40 @@ def study_markdown(r: dict[str, Any], docs: Path, cons: Constraints) -> list[str
               f"({cons.load_limits} limits) and fifth-wheel stroke at the optima:", ""]
     lines += _md_table(header, rows)
     lines.append("")
+    if res.has_rollover:
+        lines += rollover_study_markdown(res, points)
+    return lines
+
+
+def rollover_study_markdown(res: Any, points: list[tuple[str, str, dict[str, Any]]]
+                            ) -> list[str]:
+    """The rollover part of a study: the threshold over the grid and at the optima."""
+    thr = res.rollover_threshold_g
+    lines = [f"Steady-cornering rollover threshold (`ride_env.rollover`, batched over the grid): "
+             f"{thr.min():.3f}–{thr.max():.3f} g over the grid (nominal 0.420 g); the J "
+             "optima are not constrained by it here (`--min-rollover-g` would):", ""]
+    lines += _md_table(["K1", "point", "rollover threshold (g)"],
+                       [[k1, label, f"{p['rollover_threshold_g']:.3f}"
+                         if p.get("rollover_threshold_g") is not None else "–"]
+                        for k1, label, p in points])
+    lines.append("")
+    return lines
+
+
+def rollover_markdown(rows: list[dict[str, Any]]) -> list[str]:
+    """The rollover table of a set of configurations (compare_configs(rollover=True))."""
+    def g(v: float | None) -> str:
+        return "–" if v is None else f"{v:.3f}"
+
+    lines = ["Steady-cornering rollover (`ride_env.rollover`; threshold and inside-wheel lift-off "
+             "in g, – = not before the threshold):", ""]
+    lines += _md_table(
+        ["config", "threshold", "axle 1", "axle 2", "axle 3", "axle 4", "axle 5",
+         "fifth wheel rocks"],
+        [[f"`{r['config']}`", g(r["rollover"]["threshold_g"]),
+          *[g(r["rollover"]["liftoff_g"][f"axle{i}"]) for i in range(1, 6)],
+          g(r["rollover"]["rocking_g"])] for r in rows])
+    lines.append("")
     return lines
 
 
@@ -234,7 +273,8 @@ def main(argv: list[str] | None = None) -> int:
                                  args.method))
 
     print("  adjusted sets, unloaded trailer, spectra", flush=True)
-    adjusted = compare_configs(["nominal", *ADJUSTED_SETS], nominal, args.method, cons)
+    adjusted = compare_configs(["nominal", *ADJUSTED_SETS], nominal, args.method, cons,
+                               rollover=True)
     unl = load_config("unloaded")
     unloaded_cfgs = [unl] + [load_config(n, overrides={"options.trailer_load": "unloaded"})
                              for n in ("adjusted_full", "adjusted_full_fifth_wheel")]
@@ -339,6 +379,13 @@ def main(argv: list[str] | None = None) -> int:
               "fifth wheel and with the fifth-wheel suspension. J against the nominal vehicle.",
               ""]
     lines += compare_markdown(adjusted, "nominal")
+    lines += rollover_markdown(adjusted)
+    lines += ["The fifth-wheel suspension sets have no thesis rollover result (the thesis had no "
+              "roll program for them). The roll model takes the suspended plate as two springs "
+              "of the ride model's k_fw (800,000 N/m) `rollover.fifth_wheel_spring_spacing_m` "
+              "(0.9 m, estimated) apart in series with the plate, rocking once the inside "
+              "spring unloads, and no roll stop: a lower bound of its threshold "
+              "(docs/ROLLOVER.md).", ""]
     lines += ["## Unloaded trailer", "",
               "The nominal vehicle and the full adjusted sets with the trailer unloaded; J and "
               "the ride height change against the unloaded nominal vehicle.", ""]

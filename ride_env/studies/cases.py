@@ -131,18 +131,26 @@ ADJUSTED_SETS: tuple[str, ...] = ("adjusted_axle", "adjusted_tires", "adjusted_t
 
 def compare_configs(cfgs: Sequence[VehicleConfig | str], reference: VehicleConfig | str,
                     method: str = "thesis_bands", constraints: Constraints | None = None,
-                    weightings: Sequence[float] = THESIS_WEIGHTINGS) -> list[dict[str, Any]]:
+                    weightings: Sequence[float] = THESIS_WEIGHTINGS, rollover: bool = False
+                    ) -> list[dict[str, Any]]:
     """Metrics of several configurations against a reference, one row each (JSON-ready).
 
     Each row: config name, driver a_wz, a_wx, a_v and ISO comfort class, trailer a_wz,
     fifth-wheel stroke RMS, J at each K1 of ``weightings`` (against ``reference``), axle
     and axle-group loads (lb) with the federal and South Carolina checks, ride-height
-    change at each axle vs the reference (m), constraint slack and violations.
+    change at each axle vs the reference (m), constraint slack and violations; with
+    ``rollover`` also ``rollover`` = {``threshold_g``, ``liftoff_g`` per axle (None: no
+    lift-off before the threshold), ``rocking_g``} of the roll model (batched).
     """
     ref = load_config(reference) if isinstance(reference, str) else reference
     loaded = [load_config(c) if isinstance(c, str) else c for c in cfgs]
     ev = Evaluator(ref, method=method, constraints=constraints or Constraints())
     pm = ev.evaluate(loaded)
+    roll = None
+    if rollover:
+        from ride_env.rollover import roll_params_batch, rollover_thresholds
+
+        roll = rollover_thresholds(roll_params_batch(loaded))
     rows = []
     for i, cfg in enumerate(loaded):
         row = pm.row(i)
@@ -153,6 +161,11 @@ def compare_configs(cfgs: Sequence[VehicleConfig | str], reference: VehicleConfi
         row["limits_ok"] = {
             lim: {g: bool(pm.group_load_lb[g][i] <= LOAD_LIMITS_LB[lim][g])
                   for g in pm.group_load_lb} for lim in LOAD_LIMITS_LB}
+        if roll is not None:
+            row["rollover"] = {"threshold_g": float(roll.threshold_g[i]),
+                               "liftoff_g": roll.liftoff_dict(i),
+                               "rocking_g": (None if np.isnan(roll.rocking_g[i])
+                                             else float(roll.rocking_g[i]))}
         rows.append(row)
     return rows
 
