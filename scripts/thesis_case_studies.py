@@ -99,9 +99,17 @@ def run_study(study: CaseStudy, nominal: Any, cons: Constraints, n: int, figdir:
             seeds = [{k: p["values"][k] for k in keys} for p in (best, free) if p is not None]
             o = optimize(base, bounds, links=study.links, weights=k1, constraints=cons,
                          reference=nominal, method=method, n_samples=16, n_starts=3,
-                         initial=seeds, rollover=roll)
+                         initial=seeds)
             entry["optimum"] = o.to_dict()
         per_k1.append(entry)
+    if roll and do_opt:  # the optima's thresholds, one batch (the optima are unconstrained)
+        from ride_env.rollover import roll_params_batch, rollover_thresholds
+
+        opts = [e["optimum"] for e in per_k1]
+        thr = rollover_thresholds(roll_params_batch(
+            [base.with_values(o["x"]) for o in opts])).threshold_g
+        for o, t in zip(opts, thr, strict=True):
+            o["metrics"]["rollover_threshold_g"] = float(t)
     dt = time.perf_counter() - t0
     print(f"  {study.name}: {res.shape[0] * res.shape[1]} points, {len(figs) // 2} figures, "
           f"{dt:.1f} s", flush=True)

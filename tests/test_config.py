@@ -30,7 +30,10 @@ def test_every_parameter_has_provenance_and_source(nominal):
         assert p.source, key
         if p.provenance in ("estimated", "calibrated"):
             assert p.range is not None and p.range[0] <= p.value <= p.range[1], key
-    calibrated = [k for k, p in params.items() if p.provenance == "calibrated"]
+    # the ride calibration fits at most eight parameters; the roll model's own calibration
+    # (scripts/calibrate_rollover.py, tests/test_rollover.py) is counted apart
+    calibrated = [k for k, p in params.items() if p.provenance == "calibrated"
+                  and not k.startswith("rollover.")]
     assert 1 <= len(calibrated) <= 8
     for t in load_tire_catalogue().tires.values():
         assert t.k_ref_N_per_m.source and t.k_ref_N_per_m.provenance in PROVENANCES
