@@ -435,7 +435,8 @@ class Constraints:
 FEASIBILITY_TOL = 1e-6
 
 _POINT_ARRAYS = (*SIM_KEYS, "fifth_wheel_stroke_rms_m", "axle_load_lb", "ride_height_change_m",
-                 "max_abs_ride_height_change_m", "J", "rollover_threshold_g")
+                 "max_abs_ride_height_change_m", "J", "fifth_wheel_rigid",
+                 "rollover_threshold_g")
 
 
 @dataclass(frozen=True)
@@ -464,6 +465,9 @@ class PointMetrics:
     slack: dict[str, np.ndarray]
     constraint_value: dict[str, np.ndarray]
     limits: dict[str, float] = field(default_factory=dict)
+    #: True where the fifth wheel is conventional (rigid): its stroke is a constraint
+    #: artefact (see :attr:`ride_env.analysis.RideMetrics.fifth_wheel_rigid`)
+    fifth_wheel_rigid: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
     rollover_threshold_g: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def __post_init__(self) -> None:
@@ -512,6 +516,7 @@ class PointMetrics:
         return {
             **{m.study_key: float(getattr(self, m.sim_key)[i]) for m in ISO_METRICS},
             "fifth_wheel_stroke_rms_m": float(self.fifth_wheel_stroke_rms_m[i]),
+            "fifth_wheel_rigid": bool(self.fifth_wheel_rigid[i]),
             "axle_load_lb": [float(v) for v in self.axle_load_lb[i]],
             "group_load_lb": {k: float(v[i]) for k, v in self.group_load_lb.items()},
             "ride_height_change_m": [float(v) for v in self.ride_height_change_m[i]],
@@ -632,6 +637,8 @@ class Evaluator:
             max_abs_ride_height_change_m=max_rhc,
             J=self.j(rm.driver_a_v, rm.trailer_a_wz),
             slack=slack, constraint_value=value, limits=c.limits(),
+            fifth_wheel_rigid=(np.zeros(rm.driver_a_v.shape, dtype=bool)
+                               if rm.fifth_wheel_rigid is None else rm.fifth_wheel_rigid),
             rollover_threshold_g=(np.full(rm.driver_a_v.shape, np.nan) if rollover_g is None
                                   else np.asarray(rollover_g, dtype=float)))
 
