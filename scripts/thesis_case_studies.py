@@ -110,10 +110,25 @@ def run_study(study: CaseStudy, nominal: Any, cons: Constraints, n: int, figdir:
             [base.with_values(o["x"]) for o in opts])).threshold_g
         for o, t in zip(opts, thr, strict=True):
             o["metrics"]["rollover_threshold_g"] = float(t)
+    roll_opt = None
+    if roll and do_opt:  # the ride optimum that keeps the nominal vehicle's roll stability
+        from dataclasses import replace
+
+        from ride_env.rollover import roll_params, rollover_thresholds
+
+        limit = float(rollover_thresholds(roll_params(nominal)).threshold_g[0])
+        e = per_k1[0]
+        seeds = [{k: p["values"][k] for k in keys}
+                 for p in (e["grid_constrained"], e["grid_unconstrained"]) if p is not None]
+        roll_opt = optimize(base, bounds, links=study.links, weights=e["K1"],
+                            constraints=replace(cons, min_rollover_g=round(limit, 3)),
+                            reference=nominal, method=method, n_samples=16, n_starts=3,
+                            initial=seeds).to_dict()
     dt = time.perf_counter() - t0
     print(f"  {study.name}: {res.shape[0] * res.shape[1]} points, {len(figs) // 2} figures, "
           f"{dt:.1f} s", flush=True)
     return {"study": study, "result": res, "per_k1": per_k1, "keys": keys, "base": base,
+            "rollover_optimum": roll_opt,
             "figures": [p for p in figs if p.suffix == ".png"], "elapsed_s": dt}
 
 
@@ -187,21 +202,30 @@ def study_markdown(r: dict[str, Any], docs: Path, cons: Constraints) -> list[str
     lines += _md_table(header, rows)
     lines.append("")
     if res.has_rollover:
-        lines += rollover_study_markdown(res, points)
+        lines += rollover_study_markdown(r, points)
     return lines
 
 
-def rollover_study_markdown(res: Any, points: list[tuple[str, str, dict[str, Any]]]
+def rollover_study_markdown(r: dict[str, Any], points: list[tuple[str, str, dict[str, Any]]]
                             ) -> list[str]:
-    """The rollover part of a study: the threshold over the grid and at the optima."""
+    """The rollover part of a study: the threshold over the grid, at the optima, and the
+    optimum that keeps the nominal vehicle's threshold (thesis recommendation 5)."""
+    res, base, keys = r["result"], r["base"], r["keys"]
     thr = res.rollover_threshold_g
-    lines = [f"Steady-cornering rollover threshold (`ride_env.rollover`, batched over the grid): "
-             f"{thr.min():.3f}–{thr.max():.3f} g over the grid (nominal 0.420 g); the J "
-             "optima are not constrained by it here (`--min-rollover-g` would):", ""]
-    lines += _md_table(["K1", "point", "rollover threshold (g)"],
-                       [[k1, label, f"{p['rollover_threshold_g']:.3f}"
-                         if p.get("rollover_threshold_g") is not None else "–"]
-                        for k1, label, p in points])
+    lines = ["Steady-cornering rollover threshold (`ride_env.rollover`, batched over the grid; "
+             f"nominal {res.base['rollover_threshold_g']:.3f} g): {thr.min():.3f}–"
+             f"{thr.max():.3f} g over the grid. The J optima above are not constrained by it:",
+             ""]
+    rows = [[k1, label, f"{p['rollover_threshold_g']:.3f}"
+             if p.get("rollover_threshold_g") is not None else "–"] for k1, label, p in points]
+    o = r.get("rollover_optimum")
+    if o is not None:
+        lim = o["constraints"]["min_rollover_g"]
+        rows.append([f"{o['weights'][0]:g}", f"continuous optimum with `--min-rollover-g {lim:g}`"
+                     f": {_fmt_point(base, o['x'], keys)}, J = {o['J']:.4f}"
+                     + ("" if o["feasible"] else " (INFEASIBLE)"),
+                     f"{o['metrics']['rollover_threshold_g']:.3f}"])
+    lines += _md_table(["K1", "point", "rollover threshold (g)"], rows)
     lines.append("")
     return lines
 
