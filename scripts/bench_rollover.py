@@ -26,7 +26,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--single", type=int, default=8, help="configurations of the single path")
     args = ap.parse_args(argv)
     base = load_config("nominal")
-    m = int(round(np.sqrt(args.n)))
+    m = round(float(np.sqrt(args.n)))
     k1 = base.get("suspension.axle1_k_N_per_m") * np.linspace(0.7, 1.3, m)
     k2 = base.get("suspension.axle2_k_N_per_m") * np.linspace(0.7, 1.3, m)
     cfgs = [base.with_values({"suspension.axle1_k_N_per_m": a, "suspension.axle2_k_N_per_m": b,

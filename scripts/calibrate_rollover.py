@@ -22,7 +22,8 @@ Usage::
 
     python scripts/calibrate_rollover.py            # fit, report, write back
     python scripts/calibrate_rollover.py --dry-run  # fit and report only
-    python scripts/calibrate_rollover.py --report   # the current file's result, no fit
+    python scripts/calibrate_rollover.py --report   # the current file's result and the
+                                                    # sensitivities, no fit
 
 The start of the fit is each parameter's *estimate* (kept in its source text once
 calibrated), so re-running reproduces the values. Only the ``rollover`` lines of the
@@ -155,6 +156,25 @@ def report(cfg: VehicleConfig) -> dict[str, Any]:
             "liftoff_order": [k for _, k in order]}
 
 
+def sensitivities(cfg: VehicleConfig) -> dict[str, dict[str, float]]:
+    """Threshold change (g) when each group (and each lateral tire stiffness) moves up by a
+    tenth of its range (clipped at the top), one batch."""
+    params = cfg.params()
+    groups = {**GROUPS, **{f"lateral_{g}": (f"rollover.{g}_tire_lateral_stiffness_N_per_m",)
+                           for g in ("steer", "drive", "trailer")}}
+    cfgs, rows = [cfg], []
+    for name, keys in groups.items():
+        lo, hi = params[keys[0]].range  # type: ignore[misc]
+        v0 = params[keys[0]].value
+        v = min(hi, v0 + 0.1 * (hi - lo))
+        cfgs.append(cfg.with_values({k: v for k in keys}))
+        rows.append((name, v0, v))
+    thr = rollover_thresholds(roll_params_batch(cfgs)).threshold_g
+    out = {name: {"from": v0, "to": v, "delta_threshold_g": float(t - thr[0])}
+           for (name, v0, v), t in zip(rows, thr[1:], strict=True)}
+    return dict(sorted(out.items(), key=lambda kv: -abs(kv[1]["delta_threshold_g"])))
+
+
 def write_back(path: Path, cfg: VehicleConfig, values: dict[str, float],
                estimates: dict[str, float]) -> None:
     """Rewrite only the fitted ``rollover`` lines of the YAML (value, provenance, source)."""
@@ -186,7 +206,8 @@ def main(argv: list[str] | None = None) -> int:
     path = Path(args.config)
     cfg = load_config(path)
     if args.report:
-        print(json.dumps(report(cfg), indent=2))
+        print(json.dumps({**report(cfg), "sensitivity_tenth_of_range": sensitivities(cfg)},
+                         indent=2))
         return 0
     print(f"fitting {len(GROUPS)} roll-parameter groups ...", file=sys.stderr)
     res = fit(cfg)
