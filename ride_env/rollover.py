@@ -576,6 +576,8 @@ class BatchRollResult:
         step_deg: the trailer roll step of the continuation.
         fallback: configurations whose batched continuation failed and that were traced by
             the single-configuration path (:func:`rollover_analysis`) instead.
+        inside_load_at_peak_N: inside wheel load of each axle (N) at the coarse step of the
+            largest a_y, (N, 5) (0 for a lifted axle; NaN for a fallback configuration).
     """
 
     names: list[str]
@@ -584,6 +586,7 @@ class BatchRollResult:
     rocking_g: np.ndarray
     step_deg: float
     fallback: list[int] = field(default_factory=list)
+    inside_load_at_peak_N: np.ndarray = field(default_factory=lambda: np.zeros((0, 5)))
 
     def liftoff_dict(self, i: int) -> dict[str, float | None]:
         """Lift-off of configuration ``i`` as :attr:`RollResult.liftoff_g` has it."""
@@ -731,6 +734,8 @@ def rollover_thresholds(params: list[RollParams] | tuple[RollParams, ...] | Roll
         ay_max[j] = r.threshold_g
         liftoff[j] = [np.nan if v is None else v for v in r.liftoff_g.values()]
         rocking[j] = np.nan if r.rocking_g is None else r.rocking_g
+    f_peak = FIN[i_max, np.arange(n)]
+    f_peak[fallback] = np.nan
     return BatchRollResult(names=[p.name for p in plist], threshold_g=ay_max,
                            liftoff_g=liftoff, rocking_g=rocking, step_deg=float(step_deg),
-                           fallback=fallback)
+                           fallback=fallback, inside_load_at_peak_N=f_peak)

@@ -10,7 +10,10 @@ The fit is bounded least squares (scipy.optimize.least_squares), each parameter 
 inside its documented plausible range (the ``range`` of its YAML line), with residuals
 
 * (threshold − 0.42 g) / 0.005 g,
-* (axle-4 lift-off − 0.42 g) / 0.03 g (weak: the thesis's "about"),
+* (axle-4 lift-off − 0.42 g) / 0.03 g (weak: the thesis's "about"; an axle that has not
+  lifted by the threshold counts as lifting later in proportion to its remaining inside
+  load, so the residual is continuous),
+* max(0, axle-5 lift-off − axle-4 lift-off + 0.002 g) / 0.002 g (axle 5 first),
 * ``PRIOR_WEIGHT`` · (u − u_estimate) per group, u the position in its range (0..1),
 
 so the data, and no optimiser whim, decide what moves: the result is close to the
@@ -101,16 +104,22 @@ def values_of(u: np.ndarray, cfg: VehicleConfig) -> dict[str, float]:
 
 
 def evaluate(cfg: VehicleConfig, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Threshold (m,) and lift-off (m, 5) of configurations at unit coordinates U (m, n)."""
+    """Threshold (m,) and lift-off (m, 5) of configurations at unit coordinates U (m, n);
+    an axle that has not lifted by the threshold gets ``threshold + its inside load at the
+    peak over half its axle load × 0.1 g`` (continuous: 0.1 g late with full inside load)."""
     cfgs = [cfg.with_values(values_of(u, cfg)) for u in np.atleast_2d(U)]
-    res = rollover_thresholds(roll_params_batch(cfgs), step_deg=STEP_DEG)
-    return res.threshold_g, res.liftoff_g
+    params = roll_params_batch(cfgs)
+    res = rollover_thresholds(params, step_deg=STEP_DEG)
+    half = np.stack([p.axle_load_N for p in params]) / 2.0
+    late = res.threshold_g[:, None] + 0.1 * res.inside_load_at_peak_N / half
+    return res.threshold_g, np.where(np.isnan(res.liftoff_g), late, res.liftoff_g)
 
 
 def _resid(thr: np.ndarray, lo: np.ndarray, u: np.ndarray, u0: np.ndarray) -> np.ndarray:
-    lo4 = np.where(np.isnan(lo[:, 3]), thr, lo[:, 3])
     head = np.stack([(thr - TARGET_THRESHOLD_G) / SIGMA_THRESHOLD_G,
-                     (lo4 - TARGET_AXLE4_LIFTOFF_G) / SIGMA_AXLE4_G], axis=1)
+                     (lo[:, 3] - TARGET_AXLE4_LIFTOFF_G) / SIGMA_AXLE4_G,
+                     # axle 5 before axle 4 (the thesis's order): a hinge on the margin
+                     np.maximum(0.0, lo[:, 4] - lo[:, 3] + 0.002) / 0.002], axis=1)
     return np.concatenate([head, PRIOR_WEIGHT * (u - u0)], axis=1)
 
 
@@ -140,10 +149,36 @@ def fit(cfg: VehicleConfig) -> dict[str, Any]:
         return ((R[:n] - R[n:]) / width[:, None]).T
 
     sol = least_squares(fun, u0a, jac=jac, bounds=(0.0, 1.0), x_scale=1.0, max_nfev=60)
-    values = values_of(sol.x, start)
+    u = prune(start, sol.x, u0a)
+    values = values_of(u, start)
+    moved = [k for i, (name, keys) in enumerate(GROUPS.items()) if u[i] != u0a[i]
+             for k in keys]
     fitted = start.with_values(values)
-    return {"values": values, "estimates": est, "u": sol.x, "u0": u0a, "config": fitted,
-            "cost": float(sol.cost), "nfev": int(sol.nfev), "message": str(sol.message)}
+    return {"values": {k: values[k] for k in moved}, "estimates": est, "u": u, "u0": u0a,
+            "config": fitted, "cost": float(sol.cost), "nfev": int(sol.nfev),
+            "message": str(sol.message), "kept_estimates": [
+                name for i, name in enumerate(GROUPS) if u[i] == u0a[i]]}
+
+
+def prune(cfg: VehicleConfig, u: np.ndarray, u0: np.ndarray) -> np.ndarray:
+    """Put back at its estimate every group the fit moved by less than 2 % of its range or
+    whose move does not matter at the fit (its own reset changes the threshold by less
+    than 2e-4 g and the axle-4 lift-off by less than 1e-3 g), provided all those resets
+    together keep the fit's result within 1e-3 g: a value the data do not inform stays
+    an estimate instead of being called calibrated."""
+    n = u.size
+    trials = np.repeat(u[None, :], n, axis=0)
+    trials[np.arange(n), np.arange(n)] = u0
+    thr, lo = evaluate(cfg, np.vstack([u[None, :], trials]))
+    lo4 = lo[:, 3]
+    idle = (np.abs(u - u0) < 0.02) | ((np.abs(thr[1:] - thr[0]) < 2e-4)
+                                      & (np.abs(lo4[1:] - lo4[0]) < 1e-3))
+    cand = np.where(idle, u0, u)
+    t2, l2 = evaluate(cfg, cand[None, :])
+    l24 = l2[0, 3]
+    if abs(t2[0] - thr[0]) < 1e-3 and abs(l24 - lo4[0]) < 1e-3:
+        return cand
+    return u
 
 
 def report(cfg: VehicleConfig) -> dict[str, Any]:
@@ -176,10 +211,23 @@ def sensitivities(cfg: VehicleConfig) -> dict[str, dict[str, float]]:
 
 
 def write_back(path: Path, cfg: VehicleConfig, values: dict[str, float],
-               estimates: dict[str, float]) -> None:
-    """Rewrite only the fitted ``rollover`` lines of the YAML (value, provenance, source)."""
+               estimates: dict[str, float], kept: list[str] = ()) -> None:  # type: ignore[assignment]
+    """Rewrite only the fitted ``rollover`` lines of the YAML (value, provenance, source);
+    the groups in ``kept`` go back to their estimate, provenance ``estimated``."""
     params = cfg.params()
     text = path.read_text(encoding="utf-8")
+    for name in kept:
+        for key in GROUPS[name]:
+            p = params[key]
+            if p.provenance != "calibrated":
+                continue
+            short = key.split(".", 1)[1]
+            lo, hi = p.range  # type: ignore[misc]
+            line = (f"  {short}: {{value: {estimates[key]!r}, unit: {json.dumps(p.unit)}, "
+                    f"provenance: estimated, range: [{float(lo)!r}, {float(hi)!r}], source: "
+                    + json.dumps(p.source.split(" || ")[-1], ensure_ascii=False) + "}")
+            pat = re.compile(rf"^  {re.escape(short)}: \{{.*\}}$", re.MULTILINE)
+            text = pat.sub(lambda _m, line=line: line, text)
     for key, value in values.items():
         name = key.split(".", 1)[1]
         p = params[key]
@@ -214,15 +262,17 @@ def main(argv: list[str] | None = None) -> int:
     for name, keys in GROUPS.items():
         k = keys[0]
         lo, hi = group_range(cfg, name)
-        print(f"  {name:14s} {res['estimates'][k]:>12.6g} -> {res['values'][k]:>12.6g}"
-              f"   range [{lo:g}, {hi:g}]", file=sys.stderr)
+        new = (f"{res['values'][k]:>12.6g}" if k in res["values"]
+               else f"{'(estimate)':>12s}")
+        print(f"  {name:14s} {res['estimates'][k]:>12.6g} -> {new}   range [{lo:g}, {hi:g}]",
+              file=sys.stderr)
     print(f"  {res['nfev']} evaluations, cost {res['cost']:.4g}: {res['message']}",
           file=sys.stderr)
     rep = report(res["config"])
     print(json.dumps({"estimate": report(cfg.with_values(
         {k: v for k, v in res["estimates"].items()})), "calibrated": rep}, indent=2))
     if not args.dry_run:
-        write_back(path, cfg, res["values"], res["estimates"])
+        write_back(path, cfg, res["values"], res["estimates"], res["kept_estimates"])
         print(f"wrote {path}", file=sys.stderr)
     return 0
 

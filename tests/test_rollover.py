@@ -193,8 +193,11 @@ def test_roll_parameters_lie_in_their_documented_ranges():
         assert p.range[0] <= p.value <= p.range[1], key
         if p.provenance == "calibrated":
             n_cal += 1
-            assert "scripts/calibrate_rollover.py" in p.source and "estimate" in p.source
-    assert n_cal >= 20
+            assert "scripts/calibrate_rollover.py" in p.source
+            est = float(p.source.split("from the estimate ")[1].split(" ")[0])
+            assert p.range[0] <= est <= p.range[1], key
+            assert p.value != est, key  # only what the fit moved is called calibrated
+    assert n_cal >= 5
     # the ride model's parameters are not touched by the roll calibration
     assert not any("calibrate_rollover" in p.source for k, p in cfg.params().items()
                    if not k.startswith("rollover."))
