@@ -68,3 +68,20 @@ def test_cli_min_rollover_option(capsys):
     assert "--min-rollover-g" in capsys.readouterr().err
     with pytest.raises(ValueError, match="min_rollover_g"):
         Constraints(min_rollover_g=float("nan"))
+
+
+def test_sweep_plot_of_the_threshold(tmp_path):
+    from ride_env.plots.studies import plot_sweep
+
+    res = sweep("nominal", x=("suspension.axle1_k_N_per_m", [4.1e5, 7.5e5]),
+                y=(K2, [4.2e5, 7.6e5]), links=LINK, progress=False,
+                constraints=Constraints(min_rollover_g=0.4195))
+    written = plot_sweep(res, tmp_path, compact=True)
+    assert tmp_path / "rollover.png" in written
+    d = json.loads((tmp_path / "rollover.json").read_text())
+    np.testing.assert_allclose(d["panels"]["rollover_threshold_g"], res.rollover_threshold_g)
+    assert d["min_rollover_g"] == 0.4195
+    assert d["masks"]["rollover"] == (res.rollover_threshold_g < 0.4195 * (1 - 1e-6)).tolist()
+    plain = sweep("nominal", x=("suspension.axle1_k_N_per_m", [4.1e5, 7.5e5]),
+                  y=(K2, [4.2e5, 7.6e5]), links=LINK, progress=False)
+    assert not any(p.name.startswith("rollover") for p in plot_sweep(plain, tmp_path / "p"))

@@ -27,6 +27,7 @@ _SHADES: tuple[tuple[str, str, str], ...] = (
     ("load", "////", "axle-group load over the legal limit"),
     ("ride_height_change", "\\\\\\\\", "ride height change over its limit"),
     ("stroke_rms", "xx", "fifth-wheel stroke RMS over its limit"),
+    ("rollover", "..", "rollover threshold below its minimum"),
 )
 _SHADE_RGBA = (0.35, 0.35, 0.35, 0.30)
 
@@ -258,7 +259,8 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
 
     2-D sweeps: ``heatmaps.png`` (driver a_v, trailer a_wz, fifth-wheel stroke RMS,
     largest ride height change), ``J_weightings.png`` (J at each K1 of ``weightings``),
-    ``surfaces.png`` (driver a_v, trailer a_wz and J as 3-D surfaces). 1-D sweeps:
+    ``surfaces.png`` (driver a_v, trailer a_wz and J as 3-D surfaces), ``rollover.png`` when
+    the sweep computed the rollover threshold. 1-D sweeps:
     ``curves.png``. ``prefix`` is prepended to the file names; ``compact`` writes
     palette PNGs (smaller files, for the repository's docs).
     """
@@ -304,6 +306,24 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
         "fifth_wheel_stroke_rms_m": res.fifth_wheel_stroke_rms_m.tolist(),
         "fifth_wheel_rigid": res.fifth_wheel_rigid.tolist(),
         "max_abs_ride_height_change_m": res.max_abs_ride_height_change_m.tolist()}))
+
+    # --- the rollover threshold, when the sweep computed it
+    if res.has_rollover:
+        fig, axes = new_figure(1, 1, figsize=(6.2, 4.9), squeeze=False)
+        lim = res.constraints.min_rollover_g
+        handles = _heatmap(axes[0, 0], fig, res, res.rollover_threshold_g,
+                           "rollover threshold (g)",
+                           "steady-cornering rollover threshold"
+                           + (f" (minimum {lim:g} g)" if lim is not None else ""),
+                           contour_levels=None if lim is None else [lim])
+        fig.suptitle(f"{head}rollover threshold (ride_env.rollover)", fontsize=10)
+        fig.tight_layout(rect=(0, 0.08, 1, 0.96))
+        _legend(fig, handles)
+        path = out / f"{prefix}rollover.png"
+        written.append(_save(fig, path, dpi, compact))
+        written.append(_sidecar(path, res, {
+            "rollover_threshold_g": res.rollover_threshold_g.tolist()},
+            min_rollover_g=lim))
 
     # --- J at the weightings
     ws = list(weightings)[:4]
