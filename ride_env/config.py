@@ -787,6 +787,19 @@ def _load_raw(name_or_path: str | Path, depth: int = 0) -> dict[str, Any]:
                 warnings.warn(f"{path}: no 'rollover' section; using the nominal vehicle's "
                               "roll parameters (ride_env.rollover)", stacklevel=3)
                 raw["rollover"] = _read_yaml(nominal)["rollover"]
+        elif isinstance(raw["rollover"], dict):
+            nominal = _resolve_path("nominal")
+            if path.resolve() != nominal.resolve():
+                # a roll section written before a key was added to the roll model: the
+                # nominal vehicle's value of each missing key, said so
+                ref = _read_yaml(nominal)["rollover"]
+                missing = sorted(set(ref) - set(raw["rollover"]))
+                if missing:
+                    import warnings
+
+                    warnings.warn(f"{path}: rollover section without {', '.join(missing)}; "
+                                  "using the nominal vehicle's value", stacklevel=3)
+                    raw["rollover"] = {**raw["rollover"], **{k: ref[k] for k in missing}}
         return raw
     extra = set(raw) - {"base", "name", "description", "overrides"}
     if extra:

@@ -162,6 +162,14 @@ def test_a_vehicle_file_without_the_rollover_section_still_loads(tmp_path):
     with pytest.warns(UserWarning, match="no 'rollover' section"):
         cfg = load_config(path)
     assert cfg.rollover == load_config("nominal").rollover
+    # a roll section of an older file, without a key added since: the nominal's value
+    raw = yaml.safe_load((config_dir() / "vehicle" / "nominal.yaml").read_text())
+    del raw["rollover"]["fifth_wheel_spring_spacing_m"]
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    with pytest.warns(UserWarning, match="rollover section without "
+                                         "fifth_wheel_spring_spacing_m"):
+        cfg = load_config(path)
+    assert cfg.rollover == load_config("nominal").rollover
 
 
 # --------------------------------------------------------------------------- calibration
