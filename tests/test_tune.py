@@ -198,3 +198,66 @@ def test_ppo_trial_reports_validations(tmp_path, cli):
     assert cfg.algo == "ppo" and cfg.hyperparams["n_steps"] == 16
     assert cfg.policy_kwargs["net_arch"] == [16, 16]
     assert cfg.timesteps == load_train_config("SeatDamper", algo="ppo").timesteps
+
+
+# --------------------------------------------------------------------------- killed worker
+
+#: a worker whose third trial never ends (its controller rollout sleeps): killed there
+HANGING = ("import sys, time; sys.path.insert(0, {tests!r}); from conftest import "
+           "declared_commands; import agents.tune as t; real = t.rollout; n = [0]\n"
+           "def rollout(task, spec, *a, **k):\n"
+           "    if spec.kind != 'passive':\n"
+           "        n[0] += 1\n"
+           "        if n[0] == 3:\n"
+           "            open({flag!r}, 'w').close(); time.sleep(600)\n"
+           "    return real(task, spec, *a, **k)\n"
+           "t.rollout = rollout\n"
+           "from ride_env.cli import main; sys.exit(main(sys.argv[1:], "
+           "plugins=declared_commands()))")
+
+
+def test_killed_worker_leaves_a_failed_trial_and_the_study_goes_on(tmp_path):
+    """SIGKILL a worker inside its third trial: that trial stays RUNNING without a
+    heartbeat; the next worker's first trial marks it FAIL (after 3 heartbeats), re-runs its
+    parameters (one retry) and the study reaches 2 + 1 + 3 trials, the FAIL included."""
+    import signal
+
+    from agents.tune import GRACE_FACTOR, storage
+
+    url = f"sqlite:///{tmp_path / 'k.db'}"
+    flag = tmp_path / "in_trial_2"
+    beat = 1  # s
+    common = ["--study", "k", "--storage", url, "--heartbeat-s", str(beat), "--reeval", "0"]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    code = HANGING.format(tests=str(ROOT / "tests"), flag=str(flag))
+    p = subprocess.Popen([sys.executable, "-c", code, "tune", *QUICK, *common, "--trials",
+                          "5", "--out", str(tmp_path / "o1")], cwd=tmp_path, env=env,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.monotonic()
+    while not flag.exists():
+        assert p.poll() is None, p.communicate()[1][-3000:]
+        assert time.monotonic() - t0 < 120, "the worker never reached its third trial"
+        time.sleep(0.05)
+    p.send_signal(signal.SIGKILL)
+    p.communicate(timeout=30)
+    assert p.returncode == -signal.SIGKILL
+    st = optuna.load_study(study_name="k", storage=storage(url))
+    states = [t.state.name for t in st.get_trials()]
+    assert states == ["COMPLETE", "COMPLETE", "RUNNING"]  # killed mid-trial
+    killed = st.trials[2]
+    time.sleep(GRACE_FACTOR * beat + 0.5)  # its heartbeat is stale from now on
+
+    w = _worker([*common, "--trials", "3", "--out", str(tmp_path / "o2")], tmp_path)
+    _, err = w.communicate(timeout=240)
+    assert w.returncode == 0, err[-3000:]
+    st = optuna.load_study(study_name="k", storage=storage(url))
+    trials = st.get_trials()
+    assert [t.state.name for t in trials] == ["COMPLETE", "COMPLETE", "FAIL", "COMPLETE",
+                                              "COMPLETE", "COMPLETE"]
+    retry = trials[3]  # the killed trial's parameters, enqueued when it was failed
+    assert retry.system_attrs["failed_trial"] == 2
+    assert retry.params == killed.params
+    doc = json.loads((tmp_path / "o2" / "trials.json").read_text())
+    assert [t["state"] for t in doc["trials"]][2] == "FAIL"
+    assert doc["trials"][3]["retry_of"] == 2

@@ -1,4 +1,4 @@
-"""``ride-env tune``: an Optuna study of a classical controller family or PPO on one task,
+"""``ride-env tune``: an Optuna study of a classical controller family, PPO, SAC or TD3 on one task,
 shared by every worker with the same ``--storage`` and ``--study`` (:mod:`agents.tune`).
 
 Registered through the ``ride_env.commands`` entry point (``pyproject.toml``); Optuna (the
@@ -19,9 +19,12 @@ objective: mean target metric of the task (m/s²) on the VALIDATION roads (never
            held-out ones); stroke rule as an Optuna constraint (exceedance <= 0.004)
 storage:   default sqlite:///results/tune/<study>.db; any SQLAlchemy URL, e.g.
            postgresql://user@host:5432/db, for workers on many machines; a re-run with
-           the same --storage and --study resumes the study
+           the same --storage and --study resumes the study; a killed worker's trial is
+           marked failed (no heartbeat for 3 x --heartbeat-s) and retried once
 output:    OUT/trials.json, OUT/best.yaml (classical: configs/baselines/tuned.yaml format)
-           or OUT/best_train.yaml (ppo: ride-env train --config), history plots (PNG)
+           or OUT/best_train.yaml (ppo/sac/td3: ride-env train --config), OUT/reeval.json
+           (the best trial re-evaluated: --reeval), OUT/history.json and the history
+           plots (optimization_history.png, param_importances.png)
 
 examples:
   ride-env tune --task SeatDamper --algo classical:skyhook_continuous --trials 50 --study sky
@@ -35,7 +38,7 @@ def register(sub: Any) -> None:
     from ride_env.envs.tasks import TASKS
 
     p = sub.add_parser(
-        "tune", help="Optuna study of a classical controller family or PPO on one task",
+        "tune", help="Optuna study of a classical controller family, PPO, SAC or TD3 on one task",
         description="Tune a controller on the validation roads with Optuna; workers with the "
                     "same --storage and --study share the study. Needs the training extra: "
                     "pip install 'ride_env[train]'.",
@@ -43,25 +46,34 @@ def register(sub: Any) -> None:
     p.add_argument("--task", required=True, metavar="TASK",
                    help=f"task: {', '.join(TASKS)}")
     p.add_argument("--algo", required=True, metavar="ALGO",
-                   help="ppo, or classical:FAMILY (e.g. classical:hybrid)")
+                   help="ppo, sac, td3, or classical:FAMILY (e.g. classical:hybrid)")
     p.add_argument("--trials", type=int, required=True, metavar="N",
                    help="trials this worker runs (other workers add theirs)")
     p.add_argument("--study", required=True, metavar="NAME", help="study name")
     p.add_argument("--storage", default=None, metavar="URL",
                    help="SQLAlchemy URL (default sqlite:///results/tune/<study>.db)")
     p.add_argument("--timesteps", type=int, default=None, metavar="N",
-                   help="ppo: training steps per trial and seed (default configs/tune/ppo.yaml)")
+                   help="ppo/sac/td3: training steps per trial and seed (default "
+                        "configs/tune/<algo>.yaml)")
     p.add_argument("--seeds", type=int, nargs="+", default=None, metavar="S",
-                   help="ppo: training seeds per trial, objective their mean (default the "
-                        "config's seed)")
+                   help="ppo/sac/td3: training seeds per trial, objective their mean "
+                        "(default the config's seed)")
     p.add_argument("--episodes", type=int, default=None, metavar="N",
-                   help="validation episodes (default 30 classical, the config's for ppo)")
+                   help="validation episodes (default 30 classical, the config's for learned)")
     p.add_argument("--episode-s", type=float, default=None, metavar="S",
                    help="episode length (s) instead of the task's (for quick looks)")
     p.add_argument("--search-space", default=None, metavar="YAML",
-                   help="ppo: search space (default configs/tune/ppo.yaml)")
+                   help="ppo/sac/td3: search space (default configs/tune/<algo>.yaml)")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output directory (default results/tune/<study>)")
+    p.add_argument("--heartbeat-s", type=int, default=30, metavar="S",
+                   help="heartbeat of a running trial (s, default 30); a trial without one "
+                        "for 3 x S (its worker killed) is marked failed by the next trial "
+                        "of any worker, and retried once")
+    p.add_argument("--reeval", type=int, default=None, metavar="N",
+                   help="re-evaluate the best trial into OUT/reeval.json: classical on N "
+                        "validation episodes the study never saw (default 30), learned by "
+                        "training it with N other seeds (default 3); 0: none")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -86,6 +98,7 @@ def run(args: argparse.Namespace) -> int:
                        storage_url=args.storage, timesteps=args.timesteps, seeds=args.seeds,
                        episodes=args.episodes, episode_s=args.episode_s, out_dir=args.out,
                        search_space=args.search_space, progress=not args.no_progress,
+                       heartbeat_s=args.heartbeat_s, reeval=args.reeval,
                        command=cmd if sys.argv[1:2] == ["tune"] else "")
     except KeyboardInterrupt:
         print("ride-env tune: interrupted; the study keeps its finished trials: the same "
@@ -97,5 +110,9 @@ def run(args: argparse.Namespace) -> int:
         print("no feasible completed trial yet (stroke rule: exceedance <= 0.004)")
     else:
         print(f"best trial #{res.best['number']}: {res.best['value']:.6g} {res.best['params']}")
+    if res.reevaluation is not None:
+        s = res.reevaluation["target_summary"]
+        print(f"re-evaluated ({res.reevaluation['kind']}): {s['mean']:.6g} ± {s['ci']:.2g} "
+              f"(95 %, n = {s['n']})")
     print("wrote " + ", ".join(res.files))
     return 0

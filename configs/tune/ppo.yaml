@@ -16,7 +16,8 @@ params:
 minibatches: 8
 # validations per trial (the intermediate values the pruner sees; the last is at the end)
 validations: 3
-# Optuna MedianPruner settings
-pruner: {n_startup_trials: 3, n_warmup_steps: 0}
+# Optuna pruner: {type: median | percentile | threshold | nop, <the class's arguments>}
+# (no type: median)
+pruner: {type: median, n_startup_trials: 3, n_warmup_steps: 0}
 # default --timesteps of a trial (short: tuning compares, the best config is re-trained)
 timesteps: 200000

@@ -100,12 +100,21 @@ def evaluation_scenarios(n: int, task: RideTask | None = None, held_out_set: int
     return _scenarios(n, task, EVAL_SEED_BASE + (k - 1) * HELD_OUT_SET_STRIDE, shift)
 
 
-def validation_scenarios(n: int, task: RideTask | None = None
+def validation_scenarios(n: int, task: RideTask | None = None, offset: int = 0
                          ) -> list[tuple[int, dict[str, Any]]]:
     """Validation episodes for evaluation during training, model selection and the tuning
     of the classical controllers: as :func:`evaluation_scenarios` with seeds
-    ``VALIDATION_SEED_BASE + i``, disjoint from the training and the held-out seeds."""
-    return _scenarios(n, task, VALIDATION_SEED_BASE)
+    ``VALIDATION_SEED_BASE + offset + i``, disjoint from the training and the held-out
+    seeds (``offset`` > 0: other validation roads, e.g. to re-evaluate a tuned controller
+    on roads it was not tuned on; the same road × load × speed cycle).
+
+    Raises:
+        ValueError: the seeds would leave the validation range.
+    """
+    if offset < 0 or VALIDATION_SEED_BASE + offset + n > EVAL_SEED_BASE:
+        raise ValueError(f"validation seeds must stay in [{VALIDATION_SEED_BASE}, "
+                         f"{EVAL_SEED_BASE}), got offset {offset} and {n} episodes")
+    return _scenarios(n, task, VALIDATION_SEED_BASE + offset)
 
 
 def training_scenarios(n: int, task: RideTask | None = None,
