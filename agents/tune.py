@@ -656,10 +656,12 @@ def _cached_reeval(path: Path, best: Any, n: int,
     return doc
 
 
-def _summary(values: Sequence[float]) -> dict[str, float]:
+def _summary(values: Sequence[float]) -> dict[str, float | None]:
+    """Mean, std, 95 % Student-t half-width (None for one value) and n."""
     from agents.evaluation import summarize
 
-    return summarize({"x": np.asarray(values, dtype=float)})["x"]
+    out = summarize({"x": np.asarray(values, dtype=float)})["x"]
+    return {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in out.items()}
 
 
 def _redact(url: str) -> str:

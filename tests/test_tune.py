@@ -12,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 optuna = pytest.importorskip("optuna")
@@ -91,6 +92,44 @@ def test_objective_sees_validation_roads_only_and_resume(tmp_path, monkeypatch, 
     from agents.tuning import make_spec
 
     make_spec("skyhook_continuous", entry["params"])  # a usable controller
+
+    # re-evaluated on 30 validation roads the study never saw (not the held-out ones)
+    re = json.loads((tmp_path / "o" / "reeval.json").read_text())
+    tuned_seeds = set(best["user_attrs"]["validation_seeds"])
+    assert re["trial"] == best["number"] and len(re["seeds"]) == 30
+    assert all(VALIDATION_SEED_BASE <= s < EVAL_SEED_BASE and s not in tuned_seeds
+               for s in re["seeds"])
+    from scipy import stats
+
+    from agents.evaluation import rollout
+    from ride_env.envs import make_task
+
+    task = make_task("SeatDamper", episode_s=0.5)
+    scen = [(s, o) for s, o in zip(re["seeds"], _options(task, 30), strict=True)]
+    again = real(task, make_spec("skyhook_continuous", entry["params"]), scen)
+    assert np.allclose(again.metrics["a_wz_m_s2"], re["target"], rtol=1e-12)
+    x = np.asarray(re["target"])
+    assert re["target_summary"]["mean"] == pytest.approx(x.mean())
+    assert re["target_summary"]["ci"] == pytest.approx(
+        stats.t.ppf(0.975, 29) * x.std(ddof=1) / np.sqrt(30))
+    passive = rollout(task, make_spec("passive"), scen).metrics["a_wz_m_s2"]
+    assert re["change_vs_passive"]["mean"] == pytest.approx(np.mean(x / passive - 1))
+
+    # history.json: the numbers of the plots
+    hist = json.loads((tmp_path / "o" / "history.json").read_text())
+    feasible = [t["value"] for t in doc["trials"] if t["user_attrs"]["constraint"] <= 0]
+    running = [min(feasible[: i + 1]) for i in range(len(feasible))]
+    assert [h["best_feasible_so_far"] for h in hist["trials"] if h["feasible"]] == running
+    assert set(hist["param_importances"]) == set(best["params"])
+    assert (tmp_path / "o" / "param_importances.png").stat().st_size > 0
+
+
+def _options(task, n):
+    """The road × load × speed cycle of the scenario lists, written out independently."""
+    speeds = np.linspace(*task.speed_range_m_s, 5)
+    nr, nl = len(task.roads), len(task.loads)
+    return [{"road": task.roads[i % nr], "trailer_load": task.loads[(i // nr) % nl],
+             "speed_m_s": float(speeds[(i // (nr * nl)) % 5])} for i in range(n)]
 
 
 def test_bad_input_is_named(tmp_path, cli, capsys):
@@ -187,9 +226,9 @@ def test_ppo_trial_reports_validations(tmp_path, cli):
     code = cli(["tune", "--task", "SeatDamper", "--algo", "ppo", "--trials", "1", "--study",
                 "p", "--storage", f"sqlite:///{tmp_path / 'p.db'}", "--timesteps", "512",
                 "--episodes", "2", "--episode-s", "0.5", "--search-space", str(space),
-                "--out", str(tmp_path / "o"), "--no-progress"])
+                "--out", str(tmp_path / "o"), "--no-progress", "--reeval", "1"])
     assert code == 0
-    assert time.perf_counter() - t0 < 60
+    assert time.perf_counter() - t0 < 90
     doc = json.loads((tmp_path / "o" / "trials.json").read_text())
     (trial,) = doc["trials"]
     assert trial["state"] == "COMPLETE"
@@ -198,6 +237,76 @@ def test_ppo_trial_reports_validations(tmp_path, cli):
     assert cfg.algo == "ppo" and cfg.hyperparams["n_steps"] == 16
     assert cfg.policy_kwargs["net_arch"] == [16, 16]
     assert cfg.timesteps == load_train_config("SeatDamper", algo="ppo").timesteps
+    # the best trial trained again with another seed: its best validation model's target
+    re = json.loads((tmp_path / "o" / "reeval.json").read_text())
+    assert re["trial"] == 0 and re["seeds"] != [0] and len(re["seeds"]) == 1
+    meta = json.loads((tmp_path / "o" / "reeval" / f"seed{re['seeds'][0]}" / "meta.json"
+                       ).read_text())
+    assert re["target"] == [meta["validation"]["best"]["target"]]
+    assert re["target_summary"]["mean"] == re["target"][0]
+
+
+def _tiny_space(tmp_path, algo: str, pruner: str = "{n_startup_trials: 1}") -> Path:
+    params = {"ppo": "  n_steps: {type: categorical, choices: [16]}\n",
+              "sac": "  learning_starts: {type: categorical, choices: [64]}\n"
+                     "  buffer_size: {type: categorical, choices: [4096]}\n"
+                     "  batch_size: {type: categorical, choices: [32]}\n",
+              "td3": "  learning_starts: {type: categorical, choices: [64]}\n"
+                     "  buffer_size: {type: categorical, choices: [4096]}\n"
+                     "  batch_size: {type: categorical, choices: [32]}\n"
+                     "  action_noise_std: {type: float, low: 0.05, high: 0.2}\n"}[algo]
+    space = tmp_path / f"{algo}.yaml"
+    space.write_text("params:\n  learning_rate: {type: float, low: 1.0e-4, high: 1.0e-3, "
+                     "log: true}\n" + params + "  net_arch_width: {type: categorical, "
+                     "choices: [16]}\n" + ("minibatches: 4\n" if algo == "ppo" else "")
+                     + f"validations: 2\npruner: {pruner}\n")
+    return space
+
+
+def _tiny_learned(cli, tmp_path, algo: str, space: Path, timesteps: int = 512) -> dict:
+    code = cli(["tune", "--task", "SeatDamper", "--algo", algo, "--trials", "1", "--study",
+                algo, "--storage", f"sqlite:///{tmp_path / 'l.db'}", "--timesteps",
+                str(timesteps), "--episodes", "2", "--episode-s", "0.5", "--search-space",
+                str(space), "--out", str(tmp_path / "o"), "--no-progress", "--reeval", "0"])
+    assert code == 0
+    return json.loads((tmp_path / "o" / "trials.json").read_text())
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3"])
+def test_off_policy_trial_runs(tmp_path, cli, algo):
+    """``--algo sac/td3``: a tiny trial completes with both validations reported, and the
+    exported config is a valid training config of that algorithm with the sampled values."""
+    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("torch")
+    from agents.train import load_train_config
+
+    doc = _tiny_learned(cli, tmp_path, algo, _tiny_space(tmp_path, algo), timesteps=256)
+    (trial,) = doc["trials"]
+    assert trial["state"] == "COMPLETE", trial
+    assert len(trial["intermediate_values"]) == 2
+    cfg = load_train_config(tmp_path / "o" / "best_train.yaml")
+    assert cfg.algo == algo
+    assert cfg.hyperparams["learning_rate"] == pytest.approx(trial["params"]["learning_rate"])
+    assert cfg.hyperparams["batch_size"] == 32 and cfg.policy_kwargs["net_arch"] == [16, 16]
+    if algo == "td3":
+        assert cfg.hyperparams["action_noise_std"] == pytest.approx(
+            trial["params"]["action_noise_std"])
+
+
+def test_ppo_trial_pruned_on_a_bad_validation(tmp_path, cli):
+    """A PPO trial whose first validation is above the pruner's threshold (any target, with
+    upper 0) is PRUNED there: one intermediate value, training stopped (no finished run)."""
+    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("torch")
+    space = _tiny_space(tmp_path, "ppo", pruner="{type: threshold, upper: 0.0}")
+    doc = _tiny_learned(cli, tmp_path, "ppo", space)
+    (trial,) = doc["trials"]
+    assert trial["state"] == "PRUNED"
+    assert len(trial["intermediate_values"]) == 1
+    assert trial["user_attrs"]["pruned_at_steps"] < 512
+    run = tmp_path / "o" / "trials" / "trial_00000" / "seed0"
+    assert run.is_dir() and not (run / "meta.json").exists()
+    assert doc["best_trial"] is None and not (tmp_path / "o" / "best_train.yaml").exists()
 
 
 # --------------------------------------------------------------------------- killed worker
@@ -261,3 +370,49 @@ def test_killed_worker_leaves_a_failed_trial_and_the_study_goes_on(tmp_path):
     doc = json.loads((tmp_path / "o2" / "trials.json").read_text())
     assert [t["state"] for t in doc["trials"]][2] == "FAIL"
     assert doc["trials"][3]["retry_of"] == 2
+
+
+# --------------------------------------------------------------------------- pruning
+
+
+def test_validation_reporter_prunes_a_bad_trial():
+    """The reporter on a real Optuna study with a MedianPruner: a trial whose first
+    validation is worse than the median of the completed trials' ends PRUNED; a good one
+    and a bad one at its final validation (nothing left to save) complete."""
+    from agents.tune import ValidationReporter, make_pruner
+
+    study = optuna.create_study(direction="minimize",
+                                pruner=make_pruner({"n_startup_trials": 2}))
+
+    def objective(values, final_steps=1000):
+        def run(trial):
+            rep = ValidationReporter(trial)
+            for i, v in enumerate(values):
+                rep({"steps": (i + 1) * final_steps // len(values), "target": v,
+                     "exceedance": 0.001}, final_steps)
+            return values[-1]
+        return run
+
+    study.optimize(objective([1.0, 0.9]), n_trials=1)
+    study.optimize(objective([1.2, 1.1]), n_trials=1)
+    study.optimize(objective([5.0, 0.1]), n_trials=1)  # bad at the first validation
+    study.optimize(objective([0.5, 0.4]), n_trials=1)  # good: goes on
+    study.optimize(objective([9.0]), n_trials=1)       # bad, but its last validation
+    states = [t.state.name for t in study.trials]
+    assert states == ["COMPLETE", "COMPLETE", "PRUNED", "COMPLETE", "COMPLETE"]
+    pruned = study.trials[2]
+    assert pruned.intermediate_values == {0: 5.0}  # stopped before the second validation
+    assert pruned.user_attrs["pruned_at_steps"] == 500
+    assert pruned.user_attrs["constraint"] == pytest.approx(0.001 - 0.004)
+
+
+def test_make_pruner_names_bad_input():
+    from agents.tune import make_pruner
+
+    assert isinstance(make_pruner(None), optuna.pruners.MedianPruner)
+    assert isinstance(make_pruner({"type": "threshold", "upper": 1.0}),
+                      optuna.pruners.ThresholdPruner)
+    with pytest.raises(ValueError, match="allowed: median, percentile, threshold, nop"):
+        make_pruner({"type": "hyperband"})
+    with pytest.raises(ValueError, match="median pruner"):
+        make_pruner({"n_startup": 3})

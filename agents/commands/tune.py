@@ -112,7 +112,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"best trial #{res.best['number']}: {res.best['value']:.6g} {res.best['params']}")
     if res.reevaluation is not None:
         s = res.reevaluation["target_summary"]
-        print(f"re-evaluated ({res.reevaluation['kind']}): {s['mean']:.6g} ± {s['ci']:.2g} "
-              f"(95 %, n = {s['n']})")
+        ci = f" ± {s['ci']:.2g} (95 %)" if s["ci"] is not None else ""
+        print(f"re-evaluated ({res.reevaluation['kind']}): {s['mean']:.6g}{ci}, "
+              f"n = {s['n']}")
     print("wrote " + ", ".join(res.files))
     return 0
