@@ -38,8 +38,8 @@ def _worker(args: list[str], cwd: Path) -> subprocess.Popen:
 
 
 def _two_workers(url: str, study: str, tmp: Path, trials: tuple[int, int] = (3, 2)) -> None:
-    procs = [_worker(["--trials", str(n), "--study", study, "--storage", url, "--out",
-                      str(tmp / f"out{i}")], tmp) for i, n in enumerate(trials)]
+    procs = [_worker(["--trials", str(n), "--study", study, "--storage", url, "--reeval",
+                      "0", "--out", str(tmp / f"out{i}")], tmp) for i, n in enumerate(trials)]
     for p in procs:
         _, err = p.communicate(timeout=240)
         assert p.returncode == 0, err[-3000:]
