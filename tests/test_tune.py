@@ -143,6 +143,34 @@ def test_bad_input_is_named(tmp_path, cli, capsys):
            "--trials", "1", "--storage", "not a url"]
     assert cli(bad) == 2
     assert "--storage" in capsys.readouterr().err
+    assert cli([*base, "--algo", "classical:hybrid", "--trials", "1", "--heartbeat-s", "0"]
+               ) == 2
+    assert "--heartbeat-s must be >= 1" in capsys.readouterr().err
+    assert cli([*base, "--algo", "classical:hybrid", "--trials", "1", "--reeval", "-1"]) == 2
+    assert "--reeval must be >= 0" in capsys.readouterr().err
+
+
+def test_search_space_files_are_checked(tmp_path):
+    from agents.train import HYPERPARAMS
+    from agents.tune import load_space
+
+    for algo in ("ppo", "sac", "td3"):  # the shipped spaces load, names of the algorithm
+        space = load_space(algo)
+        assert set(space["params"]) <= {*HYPERPARAMS[algo], "net_arch_width"}
+    bad = tmp_path / "s.yaml"
+    bad.write_text("params:\n  n_steps: {type: categorical, choices: [16]}\n")
+    with pytest.raises(ValueError, match=r"params.n_steps: not a sac hyperparameter; "
+                                         r"allowed: .*learning_starts"):
+        load_space("sac", bad)
+    bad.write_text("params: {}\nminibatches: 4\n")
+    with pytest.raises(ValueError, match="unknown key 'minibatches' for td3"):
+        load_space("td3", bad)
+    bad.write_text("params:\n  gamma: {type: float, low: 0.9}\n")
+    with pytest.raises(ValueError, match=r"params\.gamma: float needs low, high"):
+        load_space("ppo", bad)
+    bad.write_text("pruner: {type: hyperband}\n")
+    with pytest.raises(ValueError, match=r"pruner\.type 'hyperband'"):
+        load_space("ppo", bad)
 
 
 # --------------------------------------------------------------------------- PostgreSQL
