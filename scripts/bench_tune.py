@@ -15,6 +15,12 @@ target on a 2-core machine is >= 1.7). Two rates per run:
   the import of each process;
 * ``wall``: the trials over the wall clock from starting the processes to their exit.
 
+and the workers' CPU time (``getrusage`` of the children) per trial and per worker as a
+share of a core: on a busy machine the 2 workers get less than a core each (the ratio
+falls), while a CPU time per trial that does not grow with 2 workers shows that the
+shared study itself (SQLite locks, the sampler reading the other worker's trials) costs
+little.
+
 The ratio reported is the median over the rounds of each round's steady ratio (1 worker
 and 2 workers measured back to back, so a round shares the machine's load). The load
 averages (``os.getloadavg``) before and after are printed: the machine is shared, and a
@@ -30,6 +36,7 @@ import argparse
 import datetime
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -60,6 +67,7 @@ def _study(n_workers: int, trials: int, args: argparse.Namespace, tmp: Path, tag
            "--episodes", str(args.episodes), "--episode-s", str(args.episode_s),
            "--trials", str(trials), "--study", tag, "--storage", url, "--reeval", "0",
            "--no-progress"]
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     procs = []
     for i in range(n_workers):
@@ -72,6 +80,8 @@ def _study(n_workers: int, trials: int, args: argparse.Namespace, tmp: Path, tag
         if p.returncode:
             raise SystemExit(f"a worker failed ({p.returncode}): {err[-2000:]}")
     wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
     st = optuna.load_study(study_name=tag, storage=storage(url))
     done = [t for t in st.get_trials() if t.state == optuna.trial.TrialState.COMPLETE]
     n = len(done)
@@ -80,7 +90,9 @@ def _study(n_workers: int, trials: int, args: argparse.Namespace, tmp: Path, tag
     span = (max(t.datetime_complete for t in done)
             - min(t.datetime_start for t in done)).total_seconds()
     return {"workers": n_workers, "trials": n, "wall_s": wall, "steady_s": span,
-            "wall_per_min": 60.0 * n / wall, "steady_per_min": 60.0 * n / span}
+            "wall_per_min": 60.0 * n / wall, "steady_per_min": 60.0 * n / span,
+            "cpu_s": cpu, "cpu_s_per_trial": cpu / n,
+            "cpu_share": cpu / (wall * n_workers)}
 
 
 def main() -> None:
@@ -113,9 +125,12 @@ def main() -> None:
                 rows.append({"round": r, **row})
                 print(f"round {r}  {row['workers']} worker(s): {row['trials']:3d} trials, "
                       f"steady {row['steady_per_min']:6.1f}/min ({row['steady_s']:.1f} s), "
-                      f"wall {row['wall_per_min']:6.1f}/min ({row['wall_s']:.1f} s)")
+                      f"wall {row['wall_per_min']:6.1f}/min ({row['wall_s']:.1f} s); CPU "
+                      f"{row['cpu_s_per_trial']:.3f} s/trial, {100 * row['cpu_share']:.0f} % "
+                      "of a core per worker")
             print(f"round {r}  ratio 2/1 workers: steady {ratio:.2f}, wall "
-                  f"{two['wall_per_min'] / one['wall_per_min']:.2f}")
+                  f"{two['wall_per_min'] / one['wall_per_min']:.2f}; CPU per trial "
+                  f"{two['cpu_s_per_trial'] / one['cpu_s_per_trial']:.2f}")
     load_after = os.getloadavg()
     med = statistics.median(ratios)
     print(f"load average after {load_after[0]:.2f} {load_after[1]:.2f} {load_after[2]:.2f}")
