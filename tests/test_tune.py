@@ -444,3 +444,28 @@ def test_make_pruner_names_bad_input():
         make_pruner({"type": "hyperband"})
     with pytest.raises(ValueError, match="median pruner"):
         make_pruner({"n_startup": 3})
+
+
+def test_documented_example_matches_its_outputs():
+    """docs/BENCHMARKS.md's example quotes docs/tune/ (the study's own files): the best
+    entry is a usable tuned.yaml entry, and the quoted figures are the files' numbers."""
+    from agents.tuning import load_tuned, make_spec
+
+    docs = ROOT / "docs" / "tune"
+    entry = load_tuned(docs / "best.yaml")["SeatDamper"]["controllers"]["clipped_iso_lqr"]
+    make_spec("clipped_iso_lqr", entry["params"])
+    re = json.loads((docs / "reeval.json").read_text())
+    x = np.asarray(re["target"])
+    p = np.asarray(re["passive_target"])
+    assert re["target_summary"]["mean"] == pytest.approx(x.mean())
+    assert re["change_vs_passive"]["mean"] == pytest.approx(np.mean(x / p - 1))
+    trials = json.loads((docs / "trials.json").read_text())["trials"]
+    assert len(trials) == 60 and re["trial"] == entry["optuna_trial"]
+    assert sum(t["user_attrs"]["constraint"] <= 0 for t in trials) == 39
+    text = (ROOT / "docs" / "BENCHMARKS.md").read_text(encoding="utf-8")
+    row = (f"| Optuna TPE, 60 trials (best #{re['trial']}; 39 of 60 feasible) | "
+           f"{entry['ratio_to_passive']:.4f} | {100 * entry['exceedance']:.3f} % | "
+           f"{x.mean():.4f} ± {re['target_summary']['ci']:.3f} | "
+           f"−{-100 * re['change_vs_passive']['mean']:.1f} ± "
+           f"{100 * re['change_vs_passive']['ci']:.1f} % | {100 * re['exceedance']:.3f} % |")
+    assert row in text
