@@ -6,7 +6,7 @@
 # Top-level keys apply to every algorithm; algos.<algo> holds what is specific to one (a
 # mapping there, e.g. hyperparams or normalize, is merged key by key into the top-level
 # one). Loading is strict: an unknown key or a bad value is an error naming its key path
-# (agents/train.py, TrainConfig). configs/rl_zoo3/*.yml are generated from these files;
+# (agents/train/config.py, TrainConfig). configs/rl_zoo3/*.yml are generated from these files;
 # after a change run: python scripts/export_rl_zoo3.py
 env: FifthWheelDamper
 algo: ppo
