@@ -18,16 +18,25 @@ below the benchmark's 0.005), feasible when ≤ 0.
   each (each damper's separately for a per-damper parameter) log-uniform over its grid's
   range, or uniform where the grid starts at 0 (a stroke weight, a blend factor). A trial is
   one batched rollout of the validation episodes.
-* ``ppo``: the space of ``configs/tune/ppo.yaml`` (learning rate, n_steps, gamma, ent_coef,
-  net_arch width) on top of the task's ``configs/train/<Task>.yaml``; a trial trains
-  :func:`agents.train.train` for a short ``timesteps`` per seed and its objective is the best
-  validation model's target. Every validation of the run is reported to Optuna and a
-  ``MedianPruner`` stops poor trials early.
+* ``ppo``, ``sac``, ``td3``: the space of ``configs/tune/<algo>.yaml`` (:func:`load_space`;
+  e.g. learning rate, n_steps, gamma, ent_coef and net_arch width for PPO) on top of the
+  algorithm's section of the task's ``configs/train/<Task>.yaml``; a trial trains
+  :func:`agents.train.train` for a short ``timesteps`` per seed and its objective is the
+  best validation model's target. Every validation of the run is reported to Optuna
+  (:class:`ValidationReporter`) and the space's pruner (:func:`make_pruner`, default a
+  ``MedianPruner``) stops poor trials early (state PRUNED).
+
+A killed worker: each running trial records a heartbeat (``heartbeat_s``); a trial without
+one for :data:`GRACE_FACTOR` heartbeats is marked FAIL by the next trial any worker starts
+and its parameters are enqueued once more (:func:`storage`).
 
 Outputs in ``out_dir``: ``trials.json`` (every trial of the study), ``best.yaml`` (classical:
 the family's entry in the format of ``configs/baselines/tuned.yaml``) or ``best_train.yaml``
-(ppo: a resolved training config for ``ride-env train --config``), and
-``optimization_history.png`` / ``param_importances.png`` when matplotlib can draw them.
+(learned: a resolved training config for ``ride-env train --config``), ``reeval.json`` (the
+best trial re-evaluated: a classical controller on validation roads the study never saw,
+a learned one trained again with other seeds; mean and 95 % interval), ``history.json``
+(:func:`history`) and beside it ``optimization_history.png`` / ``param_importances.png``
+when matplotlib can draw them.
 """
 
 from __future__ import annotations
