@@ -815,13 +815,19 @@ def _learned(algo: str, task_name: str, space: Mapping[str, Any], timesteps: int
             k += 1
             if all(abs(s - t) >= cfg.n_envs for t in run_seeds):  # disjoint env seeds
                 fresh.append(s)
+        import tempfile
+
+        # a folder of this worker's own: two workers sharing --out may re-evaluate at once
+        (out / "reeval").mkdir(parents=True, exist_ok=True)
+        where = Path(tempfile.mkdtemp(prefix=f"trial_{best.number:05d}_", dir=out / "reeval"))
         targets, excs = [], []
         for seed in fresh:
-            b = run(cfg, out / "reeval" / f"seed{seed}", seed)
+            b = run(cfg, where / f"seed{seed}", seed)
             targets.append(float(b["target"]))
             excs.append(float(b["exceedance"]))
         return {"kind": f"{algo}: the best trial's config retrained with other seeds",
                 "target_metric": cfg.make_task().target_metric, "timesteps": steps,
+                "run_dirs": [str(where / f"seed{s}") for s in fresh],
                 "seeds": fresh, "target": targets, "target_summary": _summary(targets),
                 "exceedance": excs,
                 "within_tuning_limit": [e <= TUNING_EXCEEDANCE_LIMIT for e in excs]}

@@ -268,8 +268,9 @@ def test_ppo_trial_reports_validations(tmp_path, cli):
     # the best trial trained again with another seed: its best validation model's target
     re = json.loads((tmp_path / "o" / "reeval.json").read_text())
     assert re["trial"] == 0 and re["seeds"] != [0] and len(re["seeds"]) == 1
-    meta = json.loads((tmp_path / "o" / "reeval" / f"seed{re['seeds'][0]}" / "meta.json"
-                       ).read_text())
+    (run,) = re["run_dirs"]
+    assert Path(run).parent.parent == tmp_path / "o" / "reeval"
+    meta = json.loads((Path(run) / "meta.json").read_text())
     assert re["target"] == [meta["validation"]["best"]["target"]]
     assert re["target_summary"]["mean"] == re["target"][0]
 
