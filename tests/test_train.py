@@ -210,7 +210,7 @@ def test_ppo_trains_validates_checkpoints_and_resumes_to_a_larger_target(tmp_pat
                 return model
         return Spy
 
-    monkeypatch.setattr(T, "_algo_class", spy)
+    monkeypatch.setattr(T.sb3, "_algo_class", spy)  # the SB3 glue module
     T.train(cfg, out, timesteps=2048, resume=True, progress=False)
     assert loads == [(out / "checkpoints" / "step_000000001024" / "model.zip", 1024)]
     assert _state(out / "checkpoints" / "step_000000002048")["num_timesteps"] == 2048

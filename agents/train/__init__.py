@@ -180,7 +180,6 @@ from agents.train.sb3 import (
     _model_bytes,
     _sb3_kwargs,
     _wrap,
-    algo_class,
     evaluate_on_validation,
     load_run,
 )

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+import agents.train.sb3 as sb3
 from agents.train.checks import METRICS, OFF_POLICY
 from agents.train.config import TrainConfig
 from agents.train.sb3 import (
@@ -27,7 +28,6 @@ from agents.train.sb3 import (
     _model_bytes,
     _sb3_kwargs,
     _wrap,
-    algo_class,
     evaluate_on_validation,
 )
 from ride_env._io import atomic_write_bytes, atomic_write_json, atomic_write_text
@@ -328,7 +328,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
         run.restore(ckpts[-1])  # first: a mismatching config must not touch the run
     atomic_write_text(out / "train_config.yaml", cfg.to_yaml())
 
-    cls = algo_class(cfg.algo)
+    cls = sb3._algo_class(cfg.algo)  # looked up at call time: a spy may replace it
     tb = str(out / "tensorboard")
     if ckpts:
         ckpt = ckpts[-1]

@@ -47,15 +47,6 @@ def _algo_class(algo: str) -> type[BaseAlgorithm]:
     return {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]
 
 
-def algo_class(algo: str) -> type[BaseAlgorithm]:
-    """``agents.train._algo_class(algo)``, looked up on the package at call time: the one
-    place the SB3 class is chosen, so that replacing ``agents.train._algo_class`` (a spy
-    in the tests) applies to training and loading as when ``agents.train`` was one module."""
-    import agents.train
-
-    return agents.train._algo_class(algo)
-
-
 def _sb3_kwargs(cfg: TrainConfig, n_act: int) -> tuple[dict[str, Any], dict[str, Any], str]:
     """(algorithm kwargs, policy kwargs, device) of a config."""
     import torch.nn as nn
@@ -162,5 +153,5 @@ def load_run(run_dir: str | Path, which: str = "model", n_envs: int = 1
     vn = _load_vecnormalize(run / f"{stem[which]}.pkl", venv)
     vn.training = False
     vn.norm_reward = False
-    model = algo_class(cfg.algo).load(run / f"{which}.zip", env=vn, device="cpu")
+    model = _algo_class(cfg.algo).load(run / f"{which}.zip", env=vn, device="cpu")
     return model, vn, cfg
