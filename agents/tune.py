@@ -11,17 +11,17 @@ for the seat, a_v otherwise) on the **validation** roads
 (:func:`ride_env.envs.validation_scenarios`, never the held-out benchmark roads;
 ``episodes`` / ``episode_s`` shrink them for quick looks). The stroke rule is an Optuna
 constraint (``TPESampler(constraints_func=...)``): the trial's largest mean exceedance
-fraction of a damper minus :data:`agents.tuning.TUNING_EXCEEDANCE_LIMIT` (0.004, a margin
+fraction of a damper minus :data:`ride_env_agents.tuning.TUNING_EXCEEDANCE_LIMIT` (0.004, a margin
 below the benchmark's 0.005), feasible when ≤ 0.
 
-* ``classical:FAMILY``: the family's parameters of :data:`agents.tuning.SEARCH_SPACES`,
+* ``classical:FAMILY``: the family's parameters of :data:`ride_env_agents.tuning.SEARCH_SPACES`,
   each (each damper's separately for a per-damper parameter) log-uniform over its grid's
   range, or uniform where the grid starts at 0 (a stroke weight, a blend factor). A trial is
   one batched rollout of the validation episodes.
 * ``ppo``, ``sac``, ``td3``: the space of ``configs/tune/<algo>.yaml`` (:func:`load_space`;
   e.g. learning rate, n_steps, gamma, ent_coef and net_arch width for PPO) on top of the
   algorithm's section of the task's ``configs/train/<Task>.yaml``; a trial trains
-  :func:`agents.train.train` for a short ``timesteps`` per seed and its objective is the
+  :func:`ride_env_agents.train.train` for a short ``timesteps`` per seed and its objective is the
   best validation model's target. Every validation of the run is reported to Optuna
   (:class:`ValidationReporter`) and the space's pruner (:func:`make_pruner`, default a
   ``MedianPruner``) stops poor trials early (state PRUNED).
@@ -57,17 +57,17 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.evaluation import rollout
-from agents.tuning import (
+from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
+from ride_env.envs.scenarios import validation_scenarios
+from ride_env.envs.tasks import TASKS, RideTask, make_task
+from ride_env_agents.evaluation import rollout
+from ride_env_agents.tuning import (
     FAMILIES,
     PREVIEW_FAMILIES,
     SEARCH_SPACES,
     TUNING_EXCEEDANCE_LIMIT,
     make_spec,
 )
-from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
-from ride_env.envs.scenarios import validation_scenarios
-from ride_env.envs.tasks import TASKS, RideTask, make_task
 
 __all__ = ["LEARNED_ALGOS", "PRUNERS", "TuneResult", "ValidationReporter",
            "classical_distributions", "classical_params", "default_storage_url", "history",
@@ -252,9 +252,10 @@ def _exceedance(r: Any) -> float:
 def load_space(algo: str, path: str | Path | None = None) -> dict[str, Any]:
     """The search space of a learned algorithm (default ``configs/tune/<algo>.yaml``),
     checked: its keys, every parameter's type and name (a ``hyperparams`` key of the
-    algorithm in :data:`agents.train.HYPERPARAMS`, or ``net_arch_width``) and the pruner."""
-    from agents.train import HYPERPARAMS
+    algorithm in :data:`ride_env_agents.train.HYPERPARAMS`, or ``net_arch_width``) and the
+    pruner."""
     from ride_env.config import config_dir
+    from ride_env_agents.train import HYPERPARAMS
 
     if algo not in LEARNED_ALGOS:
         raise ValueError(f"no search space for {algo!r}; learned algorithms: "
@@ -363,10 +364,10 @@ def _learned_config(base: Any, sampled: Mapping[str, Any], space: Mapping[str, A
 @contextlib.contextmanager
 def _on_validation(fn: Callable[[dict[str, Any], int], None]) -> Iterator[None]:
     """Call ``fn(record, target_timesteps)`` after every validation of
-    :func:`agents.train.train` (its ``_Run.evaluate``, the one place validations happen);
+    :func:`ride_env_agents.train.train` (its ``_Run.evaluate``, the one place validations happen);
     an exception from ``fn`` (``optuna.TrialPruned``) ends the training run. Trials run one
     after another in a worker, so the hook is never shared by two runs."""
-    import agents.train as tr
+    import ride_env_agents.train as tr
 
     orig = tr._Run.evaluate
 
@@ -386,7 +387,7 @@ class ValidationReporter:
     """Reports a training run's validations to an Optuna trial and prunes it.
 
     Called as ``reporter(record, target_steps)`` after every validation (``record``: the
-    validation's ``steps``, ``target`` and ``exceedance``, as :func:`agents.train.train`
+    validation's ``steps``, ``target`` and ``exceedance``, as :func:`ride_env_agents.train.train`
     records it). Each is reported as the trial's intermediate value at the next step index
     (the seeds of a trial one after another), the constraint is updated, and
     ``optuna.TrialPruned`` is raised when the study's pruner says so, except at a run's
@@ -568,7 +569,8 @@ def run_tune(task_name: str, algo: str, *, trials: int, study_name: str,
             raise ValueError("--timesteps applies to learned algorithms (ppo, sac, td3) only")
         if search_space is not None:
             raise ValueError("--search-space applies to learned algorithms (ppo, sac, td3) "
-                             "only; a classical family's space is agents.tuning.SEARCH_SPACES")
+                             "only; a classical family's space is "
+                             "ride_env_agents.tuning.SEARCH_SPACES")
         if family in PREVIEW_FAMILIES and not TASKS[task_name].preview_s:
             raise ValueError(f"--algo {algo}: {family} needs the road preview sensor; tasks "
                              "with it: " + ", ".join(t for t, v in TASKS.items() if v.preview_s))
@@ -667,7 +669,7 @@ def _cached_reeval(path: Path, best: Any, n: int,
 
 def _summary(values: Sequence[float]) -> dict[str, float | None]:
     """Mean, std, 95 % Student-t half-width (None for one value) and n."""
-    from agents.evaluation import summarize
+    from ride_env_agents.evaluation import summarize
 
     out = summarize({"x": np.asarray(values, dtype=float)})["x"]
     return {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in out.items()}
@@ -731,7 +733,7 @@ def _classical(task_name: str, family: str, episodes: int | None, episode_s: flo
     def reevaluate(best: Any, n: int) -> dict[str, Any]:
         """The best parameters and the passive vehicle on ``n`` validation episodes the
         study never saw (seeds from VALIDATION_SEED_BASE + REEVAL_SEED_OFFSET)."""
-        from agents.evaluation import paired_change
+        from ride_env_agents.evaluation import paired_change
 
         fresh = validation_scenarios(n, task, offset=REEVAL_SEED_OFFSET)
         r = rollout(task, make_spec(family, best.user_attrs["controller_params"]), fresh)
@@ -751,7 +753,7 @@ def _learned(algo: str, task_name: str, space: Mapping[str, Any], timesteps: int
              seeds: Sequence[int] | None, episodes: int | None, episode_s: float | None,
              out: Path) -> tuple[Callable[[Any], float], Callable[..., tuple[str, str]],
                                  Callable[[Any, int], dict[str, Any]]]:
-    from agents.train import default_config_path, load_train_config, train
+    from ride_env_agents.train import default_config_path, load_train_config, train
 
     base = load_train_config(default_config_path(task_name), algo=algo)
     steps = int(timesteps or space.get("timesteps", 200_000))

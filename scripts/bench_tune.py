@@ -58,7 +58,7 @@ def _study(n_workers: int, trials: int, args: argparse.Namespace, tmp: Path, tag
            ) -> dict[str, float]:
     import optuna
 
-    from agents.tune import storage
+    from ride_env_agents.tune import storage
 
     url = f"sqlite:///{tmp / f'{tag}.db'}"
     env = {**os.environ, **THREADS, "PYTHONPATH": os.pathsep.join(

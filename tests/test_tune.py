@@ -43,7 +43,7 @@ def _two_workers(url: str, study: str, tmp: Path, trials: tuple[int, int] = (3, 
     for p in procs:
         _, err = p.communicate(timeout=240)
         assert p.returncode == 0, err[-3000:]
-    from agents.tune import storage
+    from ride_env_agents.tune import storage
 
     st = optuna.load_study(study_name=study, storage=storage(url))
     done = st.get_trials()
@@ -58,9 +58,9 @@ def test_two_workers_share_a_sqlite_study(tmp_path):
 
 
 def test_objective_sees_validation_roads_only_and_resume(tmp_path, monkeypatch, cli):
-    import agents.tune as tune
-    from agents.tuning import load_tuned
+    import ride_env_agents.tune as tune
     from ride_env.envs.scenarios import EVAL_SEED_BASE, VALIDATION_SEED_BASE
+    from ride_env_agents.tuning import load_tuned
 
     seen: list[int] = []
     real = tune.rollout
@@ -89,7 +89,7 @@ def test_objective_sees_validation_roads_only_and_resume(tmp_path, monkeypatch, 
     best = min(doc["trials"], key=lambda t: t["value"])
     assert doc["best_trial"] == best["number"]
     assert (tmp_path / "o" / "optimization_history.png").stat().st_size > 0
-    from agents.tuning import make_spec
+    from ride_env_agents.tuning import make_spec
 
     make_spec("skyhook_continuous", entry["params"])  # a usable controller
 
@@ -101,8 +101,8 @@ def test_objective_sees_validation_roads_only_and_resume(tmp_path, monkeypatch, 
                for s in re["seeds"])
     from scipy import stats
 
-    from agents.evaluation import rollout
     from ride_env.envs import make_task
+    from ride_env_agents.evaluation import rollout
 
     task = make_task("SeatDamper", episode_s=0.5)
     scen = [(s, o) for s, o in zip(re["seeds"], _options(task, 30), strict=True)]
@@ -151,8 +151,8 @@ def test_bad_input_is_named(tmp_path, cli, capsys):
 
 
 def test_search_space_files_are_checked(tmp_path):
-    from agents.train import HYPERPARAMS
-    from agents.tune import load_space
+    from ride_env_agents.train import HYPERPARAMS
+    from ride_env_agents.tune import load_space
 
     for algo in ("ppo", "sac", "td3"):  # the shipped spaces load, names of the algorithm
         space = load_space(algo)
@@ -240,7 +240,7 @@ def test_two_workers_share_a_postgresql_study(postgres, tmp_path):
 def test_ppo_trial_reports_validations(tmp_path, cli):
     pytest.importorskip("stable_baselines3")
     pytest.importorskip("torch")
-    from agents.train import load_train_config
+    from ride_env_agents.train import load_train_config
 
     space = tmp_path / "space.yaml"
     space.write_text(
@@ -307,7 +307,7 @@ def test_off_policy_trial_runs(tmp_path, cli, algo):
     exported config is a valid training config of that algorithm with the sampled values."""
     pytest.importorskip("stable_baselines3")
     pytest.importorskip("torch")
-    from agents.train import load_train_config
+    from ride_env_agents.train import load_train_config
 
     doc = _tiny_learned(cli, tmp_path, algo, _tiny_space(tmp_path, algo), timesteps=256)
     (trial,) = doc["trials"]
@@ -342,7 +342,7 @@ def test_ppo_trial_pruned_on_a_bad_validation(tmp_path, cli):
 
 #: a worker whose third trial never ends (its controller rollout sleeps): killed there
 HANGING = ("import sys, time; sys.path.insert(0, {tests!r}); from conftest import "
-           "declared_commands; import agents.tune as t; real = t.rollout; n = [0]\n"
+           "declared_commands; import ride_env_agents.tune as t; real = t.rollout; n = [0]\n"
            "def rollout(task, spec, *a, **k):\n"
            "    if spec.kind != 'passive':\n"
            "        n[0] += 1\n"
@@ -360,7 +360,7 @@ def test_killed_worker_leaves_a_failed_trial_and_the_study_goes_on(tmp_path):
     parameters (one retry) and the study reaches 2 + 1 + 3 trials, the FAIL included."""
     import signal
 
-    from agents.tune import GRACE_FACTOR, storage
+    from ride_env_agents.tune import GRACE_FACTOR, storage
 
     url = f"sqlite:///{tmp_path / 'k.db'}"
     flag = tmp_path / "in_trial_2"
@@ -408,7 +408,7 @@ def test_validation_reporter_prunes_a_bad_trial():
     """The reporter on a real Optuna study with a MedianPruner: a trial whose first
     validation is worse than the median of the completed trials' ends PRUNED; a good one
     and a bad one at its final validation (nothing left to save) complete."""
-    from agents.tune import ValidationReporter, make_pruner
+    from ride_env_agents.tune import ValidationReporter, make_pruner
 
     study = optuna.create_study(direction="minimize",
                                 pruner=make_pruner({"n_startup_trials": 2}))
@@ -436,7 +436,7 @@ def test_validation_reporter_prunes_a_bad_trial():
 
 
 def test_make_pruner_names_bad_input():
-    from agents.tune import make_pruner
+    from ride_env_agents.tune import make_pruner
 
     assert isinstance(make_pruner(None), optuna.pruners.MedianPruner)
     assert isinstance(make_pruner({"type": "threshold", "upper": 1.0}),
@@ -450,7 +450,7 @@ def test_make_pruner_names_bad_input():
 def test_documented_example_matches_its_outputs():
     """docs/BENCHMARKS.md's example quotes docs/tune/ (the study's own files): the best
     entry is a usable tuned.yaml entry, and the quoted figures are the files' numbers."""
-    from agents.tuning import load_tuned, make_spec
+    from ride_env_agents.tuning import load_tuned, make_spec
 
     docs = ROOT / "docs" / "tune"
     entry = load_tuned(docs / "best.yaml")["SeatDamper"]["controllers"]["clipped_iso_lqr"]

@@ -1,15 +1,15 @@
 """Training of learned damper policies: PPO, SAC and TD3 (Stable-Baselines3) on the ride tasks.
 
-The package, one job per module (every name is importable from ``agents.train`` itself):
+The package, one job per module (every name is importable from ``ride_env_agents.train`` itself):
 
-* :mod:`agents.train.checks`: the checker language and the allowed SB3 arguments
+* :mod:`ride_env_agents.train.checks`: the checker language and the allowed SB3 arguments
   (:data:`HYPERPARAMS`, :data:`POLICY_KWARGS`);
-* :mod:`agents.train.config`: :class:`TrainConfig`, its strict loading and YAML form;
-* :mod:`agents.train.sb3`: Stable-Baselines3 glue (algorithm classes, constructor
+* :mod:`ride_env_agents.train.config`: :class:`TrainConfig`, its strict loading and YAML form;
+* :mod:`ride_env_agents.train.sb3`: Stable-Baselines3 glue (algorithm classes, constructor
   arguments, VecNormalize, validation of a model, :func:`load_run`);
-* :mod:`agents.train.run`: the run lifecycle (:func:`train`: validation, best model,
+* :mod:`ride_env_agents.train.run`: the run lifecycle (:func:`train`: validation, best model,
   checkpoints, resume, ``meta.json``);
-* :mod:`agents.train.zoo`: the rl-zoo3 export.
+* :mod:`ride_env_agents.train.zoo`: the rl-zoo3 export.
 
 Configuration
 -------------
@@ -42,7 +42,7 @@ to 0); TD3's ``action_noise_std`` becomes a ``NormalActionNoise``. ``normalize.g
 defaults to ``hyperparams.gamma``. A resolved config (``train_config.yaml`` of a run) is
 the same format without ``algos``.
 
-An optional ``constraint`` block (:class:`agents.constrained.ConstraintConfig`) poses the
+An optional ``constraint`` block (:class:`ride_env_agents.constrained.ConstraintConfig`) poses the
 benchmark's stroke rule as a constraint::
 
     constraint: {exceedance_limit: 0.004, lambda_init: 0.0, lambda_lr: 0.05,
@@ -68,7 +68,7 @@ it). Output directory::
 
     out_dir/
       policy.json, policy.safetensors,       the shipped artefact: the BEST validation model
-        vecnormalize.json                    (agents.policies' format, nothing pickled)
+        vecnormalize.json                    (ride_env_agents.policies' format, nothing pickled)
       model.zip, vecnormalize.pkl            the same model as SB3 zip + pickle (trusted
                                              files only: load_run, fine-tuning)
       last_model.zip, last_vecnormalize.pkl  the model at the end of training
@@ -107,7 +107,7 @@ same checkpoint gives the same run.
 
 from __future__ import annotations
 
-from agents.train.checks import (
+from ride_env_agents.train.checks import (
     _ACT,
     _DEVICE,
     _FIXED_TASK_FIELDS,
@@ -135,7 +135,7 @@ from agents.train.checks import (
     _optional,
     _schedule,
 )
-from agents.train.config import (
+from ride_env_agents.train.config import (
     _DEFAULTS,
     _EVAL_CHECKS,
     _MAPPING_FIELDS,
@@ -159,7 +159,7 @@ from agents.train.config import (
     load_train_config,
     task_name,
 )
-from agents.train.run import (
+from ride_env_agents.train.run import (
     _callback,
     _ckpt_dirs,
     _command,
@@ -173,7 +173,7 @@ from agents.train.run import (
     planned_steps,
     train,
 )
-from agents.train.sb3 import (
+from ride_env_agents.train.sb3 import (
     LinearDecay,
     _algo_class,
     _load_vecnormalize,
@@ -183,7 +183,7 @@ from agents.train.sb3 import (
     evaluate_on_validation,
     load_run,
 )
-from agents.train.zoo import (
+from ride_env_agents.train.zoo import (
     _py,
     _zoo_entry,
     rl_zoo3_hyperparams,

@@ -3,7 +3,7 @@
 A checker takes ``(value, key path)`` and returns the normalised value or raises
 :class:`~ride_env.config.ConfigError` naming the key path, the value and what is
 allowed. :data:`HYPERPARAMS` and :data:`POLICY_KWARGS` are the tables a config's
-``hyperparams`` and ``policy_kwargs`` are checked against (part of :mod:`agents.train`).
+``hyperparams`` and ``policy_kwargs`` are checked against (part of :mod:`ride_env_agents.train`).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The training configuration: :class:`TrainConfig`, its strict loading from
 ``configs/train/<Task>.yaml`` (sections merged per algorithm) and its YAML form
-(part of :mod:`agents.train`; the format is in that package's docstring).
+(part of :mod:`ride_env_agents.train`; the format is in that package's docstring).
 """
 
 from __future__ import annotations
@@ -13,7 +13,10 @@ from typing import TYPE_CHECKING, Any
 
 import yaml
 
-from agents.train.checks import (
+from ride_env.config import ConfigError, config_dir
+from ride_env.envs.scenarios import VALIDATION_SEED_BASE
+from ride_env.envs.tasks import OBSERVATION_VERSIONS, TASKS, RideTask, make_task
+from ride_env_agents.train.checks import (
     _FIXED_TASK_FIELDS,
     _GAMMA,
     ALGOS,
@@ -31,12 +34,9 @@ from agents.train.checks import (
     _int,
     _optional,
 )
-from ride_env.config import ConfigError, config_dir
-from ride_env.envs.scenarios import VALIDATION_SEED_BASE
-from ride_env.envs.tasks import OBSERVATION_VERSIONS, TASKS, RideTask, make_task
 
 if TYPE_CHECKING:
-    from agents.constrained import ConstraintConfig
+    from ride_env_agents.constrained import ConstraintConfig
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,7 @@ _NORMALIZE_CHECKS: dict[str, Checker] = {"norm_obs": _bool, "norm_reward": _bool
                                          "gamma": _GAMMA}
 _EVAL_CHECKS: dict[str, Checker] = {"freq_steps": _int(0), "episodes": _int(1),
                                     "exceedance_limit": _float(0.0, 1.0, lo_open=True)}
-#: Allowed keys of the ``constraint`` block (:class:`agents.constrained.ConstraintConfig`).
+#: Allowed keys of the ``constraint`` block (:class:`ride_env_agents.constrained.ConstraintConfig`).
 CONSTRAINT_CHECKS: dict[str, Checker] = {
     "exceedance_limit": _float(0.0, 1.0, lo_open=True), "lambda_init": _float(0.0),
     "lambda_lr": _float(0.0, lo_open=True), "lambda_max": _float(0.0),
@@ -162,7 +162,7 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
     out["env_kwargs"] = _check_env_kwargs(out["env"], kw, at("env_kwargs"))
     out["residual"] = None
     if v.get("residual") is not None:
-        from agents.residual import check_residual
+        from ride_env_agents.residual import check_residual
 
         try:
             out["residual"] = check_residual(v["residual"])
@@ -194,7 +194,7 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
     out["eval"] = EvalConfig(**sub("eval", _EVAL_CHECKS, "validation settings"))
     out["constraint"] = None
     if v.get("constraint") is not None:
-        from agents.constrained import OFF_POLICY_UPDATE_STEPS, ConstraintConfig
+        from ride_env_agents.constrained import OFF_POLICY_UPDATE_STEPS, ConstraintConfig
 
         con = sub("constraint", CONSTRAINT_CHECKS, "constraint settings (exceedance_limit, "
                   "lambda_init, lambda_lr, lambda_max, cost_scale, update_freq_steps)")
@@ -246,10 +246,10 @@ class TrainConfig:
             ``log_std_init``, ...
         hyperparams: SB3 constructor arguments (see :data:`HYPERPARAMS`).
         residual: None, or a residual policy on top of a classical controller
-            (:mod:`agents.residual`): ``{family, params, scale}``; the agent's action is
+            (:mod:`ride_env_agents.residual`): ``{family, params, scale}``; the agent's action is
             then the correction, and its observation gets the base action appended.
         constraint: None, or the stroke rule as a constraint
-            (:class:`agents.constrained.ConstraintConfig`; a mapping is accepted): the
+            (:class:`ride_env_agents.constrained.ConstraintConfig`; a mapping is accepted): the
             reward is shaped by a Lagrange multiplier on the exceedance fraction.
         source: the file it was loaded from (informative; not compared).
     """

@@ -1,5 +1,5 @@
 """The run lifecycle: :func:`train`, validation and the best model, checkpoints,
-resume, atomic files and ``meta.json`` (part of :mod:`agents.train`).
+resume, atomic files and ``meta.json`` (part of :mod:`ride_env_agents.train`).
 """
 
 from __future__ import annotations
@@ -20,22 +20,22 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-import agents.train.sb3 as sb3
-from agents.train.checks import METRICS, OFF_POLICY
-from agents.train.config import TrainConfig
-from agents.train.sb3 import (
+import ride_env_agents.train.sb3 as sb3
+from ride_env._io import atomic_write_bytes, atomic_write_json, atomic_write_text
+from ride_env.config import ConfigError
+from ride_env.envs.scenarios import VALIDATION_SEED_BASE, validation_scenarios
+from ride_env_agents.train.checks import METRICS, OFF_POLICY
+from ride_env_agents.train.config import TrainConfig
+from ride_env_agents.train.sb3 import (
     _load_vecnormalize,
     _model_bytes,
     _sb3_kwargs,
     _wrap,
     evaluate_on_validation,
 )
-from ride_env._io import atomic_write_bytes, atomic_write_json, atomic_write_text
-from ride_env.config import ConfigError
-from ride_env.envs.scenarios import VALIDATION_SEED_BASE, validation_scenarios
 
 if TYPE_CHECKING:
-    from agents.constrained import StrokeConstraint
+    from ride_env_agents.constrained import StrokeConstraint
 
 
 def _resume_seed(seed: int, n_envs: int, steps: int) -> int:
@@ -91,8 +91,8 @@ def _git_commit() -> str | None:
 
 def _rank(m: Mapping[str, Any], limit: float | None = None) -> tuple[bool, float]:
     """Model selection: within the stroke rule first (``limit``, default the benchmark's
-    :data:`agents.evaluation.STROKE_EXCEEDANCE_LIMIT`), then the target."""
-    from agents.evaluation import STROKE_EXCEEDANCE_LIMIT
+    :data:`ride_env_agents.evaluation.STROKE_EXCEEDANCE_LIMIT`), then the target."""
+    from ride_env_agents.evaluation import STROKE_EXCEEDANCE_LIMIT
 
     lim = STROKE_EXCEEDANCE_LIMIT if limit is None else limit
     return (m.get("exceedance", 0.0) > lim, m["target"])
@@ -115,7 +115,7 @@ class _Run:
         self.bar: Any = None
         self.constraint: StrokeConstraint | None = None
         if cfg.constraint is not None:
-            from agents.constrained import StrokeConstraint
+            from ride_env_agents.constrained import StrokeConstraint
 
             self.constraint = StrokeConstraint(cfg.constraint)
 
@@ -151,7 +151,7 @@ class _Run:
         shutil.rmtree(new, ignore_errors=True)
         atomic_write_bytes(new / "model.zip", _model_bytes(model))
         atomic_write_bytes(new / "vecnormalize.pkl", pickle.dumps(vecnorm))
-        from agents.policies import save_policy_files  # the pickle-free shipped format
+        from ride_env_agents.policies import save_policy_files  # the pickle-free shipped format
 
         save_policy_files(new, model.policy, vecnorm, algo=self.cfg.algo,
                           env_kwargs=self.cfg.env_kwargs, residual=self.cfg.residual)
@@ -366,7 +366,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
             # a fresh run logs to tensorboard/<ALGO>_1; a resumed one continues its latest
             callbacks = [_callback(run)]
             if run.constraint is not None:
-                from agents.constrained import lagrange_callback
+                from ride_env_agents.constrained import lagrange_callback
 
                 callbacks.append(lagrange_callback(run.constraint))
             model.learn(remaining, callback=callbacks, reset_num_timesteps=not ckpts,
@@ -397,7 +397,7 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
     atomic_write_bytes(out / "last_vecnormalize.pkl", pickle.dumps(model.get_vec_normalize_env()))
     atomic_write_bytes(out / "model.zip", (out / "best" / "model.zip").read_bytes())
     atomic_write_bytes(out / "vecnormalize.pkl", (out / "best" / "vecnormalize.pkl").read_bytes())
-    from agents.policies import POLICY_FILES, save_policy_files
+    from ride_env_agents.policies import POLICY_FILES, save_policy_files
 
     if all((out / "best" / f).is_file() for f in POLICY_FILES):
         for f in POLICY_FILES:

@@ -1,6 +1,6 @@
 """Stable-Baselines3 glue: the algorithm classes and constructor arguments of a config,
 the VecNormalize wrapping, validation of a model on the validation roads and the
-loading of a finished run (part of :mod:`agents.train`; torch and SB3 are imported
+loading of a finished run (part of :mod:`ride_env_agents.train`; torch and SB3 are imported
 only inside the functions).
 """
 
@@ -14,18 +14,18 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from agents.train.checks import ACTIVATIONS, METRICS
-from agents.train.config import TrainConfig, load_train_config
 from ride_env.envs.core import RideBatch
 from ride_env.envs.scenarios import validation_scenarios
 from ride_env.envs.tasks import RideTask
 from ride_env.metrics import REWARD
+from ride_env_agents.train.checks import ACTIVATIONS, METRICS
+from ride_env_agents.train.config import TrainConfig, load_train_config
 
 if TYPE_CHECKING:
     from stable_baselines3.common.base_class import BaseAlgorithm
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.constrained import StrokeConstraint
+    from ride_env_agents.constrained import StrokeConstraint
 
 
 class LinearDecay:
@@ -73,8 +73,8 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     """Mean ISO 2631-1 metrics (m/s²) and return of ``episodes`` validation episodes.
 
     The episodes are :func:`~ride_env.envs.validation_scenarios` (seeds from
-    ``VALIDATION_SEED_BASE``), run in one batch by :func:`agents.evaluation.rollout` with
-    the deterministic policy (:class:`agents.policies.ModelPolicy`: observations
+    ``VALIDATION_SEED_BASE``), run in one batch by :func:`ride_env_agents.evaluation.rollout` with
+    the deterministic policy (:class:`ride_env_agents.policies.ModelPolicy`: observations
     normalised by ``vecnorm``'s statistics, not updated; with ``residual``, a correction
     of that base law; sensor noise off), so training validates as the benchmark evaluates.
     Returns
@@ -82,13 +82,13 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     unnormalised), ``target`` (the mean of ``task.target_metric``) and ``exceedance`` (the
     largest mean fraction of physics samples a damper spends beyond its usable stroke).
     """
-    from agents.evaluation import ControllerSpec, rollout
-    from agents.policies import ModelPolicy
+    from ride_env_agents.evaluation import ControllerSpec, rollout
+    from ride_env_agents.policies import ModelPolicy
 
     def build(core: RideBatch) -> ModelPolicy:
         res = None
         if residual:
-            from agents.residual import ResidualAction
+            from ride_env_agents.residual import ResidualAction
 
             res = ResidualAction(core, residual)
         return ModelPolicy(model, vecnorm, res)
@@ -121,11 +121,11 @@ def _wrap(venv: Any, cfg: TrainConfig, constraint: StrokeConstraint | None = Non
     around the result, so its reward normaliser sees the shaped reward while the cost is
     computed from the raw physics)."""
     if cfg.residual:
-        from agents.residual import ResidualVecEnv
+        from ride_env_agents.residual import ResidualVecEnv
 
         venv = ResidualVecEnv(venv, cfg.residual)
     if constraint is not None:
-        from agents.constrained import StrokeCostVecEnv
+        from ride_env_agents.constrained import StrokeCostVecEnv
 
         venv = StrokeCostVecEnv(venv, constraint)
     return venv
@@ -139,7 +139,7 @@ def load_run(run_dir: str | Path, which: str = "model", n_envs: int = 1
     training) or ``best/model``. The VecNormalize wraps a fresh ``RideSB3VecEnv`` of
     ``n_envs`` and is set for evaluation (``training=False``, ``norm_reward=False``).
     It unpickles the run's SB3 zip and VecNormalize pickle: trusted files only (a policy
-    from elsewhere: :func:`agents.policies.load_policy`, which unpickles nothing).
+    from elsewhere: :func:`ride_env_agents.policies.load_policy`, which unpickles nothing).
     """
     from ride_env.envs.sb3 import RideSB3VecEnv
 

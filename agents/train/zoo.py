@@ -1,5 +1,5 @@
 """The rl-zoo3 export of the training configs (``configs/rl_zoo3/<algo>.yml``; part of
-:mod:`agents.train`).
+:mod:`ride_env_agents.train`).
 """
 
 from __future__ import annotations
@@ -8,10 +8,10 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from agents.train.checks import ACTIVATIONS, ALGOS, _choice
-from agents.train.config import TrainConfig, _dump_yaml, _plain, load_train_config
 from ride_env.config import config_dir
 from ride_env.envs.tasks import TASKS
+from ride_env_agents.train.checks import ACTIVATIONS, ALGOS, _choice
+from ride_env_agents.train.config import TrainConfig, _dump_yaml, _plain, load_train_config
 
 
 def _py(v: Any) -> str:

@@ -5,7 +5,7 @@
 #
 # A parameter: {type: float, low, high, log} | {type: int, low, high, log} |
 # {type: categorical, choices: [...]}. Names: hyperparams of the SAC section
-# (agents.train.HYPERPARAMS["sac"]), plus net_arch_width (policy_kwargs.net_arch = [w, w]).
+# (ride_env_agents.train.HYPERPARAMS["sac"]), plus net_arch_width (policy_kwargs.net_arch = [w, w]).
 # Ranges: around the shipped configs (learning rate 1e-3, batch 256, tau 0.01, gamma 0.99,
 # 2 gradient steps per env step), in the span rl-zoo3's SAC sampler uses.
 params:

@@ -5,7 +5,7 @@
 #
 # A parameter: {type: float, low, high, log} | {type: int, low, high, log} |
 # {type: categorical, choices: [...]}. Names: hyperparams of the TD3 section
-# (agents.train.HYPERPARAMS["td3"]), plus net_arch_width (policy_kwargs.net_arch = [w, w]).
+# (ride_env_agents.train.HYPERPARAMS["td3"]), plus net_arch_width (policy_kwargs.net_arch = [w, w]).
 # Ranges: around the shipped configs (learning rate 1e-3, batch 256, tau 0.005, gamma 0.99,
 # exploration noise 0.1 on the [-1, 1] actions), in the span rl-zoo3's TD3 sampler uses.
 params:
