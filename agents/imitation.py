@@ -55,7 +55,7 @@ from ride_env_agents.oracle import ReplayController
 
 __all__ = ["FitHistory", "ImitationData", "build_model", "fit_policy", "force_policy_class",
            "imitation_scenarios", "load_oracle_chunks", "rate_map", "record_observations",
-           "save_policy"]
+           "save_policy", "set_policy_alpha"]
 
 FloatArray = NDArray[np.float64]
 Scenarios = Sequence[tuple[int, Mapping[str, Any]]]
@@ -111,7 +111,8 @@ class ImitationData:
 
     Attributes:
         obs: (n_episodes, n_steps, obs_dim) float32, the observation before each command
-            (with the base action appended for a residual policy).
+            (with the base action appended for a residual policy, after the base's
+            severity estimate if the residual observes it).
         actions: (n_episodes, n_steps, n_act) float32, the commands (targets).
         base: (n_episodes, n_steps, n_act) float32 base-law actions, or None.
         weights: (n_episodes, n_steps, n_act) float32 force weights (module docstring):
@@ -137,15 +138,17 @@ class _ObservationLogger:
 
     def __call__(self, obs: ArrayLike, config_index: ArrayLike | None = None) -> FloatArray:
         o = np.asarray(obs, dtype=np.float32)
-        self.obs_log.append(o.copy())
         if self.residual is not None:
-            self.base_log.append(self.residual.base_action(o, config_index))
+            b = self.residual.base_action(o, config_index)
+            self.base_log.append(b)
+            o = self.residual.augment(o, b)  # [o, (severity,) a_base]
+        self.obs_log.append(o.copy())
         return self.replay(obs, config_index)
 
     def reset(self, mask: ArrayLike | None = None) -> None:
         self.replay.reset(mask)
         if self.residual is not None:
-            self.residual.base.reset(mask)
+            self.residual.reset(mask)
 
 
 def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Scenarios, *,
@@ -184,10 +187,8 @@ def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Sce
     w = (rate.reshape(n, n_samples // task.steps_per_action, task.steps_per_action, n_act)
          ** 2).mean(axis=2)
     w = (w / np.maximum(w.mean(axis=(0, 1), keepdims=True), 1e-12)).astype(np.float32)
-    obs = np.stack(obs_log, axis=1).astype(np.float32)
+    obs = np.stack(obs_log, axis=1).astype(np.float32)  # augmented by the residual
     base = np.stack(base_log, axis=1).astype(np.float32) if residual else None
-    if base is not None:
-        obs = np.concatenate([obs, base], axis=2)
     return ImitationData(obs, a[:, :obs.shape[1]], base, w, r)
 
 
@@ -250,7 +251,8 @@ class FitHistory:
     best_epoch: int
 
 
-def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, scale: float) -> Any:
+def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, _ow: Any,
+          scale: float) -> Any:
     import torch
 
     a_hat = base + scale * pred
@@ -262,16 +264,19 @@ def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, scale: float
     return (weight * err * err + over * over).mean()
 
 
-def _force_loss(pred: Any, target: Any, side: Any, weight: Any, sw: Any, _scale: float
-                ) -> Any:
+def _force_loss(pred: Any, target: Any, side: Any, weight: Any, sw: Any, ow: Any,
+                _scale: float) -> Any:
     """Force-space loss: (f̂ − f*)² with f̂ = ``weight`` (a residual base's force) +
     ``pred``, one-sided (only f̂ short of f* on ``side``) where the target coefficient
-    is saturated (``side`` = ±1; 0: interior), times the sample weights ``sw``."""
+    is saturated (``side`` = ±1; 0: interior), times the sample weights ``sw``, and
+    times 1 + |ow| where f̂ is softer than f* (err·ow < 0; ``ow`` = k·sign(Δ̇) near an end
+    stop while the stroke moves outward, else 0: :func:`fit_policy`'s end_stop_weight)."""
     import torch
 
     err = pred + weight - target  # weight: the residual base's force (0 without)
     short = torch.relu(-side * err)
-    return (sw * torch.where(side == 0, err * err, short * short)).mean()
+    soft = 1.0 + torch.where(err * ow < 0, ow.abs(), torch.zeros_like(ow))
+    return (sw * soft * torch.where(side == 0, err * err, short * short)).mean()
 
 
 def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike, *,
@@ -280,6 +285,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
                batch_size: int = 1024, learning_rate: float = 1e-3,
                holdout_episodes: int = 0, seed: int = 0,
                task: RideTask | str | None = None, stroke_weight: float = 0.0,
+               end_stop_weight: float = 0.0, end_stop_from: float = 0.7,
                log: Callable[[str], None] | None = None) -> FitHistory:
     """Regress the deterministic action of ``model``'s policy on ``target``.
 
@@ -302,6 +308,11 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
             ``base``, the network learns the force beyond the base action's.
         stroke_weight: force policies only: sample weight 1 + k·(|Δ|/limit)² per damper
             (Δ its stroke), so that the oracle's behaviour near the end stops counts more.
+        end_stop_weight, end_stop_from: force policies only: a one-sided weight near the
+            end stops: where |Δ| is beyond ``end_stop_from`` × the usable stroke and moving
+            outward (Δ·Δ̇ > 0), a force softer than the oracle's (less dissipation, more
+            stroke) costs 1 + ``end_stop_weight`` times as much as a stiffer one, so that
+            the clone's errors there spend no stroke.
     """
     import torch
 
@@ -327,6 +338,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
 
 
     sw = np.ones_like(t)  # sample weights of the force loss
+    ow = np.zeros_like(t)  # one-sided end-stop weights (signed by the stroke rate)
     pol = model.policy
     force = isinstance(pol, force_policy_class())
     loss_fn = _loss
@@ -372,6 +384,11 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
             u = np.abs(o.astype(np.float64) @ S.T) / lim
             sw = (1.0 + stroke_weight * u * u).astype(np.float32)
         sgn = np.sign(rate)
+        if end_stop_weight > 0.0:
+            lim = np.array([d.stroke_limit_m for d in task.dampers])
+            stroke = o.astype(np.float64) @ S.T  # m
+            out_ = (np.abs(stroke) > end_stop_from * lim) & (stroke * rate > 0)
+            ow = (float(end_stop_weight) * out_ * sgn).astype(np.float32)
         side = np.where(t >= _SATURATED, sgn, np.where(t <= -_SATURATED, -sgn, 0.0))
         t = f_star.astype(np.float32)  # the targets become forces
         b = side.astype(np.float32)    # ... and "base" the saturation side
@@ -380,9 +397,9 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
     def tensors(sl: slice) -> tuple[Any, ...]:
         x = vecnormalize.normalize_obs(o[sl].reshape(-1, o.shape[2])).astype(np.float32)
         return (torch.as_tensor(x), *(torch.as_tensor(v[sl].reshape(-1, t.shape[2]))
-                                      for v in (t, b, w, sw)))
+                                      for v in (t, b, w, sw, ow)))
 
-    x_tr, y_tr, b_tr, w_tr, sw_tr = tensors(slice(0, n_tr))
+    x_tr, y_tr, b_tr, w_tr, sw_tr, ow_tr = tensors(slice(0, n_tr))
     val = tensors(slice(n_tr, n_ep)) if holdout_episodes else None
     pol.set_training_mode(True)
 
@@ -407,7 +424,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
         for i in range(0, x_tr.shape[0], int(batch_size)):
             idx = perm[i:i + int(batch_size)]
             loss = loss_fn(actor(x_tr[idx]), y_tr[idx], b_tr[idx], w_tr[idx], sw_tr[idx],
-                           scale)
+                           ow_tr[idx], scale)
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -446,3 +463,25 @@ def save_policy(out_dir: str | Path, model: Any, vecnormalize: Any, config: Any,
     if meta is not None or not (out / "meta.json").exists():
         atomic_write_json(out / "meta.json", dict(meta or {}))
     return out
+
+
+def set_policy_alpha(policy_dir: str | Path, alpha: float | Sequence[float]) -> None:
+    """Replace the ``alpha`` of a saved force policy (``policy.safetensors``; a scalar or
+    one value per damper: the share of the network's force added to the residual base's),
+    written atomically; refits nothing."""
+    import torch
+    from safetensors.torch import load_file, save_file
+
+    wf = Path(policy_dir) / "policy.safetensors"
+    state = load_file(wf, device="cpu")
+    if "alpha" not in state:
+        raise ValueError(f"{wf}: no 'alpha' tensor (not a force policy)")
+    a = torch.as_tensor(alpha, dtype=state["alpha"].dtype)
+    n_act = state["c_min"].shape[0]
+    if a.ndim > 1 or (a.ndim == 1 and a.shape[0] != n_act) or not torch.isfinite(a).all():
+        raise ValueError(f"alpha={alpha!r}: a finite number or {n_act} of them (one per "
+                         f"damper)")
+    state["alpha"] = a
+    tmp = wf.with_name(wf.name + ".tmp")
+    save_file(state, str(tmp))
+    tmp.replace(wf)

@@ -372,6 +372,10 @@ class Rollover:
     fifth_wheel_height_m: Param = P("m")
     fifth_wheel_width_m: Param = P("m", doc="the width the trailer can rock over")
     fifth_wheel_roll_k_N_m_per_rad: Param = P("N m/rad")
+    fifth_wheel_spring_spacing_m: Param = P(
+        "m", doc="lateral spacing of the two springs of a fifth-wheel suspension "
+                 "(options.fifth_wheel = suspension): roll stiffness k_fw s^2/4 in series with "
+                 "the plate's, rocking once a spring unloads")
     secondary_roll_ratio: Param = P("1", lo=1.0, lo_open=False)
     steer_tire_lateral_stiffness_N_per_m: Param = P("N/m")
     drive_tire_lateral_stiffness_N_per_m: Param = P("N/m")
@@ -783,6 +787,19 @@ def _load_raw(name_or_path: str | Path, depth: int = 0) -> dict[str, Any]:
                 warnings.warn(f"{path}: no 'rollover' section; using the nominal vehicle's "
                               "roll parameters (ride_env.rollover)", stacklevel=3)
                 raw["rollover"] = _read_yaml(nominal)["rollover"]
+        elif isinstance(raw["rollover"], dict):
+            nominal = _resolve_path("nominal")
+            if path.resolve() != nominal.resolve():
+                # a roll section written before a key was added to the roll model: the
+                # nominal vehicle's value of each missing key, said so
+                ref = _read_yaml(nominal)["rollover"]
+                missing = sorted(set(ref) - set(raw["rollover"]))
+                if missing:
+                    import warnings
+
+                    warnings.warn(f"{path}: rollover section without {', '.join(missing)}; "
+                                  "using the nominal vehicle's value", stacklevel=3)
+                    raw["rollover"] = {**raw["rollover"], **{k: ref[k] for k in missing}}
         return raw
     extra = set(raw) - {"base", "name", "description", "overrides"}
     if extra:

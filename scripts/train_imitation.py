@@ -50,6 +50,19 @@ def _validate(task_name: str, spec, episodes: int) -> tuple[dict, np.ndarray]:
              "max_exceedance": max(exc.values())}, np.asarray(r.metrics[m]))
 
 
+def _alpha(text: str, n_act: int, ap: argparse.ArgumentParser) -> float | list[float]:
+    """One --alphas entry: a number, or n_act numbers joined by ':' (one per damper)."""
+    try:
+        vals = [float(v) for v in text.split(":")]
+    except ValueError:
+        ap.error(f"--alphas entry {text!r}: a number or {n_act} numbers joined by ':'")
+    if len(vals) == 1:
+        return vals[0]
+    if len(vals) != n_act:
+        ap.error(f"--alphas entry {text!r}: {len(vals)} values, the task has {n_act} dampers")
+    return vals
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--task", required=True, choices=list(TASKS))
@@ -59,6 +72,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--residual-params", default=None,
                     help="JSON: base parameters replacing some tuned ones (e.g. a larger "
                          "stroke weight, so that the clone has stroke to spend)")
+    ap.add_argument("--severity", action="store_true",
+                    help="residual on adaptive_iso_lqr: also observe its road-severity "
+                         "estimate (ride_env_agents.residual)")
+    ap.add_argument("--history", type=int, default=0,
+                    help="residual: a frame stack of this many past observations")
+    ap.add_argument("--history-stride", type=int, default=1,
+                    help="control steps between the stacked observations")
     ap.add_argument("--net-arch", type=int, nargs="+", default=[256, 256])
     ap.add_argument("--epochs", type=int, default=40)
     ap.add_argument("--batch-size", type=int, default=1024)
@@ -71,9 +91,15 @@ def main(argv: list[str] | None = None) -> int:
                     help="the force-feedback policy (ride_env_agents.imitation.force_policy_class)")
     ap.add_argument("--stroke-weight", type=float, default=0.0,
                     help="force policy: sample weight 1 + k (|stroke|/limit)^2")
+    ap.add_argument("--end-stop-weight", type=float, default=0.0,
+                    help="force policy: one-sided weight of a too-soft force near an end "
+                         "stop moving outward (ride_env_agents.imitation.fit_policy)")
+    ap.add_argument("--end-stop-from", type=float, default=0.7,
+                    help="... beyond this fraction of the usable stroke")
     ap.add_argument("--alphas", default="1",
                     help="comma-separated alphas (share of the network's force) tried on "
-                         "the validation roads; the best within --select-limit is kept")
+                         "the validation roads; the best within --select-limit is kept; "
+                         "an entry a1:a2:... gives one alpha per damper (task order)")
     ap.add_argument("--select-limit", type=float, default=0.004,
                     help="model selection: the largest validation exceedance allowed")
     ap.add_argument("--unweighted", action="store_true",
@@ -94,6 +120,12 @@ def main(argv: list[str] | None = None) -> int:
         params = {**tuned[args.residual]["params"],
                   **json.loads(args.residual_params or "{}")}
         residual = {"family": args.residual, "params": params, "scale": args.scale}
+        if args.severity:
+            residual["severity"] = True
+        if args.history:
+            residual["history"] = args.history
+            if args.history_stride != 1:
+                residual["history_stride"] = args.history_stride
     base_cfg = load_train_config(default_config_path(args.task))
     raw = base_cfg.to_dict()
     raw["env_kwargs"] = {**raw["env_kwargs"], "full_state": True, "observation_version": 1}
@@ -118,6 +150,8 @@ def main(argv: list[str] | None = None) -> int:
                       batch_size=args.batch_size, learning_rate=args.lr,
                       holdout_episodes=args.holdout_episodes, seed=args.seed, task=task,
                       stroke_weight=args.stroke_weight,
+                      end_stop_weight=args.end_stop_weight,
+                      end_stop_from=args.end_stop_from,
                       log=lambda s: print(s, flush=True))
     out = Path(args.out)
     meta = {"policy_class": "ForcePolicy" if args.force else cfg.policy,
@@ -133,19 +167,19 @@ def main(argv: list[str] | None = None) -> int:
           f"{hist.val_loss[hist.best_epoch] if hist.val_loss else float('nan'):.4f}); "
           f"wrote {out}; "
           f"training wall clock {train_wall:.0f} s", flush=True)
-    alphas = [float(a) for a in args.alphas.split(",")]
+    alphas = [_alpha(a, len(task.dampers), ap) for a in args.alphas.split(",")]
     if len(alphas) > 1 and not args.force:
         ap.error("--alphas needs --force (the force policy's alpha)")
     tried = []
     for alpha in alphas:
         if args.force:
             with torch.no_grad():
-                model.policy.alpha.fill_(alpha)
+                model.policy.alpha = torch.as_tensor(alpha, dtype=torch.float32)
             save_policy(out, model, vn, cfg)
         res, vals = _validate(args.task, policy_spec(out, "bc"), args.eval_episodes)
         res["alpha"] = alpha
         tried.append((res, vals))
-        print(f"validation bc (alpha {alpha:g}): {m} {res['target_mean']:.4f} ± "
+        print(f"validation bc (alpha {alpha}): {m} {res['target_mean']:.4f} ± "
               f"{res['target_ci']:.4f}, exceedance {res['exceedance']}", flush=True)
     ok = [i for i, (r, _) in enumerate(tried) if r["max_exceedance"] <= args.select_limit]
     pick = (min(ok, key=lambda i: tried[i][0]["target_mean"]) if ok
@@ -153,11 +187,11 @@ def main(argv: list[str] | None = None) -> int:
     res, vals = tried[pick]
     if args.force:
         with torch.no_grad():
-            model.policy.alpha.fill_(res["alpha"])
+            model.policy.alpha = torch.as_tensor(res["alpha"], dtype=torch.float32)
         save_policy(out, model, vn, cfg)
     meta["validation"] = {"bc": res, "alphas": [r for r, _ in tried],
                           "select_limit": args.select_limit}
-    print(f"selected alpha {res['alpha']:g}: {m} {res['target_mean']:.4f}, max exceedance "
+    print(f"selected alpha {res['alpha']}: {m} {res['target_mean']:.4f}, max exceedance "
           f"{res['max_exceedance']:.4f}", flush=True)
     for fam in [f for f in args.compare.split(",") if f]:
         r2, v2 = _validate(args.task, make_spec(fam, tuned[fam]["params"]), args.eval_episodes)
@@ -168,6 +202,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{r2['max_exceedance']:.4f}; bc vs it {100 * ch['mean']:+.2f} ± "
               f"{100 * ch['ci']:.2f} %", flush=True)
     meta["training_wall_s"] = train_wall
+    meta["selection_wall_s"] = time.perf_counter() - t_start - train_wall  # validation
     (out / "meta.json").write_text(json.dumps(meta, indent=1, default=float))
     return 0
 
