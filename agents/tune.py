@@ -486,8 +486,16 @@ def _plots(study: Any, out: Path) -> list[str]:
         from optuna.visualization import matplotlib as ovm
     except ImportError:
         return files
+    import functools
+
+    from optuna.importance import PedAnovaImportanceEvaluator
+
+    # PED-ANOVA: Optuna 5's default importance, needs no scikit-learn (Optuna 4's default,
+    # fANOVA, does and fails without it)
+    importances = functools.partial(ovm.plot_param_importances,
+                                    evaluator=PedAnovaImportanceEvaluator())
     for name, fn in (("optimization_history.png", ovm.plot_optimization_history),
-                     ("param_importances.png", ovm.plot_param_importances)):
+                     ("param_importances.png", importances)):
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
