@@ -1,4 +1,8 @@
-"""First bending mode of a uniform Euler-Bernoulli frame (MODEL.md, "Flexible frames").
+"""Bending modes of a uniform Euler-Bernoulli frame (MODEL.md, "Flexible frames").
+
+The thesis uses the first elastic mode of each frame; ``frames.n_modes`` > 1 adds the
+higher ones (the same shape formulas at the higher roots βₖl of the same frequency
+equation).
 
 The mode shapes use the C = 1 normalisation of MODEL.md (the amplitude is the one
 written there, not unit tip deflection). Every integral over the physical span is
@@ -25,16 +29,26 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(96)
 
 
 @cache
-def beta_l(support: Support) -> float:
-    """First non-zero root βl of the frequency equation of a support case.
+def beta_l(support: Support, mode: int = 1) -> float:
+    """The ``mode``-th non-zero root βl of the frequency equation of a support case.
 
-    ``free_pinned`` and ``pinned_free``: tan βl = tanh βl (3.9266);
-    ``free_free``: cos βl cosh βl = 1 (4.7300).
+    ``free_pinned`` and ``pinned_free``: tan βl = tanh βl (3.9266, 7.0686, 10.2102, …,
+    near (k + 1/4)π); ``free_free``: cos βl cosh βl = 1 (4.7300, 7.8532, 10.9956, …,
+    near (k + 1/2)π).
     """
+    if isinstance(mode, bool) or not isinstance(mode, int) or mode < 1:
+        raise ValueError(f"mode must be a whole number >= 1, got {mode!r}")
     if support in ("free_pinned", "pinned_free"):
-        return float(brentq(lambda z: np.tan(z) - np.tanh(z), 3.8, 4.0))
+        if mode == 1:  # the thesis's mode, bracketed as in round 1 (bit-identical)
+            return float(brentq(lambda z: np.tan(z) - np.tanh(z), 3.8, 4.0))
+        z0 = (mode + 0.25) * np.pi  # sin z cosh z - cos z sinh z = 0 avoids tan's poles
+        return float(brentq(lambda z: np.sin(z) * np.cosh(z) - np.cos(z) * np.sinh(z),
+                            z0 - 0.3, z0 + 0.3))
     if support == "free_free":
-        return float(brentq(lambda z: np.cos(z) * np.cosh(z) - 1.0, 4.6, 4.8))
+        if mode == 1:
+            return float(brentq(lambda z: np.cos(z) * np.cosh(z) - 1.0, 4.6, 4.8))
+        z0 = (mode + 0.5) * np.pi
+        return float(brentq(lambda z: np.cos(z) * np.cosh(z) - 1.0, z0 - 0.3, z0 + 0.3))
     raise ValueError(f"support {support!r} is not allowed; allowed: free_pinned, pinned_free, "
                      "free_free")
 
@@ -61,7 +75,7 @@ def _shape(support: Support, bl: float, xi: np.ndarray, deriv: int = 0) -> np.nd
 
 @dataclass(frozen=True)
 class BeamMode:
-    """One frame's first bending mode and its integrals over the physical span.
+    """One bending mode of a frame and its integrals over the physical span.
 
     Attributes:
         support: boundary conditions of the mode shape.
@@ -69,13 +83,15 @@ class BeamMode:
             conventional fifth wheel this is axle 1 to the fifth wheel (the pin).
         span_m: physical beam span integrated over (axle 1 to axle 3, or the fifth
             wheel to axle 5).
-        beta_l: βl of the first mode.
+        beta_l: βl of the mode.
+        mode: 1 for the first elastic mode, 2, 3, … for the higher ones.
     """
 
     support: Support
     l_m: float
     span_m: float
     beta_l: float
+    mode: int = 1
 
     def shape(self, x_m: np.ndarray | float) -> np.ndarray:
         """Mode shape at beam coordinates ``x_m`` (rigid tangent extension outside the span)."""
@@ -112,9 +128,14 @@ class BeamMode:
         }
 
 
-def beam_mode(support: Support, l_m: float, span_m: float) -> BeamMode:
-    """The first bending mode of a frame; ``l_m`` sets the shape, ``span_m`` the integrals."""
+    def cross(self, other: BeamMode) -> float:
+        """∫₀^span X X_other dx (same span), per unit mass per length."""
+        return self.integral(lambda x: self.shape(x) * other.shape(x))
+
+
+def beam_mode(support: Support, l_m: float, span_m: float, mode: int = 1) -> BeamMode:
+    """Bending mode ``mode`` of a frame; ``l_m`` sets the shape, ``span_m`` the integrals."""
     if not (l_m > 0 and span_m > 0):
         raise ValueError(f"beam lengths must be positive, got l_m={l_m!r}, span_m={span_m!r}")
     return BeamMode(support=support, l_m=float(l_m), span_m=float(span_m),
-                    beta_l=beta_l(support))
+                    beta_l=beta_l(support, mode), mode=int(mode))

@@ -220,6 +220,9 @@ def P(unit: str, lo: float | None = 0.0, lo_open: bool = True, hi: float | None 
 
 # --------------------------------------------------------------------------- schema
 
+#: Allowed numbers of bending modes per frame (``frames.n_modes``).
+MODE_COUNTS = (1, 2, 3, 4)
+
 
 @dataclass(frozen=True)
 class Options:
@@ -343,11 +346,14 @@ class CabMounts:
 
 @dataclass(frozen=True)
 class Frames:
-    """Bare-frame beaming frequencies (Hz) and structural damping ratio."""
+    """Bare-frame beaming frequencies (Hz), structural damping ratio and the number of
+    bending modes per frame (``n_modes``: 1 = the thesis; 2 … 4 add the higher
+    free-free / pinned-free modes, appended after the 15 thesis coordinates)."""
 
     tractor_beaming_hz: Param = P("Hz")
     trailer_beaming_hz: Param = P("Hz")
     frame_damping_ratio: Param = P("1", lo=0.0, lo_open=False, hi=1.0)
+    n_modes: int = 1
 
 
 @dataclass(frozen=True)
@@ -601,6 +607,9 @@ def _validate_vehicle(cfg: VehicleConfig, catalogue: TireCatalogue) -> None:
         if spec.per_axle not in (1, 2, 4):
             raise ConfigError(f"tires.{group}.per_axle: {spec.per_axle!r} is not allowed; "
                               "allowed: 1, 2, 4")
+    if cfg.frames.n_modes not in MODE_COUNTS:
+        raise ConfigError(f"frames.n_modes: {cfg.frames.n_modes!r} is not allowed; allowed: "
+                          f"{', '.join(map(str, MODE_COUNTS))} (1 = the thesis's first mode)")
     names = road_mod.ROAD_NAMES
     if cfg.operating.road.lower() not in names:
         raise ConfigError(f"operating.road: {cfg.operating.road!r} is not allowed; allowed: "

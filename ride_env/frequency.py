@@ -23,7 +23,7 @@ from typing import Literal
 
 import numpy as np
 
-from ride_env.model import N_DOF, OutputSpec, VehicleModel
+from ride_env.model import OutputSpec, VehicleModel
 
 __all__ = ["FrequencyResponse", "default_grid_hz", "frequency_response"]
 
@@ -154,10 +154,11 @@ def _modal(model: VehicleModel, s: np.ndarray, b: np.ndarray, cx: np.ndarray, cv
     lam, V = np.linalg.eig(A)  # (n_b, 30), (n_b, 30, 30)
     W = np.linalg.inv(V)
     Minv = np.linalg.inv(model.M)
-    Psi = W[:, :, N_DOF:] @ Minv  # (n_b, 30, 15)
+    nd = model.n_dof  # 15 (the thesis), more with frames.n_modes > 1
+    Psi = W[:, :, nd:] @ Minv  # (n_b, 30, 15)
     alpha = Psi @ model.Ar  # (n_b, 30, 5)
     beta = Psi @ model.Br
-    Phi = V[:, :N_DOF, :]  # (n_b, 15, 30)
+    Phi = V[:, :nd, :]  # (n_b, 15, 30)
     # modal forcing r_k(s) = Σ_n (s α_kn + β_kn) b_n(s), then q_k = r_k / (s − λ_k)
     n_m = lam.shape[1]
     ab = np.concatenate([alpha, beta], axis=1) @ b  # (n_b, 60, n_f)

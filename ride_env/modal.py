@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ride_env.model import COORDINATES, N_DOF, VehicleModel
+from ride_env.model import N_DOF, VehicleModel, coordinate_names
 
 __all__ = ["RIGID_K_N_PER_M", "Mode", "modal_analysis"]
 
@@ -60,7 +60,9 @@ class Mode:
         return {"f_hz": self.f_hz, "f_damped_hz": self.f_damped_hz, "zeta": self.zeta,
                 "eigenvalue_re": self.eigenvalue.real, "eigenvalue_im": self.eigenvalue.imag,
                 "dominant": list(self.dominant), "constraint": self.constraint,
-                "energy_share": {c.name: float(self.energy_share[c.index]) for c in COORDINATES}}
+                "energy_share": {name: float(v) for name, v in zip(
+                    coordinate_names((len(self.energy_share) - N_DOF) // 2 + 1),
+                    self.energy_share, strict=True)}}
 
 
 def modal_analysis(model: VehicleModel, threshold: float = 0.2) -> list[list[Mode]]:
@@ -74,6 +76,7 @@ def modal_analysis(model: VehicleModel, threshold: float = 0.2) -> list[list[Mod
     lam, V = np.linalg.eig(A)
     result: list[list[Mode]] = []
     els = list(model.elements.values())
+    names = model.coordinate_names
     for b in range(model.n_batch):
         mdiag = np.diag(model.M[b])
         k_el = np.array([float(e.k_N_per_m[b]) for e in els])
@@ -82,14 +85,13 @@ def modal_analysis(model: VehicleModel, threshold: float = 0.2) -> list[list[Mod
         modes: list[Mode] = []
         keep = np.flatnonzero((lam[b].imag > 0) | (np.abs(lam[b].imag) <= 1e-9 * np.abs(lam[b])))
         for k in keep:
-            phi = V[b, :N_DOF, k]
+            phi = V[b, :model.n_dof, k]
             imax = int(np.argmax(np.abs(phi)))
             shape = phi / phi[imax]
             energy = mdiag * np.abs(phi) ** 2
             share = energy / energy.sum()
             order = np.argsort(-share)
-            dom = [COORDINATES[i].name for i in order if share[i] >= threshold] or [
-                COORDINATES[order[0]].name]
+            dom = [names[i] for i in order if share[i] >= threshold] or [names[order[0]]]
             mag = float(np.abs(lam[b, k]))
             strain = k_el * np.abs(g_el @ phi) ** 2  # each element's strain energy (×2)
             total = float(strain.sum())

@@ -216,10 +216,14 @@ def resolve(cfg: VehicleConfig) -> dict[str, float]:
         bt = beam_mode("free_pinned", xt["fifth_wheel"], span_t)
         bl_ = beam_mode("pinned_free", span_l, span_l)
     zeta = cfg.frames.frame_damping_ratio.value
+    nm = cfg.frames.n_modes
+    p["n_modes"] = float(nm)
     for tag, beam, mass, a_cg, fb, xs in (
         ("t", bt, p["m_t"], geo["a"], cfg.frames.tractor_beaming_hz.value, xt),
         ("l", bl_, p["m_tlr"], geo["e"], cfg.frames.trailer_beaming_hz.value, xl),
     ):
+        if nm > 1:
+            _higher_modes(p, tag, beam, mass / beam.span_m, a_cg, fb, zeta, nm, xs)
         rho = mass / beam.span_m
         ints, shapes = _beam_terms(beam, a_cg, tuple(xs.items()))
         p[f"rhoA_{tag}"] = rho
@@ -238,6 +242,54 @@ def resolve(cfg: VehicleConfig) -> dict[str, float]:
             p[f"f{tag}_{k}"] = v
     p["speed_m_s"] = cfg.operating.speed_m_s.value
     return p
+
+
+def _higher_modes(p: dict[str, float], tag: str, first: BeamMode, rho: float, a_cg: float,
+                  fb: float, zeta: float, nm: int, xs: Mapping[str, float]) -> None:
+    """Terms of bending modes 2 … ``nm`` of one frame (``frames.n_modes`` > 1).
+
+    Mode k has the shape of the same support case at the k-th root βₖl and, with EI
+    fixed by the first mode's frequency f_b, the bare-frame frequency
+    fₖ = f_b (βₖl / β₁l)². Keys: ``beam_{tag}{k}_Mzq``, ``_MTq`` (coupling to heave and
+    pitch), ``_M{j}q`` (to mode j < k; 0 on the span when span = l, by orthogonality),
+    ``_f_hz``, and the shape values ``f{tag}{k}_{point}``. The modal stiffness and damping
+    matrices are K = Ω M_qq Ω and C = ζ (Ω M_qq + M_qq Ω) over the modal block
+    (Ω = diag 2π fₖ): for mode 1 alone they are round 1's (2π f_b)² M_qq and
+    2ζ (2π f_b) M_qq; for orthogonal modes they are diagonal.
+    """
+    modes = [first] + [beam_mode(first.support, first.l_m, first.span_m, k)
+                       for k in range(2, nm + 1)]
+    p[f"beam_{tag}1_f_hz"] = fb
+    for k, bm in enumerate(modes[1:], start=2):
+        ints, shapes = _beam_terms(bm, a_cg, tuple(xs.items()))
+        p[f"beam_{tag}{k}_Mzq"] = rho * ints["X"]
+        p[f"beam_{tag}{k}_MTq"] = -rho * ints["armX"]
+        p[f"beam_{tag}{k}_Mqq"] = rho * ints["X2"]
+        p[f"beam_{tag}{k}_f_hz"] = fb * (bm.beta_l / first.beta_l) ** 2
+        for j in range(1, k):
+            p[f"beam_{tag}{k}_M{j}q"] = rho * _cross(bm, modes[j - 1])
+        for name, v in shapes.items():
+            p[f"f{tag}{k}_{name}"] = v
+    p[f"beam_{tag}_zeta"] = zeta
+
+
+@lru_cache(maxsize=1024)
+def _cross(a: BeamMode, b: BeamMode) -> float:
+    return a.cross(b)
+
+
+def coordinate_names(n_modes: int = 1) -> tuple[str, ...]:
+    """Names of the coordinates of a model with ``n_modes`` bending modes per frame: the 15
+    of :data:`COORDINATES`, then ``qt2`` … ``qt{n}``, then ``qtlr2`` … ``qtlr{n}``."""
+    extra = [f"qt{k}" for k in range(2, n_modes + 1)] + [f"qtlr{k}" for k in range(2, n_modes + 1)]
+    return tuple(c.name for c in COORDINATES) + tuple(extra)
+
+
+def _mode_index(tag: str, k: int, nm: int) -> int:
+    """Coordinate index of bending mode k of frame ``tag`` ("t" or "l")."""
+    if k == 1:
+        return IDX["qt"] if tag == "t" else IDX["qtlr"]
+    return N_DOF + (k - 2) + (0 if tag == "t" else nm - 1)
 
 
 # --------------------------------------------------------------------------- assemble
@@ -315,6 +367,21 @@ class VehicleModel:
         return int(self.M.shape[0])
 
     @property
+    def n_dof(self) -> int:
+        """Number of coordinates (15, plus 2 (n_modes − 1) with ``frames.n_modes`` > 1)."""
+        return int(self.M.shape[1])
+
+    @property
+    def n_modes(self) -> int:
+        """Bending modes per frame (1 = the thesis)."""
+        return (self.n_dof - N_DOF) // 2 + 1
+
+    @property
+    def coordinate_names(self) -> tuple[str, ...]:
+        """Names of the coordinates, in the order of X."""
+        return coordinate_names(self.n_modes)
+
+    @property
     def axle_delay_s(self) -> np.ndarray:
         """(n_batch, 5) time delay of each axle's road input behind axle 1 (s)."""
         return self.axle_distance_m / self.speed_m_s[:, None]
@@ -339,15 +406,16 @@ class VehicleModel:
         Returns A (n_batch, 30, 30), B_u and B_du (n_batch, 30, 5).
         """
         n = self.n_batch
+        nd = self.n_dof
         minv = np.linalg.inv(self.M)
-        a = np.zeros((n, 2 * N_DOF, 2 * N_DOF))
-        a[:, :N_DOF, N_DOF:] = np.eye(N_DOF)
-        a[:, N_DOF:, :N_DOF] = -minv @ self.K
-        a[:, N_DOF:, N_DOF:] = -minv @ self.C
-        bu = np.zeros((n, 2 * N_DOF, N_AXLES))
-        bdu = np.zeros((n, 2 * N_DOF, N_AXLES))
-        bu[:, N_DOF:] = minv @ self.Br
-        bdu[:, N_DOF:] = minv @ self.Ar
+        a = np.zeros((n, 2 * nd, 2 * nd))
+        a[:, :nd, nd:] = np.eye(nd)
+        a[:, nd:, :nd] = -minv @ self.K
+        a[:, nd:, nd:] = -minv @ self.C
+        bu = np.zeros((n, 2 * nd, N_AXLES))
+        bdu = np.zeros((n, 2 * nd, N_AXLES))
+        bu[:, nd:] = minv @ self.Br
+        bdu[:, nd:] = minv @ self.Ar
         return a, bu, bdu
 
     def select(self, index: int | slice | np.ndarray) -> VehicleModel:
@@ -364,9 +432,9 @@ class VehicleModel:
 
 
 def _frame_row(n: int, zi: int, ti: int, qi: int, a: np.ndarray, x: np.ndarray,
-               f: np.ndarray) -> np.ndarray:
+               f: np.ndarray, nd: int = N_DOF) -> np.ndarray:
     """g-row of a frame point at beam coordinate x: z − (a − x)θ + f q."""
-    g = np.zeros((n, N_DOF))
+    g = np.zeros((n, nd))
     g[:, zi] = 1.0
     g[:, ti] = -(a - x)
     g[:, qi] = f
@@ -382,9 +450,19 @@ def assemble(params: Mapping[str, Any] | Sequence[Mapping[str, float]],
             (n_batch,) per key (a parameter sweep).
         names: optional labels of the batch members.
     """
+    if not isinstance(params, Mapping):
+        counts = {int(q.get("n_modes", 1)) for q in params}
+        if len(counts) > 1:
+            raise ValueError("every configuration of a batch must have the same frames.n_modes, "
+                             f"got {sorted(counts)}")
     p = _stack(params)
     n = p["m_s"].shape[0]
-    zeros = np.zeros((n, N_DOF))
+    nm = int(p["n_modes"][0]) if "n_modes" in p else 1
+    if "n_modes" in p and np.any(p["n_modes"] != nm):
+        raise ValueError("every configuration of a batch must have the same frames.n_modes, "
+                         f"got {sorted(set(p['n_modes'].astype(int).tolist()))}")
+    nd = N_DOF + 2 * (nm - 1)
+    zeros = np.zeros((n, nd))
 
     def unit(*pairs: tuple[str, Any]) -> np.ndarray:
         g = zeros.copy()
@@ -396,11 +474,18 @@ def assemble(params: Mapping[str, Any] | Sequence[Mapping[str, float]],
     al = p["beam_l_a"]
 
     def tractor(pt: str) -> np.ndarray:
-        return _frame_row(n, IDX["zt"], IDX["tht"], IDX["qt"], at, p[f"xt_{pt}"], p[f"ft_{pt}"])
+        g = _frame_row(n, IDX["zt"], IDX["tht"], IDX["qt"], at, p[f"xt_{pt}"], p[f"ft_{pt}"],
+                       nd)
+        for k in range(2, nm + 1):
+            g[:, _mode_index("t", k, nm)] = p[f"ft{k}_{pt}"]
+        return g
 
     def trailer(pt: str) -> np.ndarray:
-        return _frame_row(n, IDX["ztlr"], IDX["thtlr"], IDX["qtlr"], al, p[f"xl_{pt}"],
-                          p[f"fl_{pt}"])
+        g = _frame_row(n, IDX["ztlr"], IDX["thtlr"], IDX["qtlr"], al, p[f"xl_{pt}"],
+                       p[f"fl_{pt}"], nd)
+        for k in range(2, nm + 1):
+            g[:, _mode_index("l", k, nm)] = p[f"fl{k}_{pt}"]
+        return g
 
     r, nn, pp = p["geo_r"], p["geo_n"], p["geo_p"]
     gs: dict[str, np.ndarray] = {
@@ -419,8 +504,8 @@ def assemble(params: Mapping[str, Any] | Sequence[Mapping[str, float]],
         gs[f"tire{k}"] = unit((f"z{k}", 1.0))
 
     elements: dict[str, Element] = {}
-    K = np.zeros((n, N_DOF, N_DOF))
-    C = np.zeros((n, N_DOF, N_DOF))
+    K = np.zeros((n, nd, nd))
+    C = np.zeros((n, nd, nd))
     for name in ELEMENTS:
         k, c, g = p[f"k_{name}"], p[f"c_{name}"], gs[name]
         outer = g[:, :, None] * g[:, None, :]
@@ -428,11 +513,12 @@ def assemble(params: Mapping[str, Any] | Sequence[Mapping[str, float]],
         C += c[:, None, None] * outer
         road = int(name[-1]) - 1 if name.startswith("tire") else None
         elements[name] = Element(name, k, c, g, road)
-    for tag, qi in (("t", IDX["qt"]), ("l", IDX["qtlr"])):
-        K[:, qi, qi] += p[f"beam_{tag}_Kqq"]
-        C[:, qi, qi] += p[f"beam_{tag}_Cqq"]
+    if nm == 1:
+        for tag, qi in (("t", IDX["qt"]), ("l", IDX["qtlr"])):
+            K[:, qi, qi] += p[f"beam_{tag}_Kqq"]
+            C[:, qi, qi] += p[f"beam_{tag}_Cqq"]
 
-    M = np.zeros((n, N_DOF, N_DOF))
+    M = np.zeros((n, nd, nd))
     for name, key in (("zs", "m_s"), ("zc", "m_c"), ("thc", "I_c"), ("ze", "m_e"),
                       ("zt", "m_t"), ("tht", "I_t"), ("ztlr", "m_tlr"), ("thtlr", "I_tlr"),
                       ("z1", "m_1"), ("z2", "m_2"), ("z3", "m_3"), ("z4", "m_4"),
@@ -443,14 +529,30 @@ def assemble(params: Mapping[str, Any] | Sequence[Mapping[str, float]],
         for (i, j), key in (((z, t), "MzT"), ((z, q), "Mzq"), ((t, q), "MTq")):
             M[:, i, j] = M[:, j, i] = p[f"beam_{tag}_{key}"]
         M[:, q, q] = p[f"beam_{tag}_Mqq"]
+        for k in range(2, nm + 1):
+            qk = _mode_index(tag, k, nm)
+            M[:, z, qk] = M[:, qk, z] = p[f"beam_{tag}{k}_Mzq"]
+            M[:, t, qk] = M[:, qk, t] = p[f"beam_{tag}{k}_MTq"]
+            M[:, qk, qk] = p[f"beam_{tag}{k}_Mqq"]
+            for j in range(1, k):
+                qj = _mode_index(tag, j, nm)
+                M[:, qj, qk] = M[:, qk, qj] = p[f"beam_{tag}{k}_M{j}q"]
+    if nm > 1:  # modal block: K = Ω M_qq Ω, C = ζ (Ω M_qq + M_qq Ω) (see _higher_modes)
+        for tag in ("t", "l"):
+            qs = [_mode_index(tag, k, nm) for k in range(1, nm + 1)]
+            mb = M[:, qs][:, :, qs]
+            om = 2.0 * np.pi * np.stack([p[f"beam_{tag}{k}_f_hz"] for k in range(1, nm + 1)], 1)
+            K[:, np.ix_(qs, qs)[0], np.ix_(qs, qs)[1]] += om[:, :, None] * mb * om[:, None, :]
+            C[:, np.ix_(qs, qs)[0], np.ix_(qs, qs)[1]] += (
+                p[f"beam_{tag}_zeta"][:, None, None] * (om[:, :, None] + om[:, None, :]) * mb)
 
-    Ar = np.zeros((n, N_DOF, N_AXLES))
-    Br = np.zeros((n, N_DOF, N_AXLES))
+    Ar = np.zeros((n, nd, N_AXLES))
+    Br = np.zeros((n, nd, N_AXLES))
     for k in range(N_AXLES):
         Ar[:, IDX[f"z{k + 1}"], k] = p[f"c_tire{k + 1}"]
         Br[:, IDX[f"z{k + 1}"], k] = p[f"k_tire{k + 1}"]
 
-    u = np.zeros(N_DOF)
+    u = np.zeros(nd)
     for name in ("zs", "zc", "ze", "zt", "ztlr", "z1", "z2", "z3", "z4", "z5"):
         u[IDX[name]] = 1.0
     gravity = GRAVITY_M_S2 * (M @ u)
@@ -504,7 +606,7 @@ def output_table(model: VehicleModel) -> dict[str, OutputSpec]:
     force k_t(z_n − z_rn) + c_t(ż_n − ż_rn), N, positive = compression).
     """
     n = model.n_batch
-    z15 = np.zeros((n, N_DOF))
+    z15 = np.zeros((n, model.n_dof))
     z5 = np.zeros((n, N_AXLES))
     out: dict[str, OutputSpec] = {}
 
@@ -525,7 +627,11 @@ def output_table(model: VehicleModel) -> dict[str, OutputSpec]:
     add("driver_vertical_acc", "m/s^2", "driver seat vertical acceleration z̈s", ca=e_s)
     add("driver_longitudinal_acc", "m/s^2", "driver longitudinal acceleration h1·θ̈c", ca=e_c)
     add("trailer_vertical_acc", "m/s^2", "trailer CG vertical acceleration z̈tlr", ca=e_tl)
-    for c in COORDINATES:
+    coords = list(COORDINATES) + [
+        Coordinate(i, name, f"{'tractor' if name.startswith('qt') and not name.startswith('qtlr') else 'trailer'} "
+                   f"frame bending mode {name.lstrip('qtlr')} (modal coordinate)", "m")
+        for i, name in enumerate(model.coordinate_names) if i >= N_DOF]
+    for c in coords:
         e = z15.copy()
         e[:, c.index] = 1.0
         add(f"{c.name}_disp", c.unit, f"{c.meaning}", cx=e)

@@ -75,30 +75,31 @@ def discretize(model: VehicleModel, dt_s: float, force_g: FloatArray | None = No
     if not (np.isfinite(dt) and dt > 0.0):
         raise ValueError(f"dt_s must be finite and > 0 s, got {dt_s!r}")
     A, bu, bdu = model.state_space()
+    ns, nd = 2 * model.n_dof, model.n_dof  # 30, 15 (more with frames.n_modes > 1)
     n = model.n_batch
-    size = N_STATES + 2 * N_AXLES
+    size = ns + 2 * N_AXLES
     Z = np.zeros((n, size, size))
-    Z[:, :N_STATES, :N_STATES] = A
-    iu = slice(N_STATES, N_STATES + N_AXLES)
-    is_ = slice(N_STATES + N_AXLES, N_STATES + 2 * N_AXLES)
-    Z[:, :N_STATES, iu] = bu
-    Z[:, :N_STATES, is_] = bdu
+    Z[:, :ns, :ns] = A
+    iu = slice(ns, ns + N_AXLES)
+    is_ = slice(ns + N_AXLES, ns + 2 * N_AXLES)
+    Z[:, :ns, iu] = bu
+    Z[:, :ns, is_] = bdu
     Z[:, iu, is_] = np.eye(N_AXLES)
     E = scipy.linalg.expm(Z * dt)
-    phi = E[:, :N_STATES, :N_STATES].copy()
-    b1 = E[:, :N_STATES, is_] / dt
-    b0 = E[:, :N_STATES, iu] - b1
+    phi = E[:, :ns, :ns].copy()
+    b1 = E[:, :ns, is_] / dt
+    b0 = E[:, :ns, iu] - b1
     nf = 0 if force_g is None else int(force_g.shape[1])
-    gf = np.zeros((n, N_STATES, nf))
+    gf = np.zeros((n, ns, nf))
     if nf:
         # a separate exponential, so that Φ, B0, B1 are bit-identical with and without
         # force inputs (passive equivalence of the semi-active simulation)
         assert force_g is not None
         minv = np.linalg.inv(model.M)
-        Zf = np.zeros((n, N_STATES + nf, N_STATES + nf))
-        Zf[:, :N_STATES, :N_STATES] = A
-        Zf[:, N_DOF:N_STATES, N_STATES:] = minv @ np.swapaxes(force_g, 1, 2)
-        gf = scipy.linalg.expm(Zf * dt)[:, :N_STATES, N_STATES:].copy()
+        Zf = np.zeros((n, ns + nf, ns + nf))
+        Zf[:, :ns, :ns] = A
+        Zf[:, nd:ns, ns:] = minv @ np.swapaxes(force_g, 1, 2)
+        gf = scipy.linalg.expm(Zf * dt)[:, :ns, ns:].copy()
     return DiscreteModel(dt_s=dt, phi=phi, b0=b0, b1=b1, gamma_f=gf)
 
 
@@ -136,14 +137,14 @@ def output_matrices(model: VehicleModel, names: list[str] | tuple[str, ...],
     nf = 0 if force_g is None else int(force_g.shape[1])
     specs = model.outputs(list(names)) if ny else []
     minv = np.linalg.inv(model.M)
-    ox = np.zeros((n, ny, N_STATES))
+    ox = np.zeros((n, ny, 2 * model.n_dof))
     ou = np.zeros((n, ny, N_AXLES))
     ov = np.zeros((n, ny, N_AXLES))
     of = np.zeros((n, ny, nf))
     for i, s in enumerate(specs):
         cam = np.einsum("bi,bij->bj", s.ca, minv)  # (n, 15)
-        ox[:, i, :N_DOF] = s.cx - np.einsum("bj,bjk->bk", cam, model.K)
-        ox[:, i, N_DOF:] = s.cv - np.einsum("bj,bjk->bk", cam, model.C)
+        ox[:, i, :model.n_dof] = s.cx - np.einsum("bj,bjk->bk", cam, model.K)
+        ox[:, i, model.n_dof:] = s.cv - np.einsum("bj,bjk->bk", cam, model.C)
         ou[:, i] = s.du + np.einsum("bj,bjn->bn", cam, model.Br)
         ov[:, i] = s.dv + np.einsum("bj,bjn->bn", cam, model.Ar)
         if nf:

@@ -199,6 +199,12 @@ class Simulator:
         if command_out_of_range not in ("raise", "clip"):
             raise ValueError(f"command_out_of_range must be 'raise' or 'clip', got "
                              f"{command_out_of_range!r}")
+        if model.n_dof != N_DOF:
+            raise ValueError(
+                f"the time-domain simulator supports the thesis's 15-DOF model only "
+                f"(frames.n_modes = 1); this model has frames.n_modes = {model.n_modes} "
+                f"({model.n_dof} coordinates). Use the frequency domain (ride_env.ride_metrics, "
+                "frequency_response) or ride_env.sim.discretize for higher frame modes")
         self.model = model
         self.dt_s = dt
         self.dampers: tuple[SemiActiveDamper, ...] = tuple(dampers)
