@@ -57,7 +57,7 @@ from agents.tuning import controller_specs, load_tuned, make_spec
 from ride_env import iso2631
 from ride_env._io import atomic_write_json, atomic_write_text, to_jsonable
 from ride_env.envs.scenarios import EVAL_SEED_BASE, evaluation_scenarios
-from ride_env.envs.tasks import TASKS, RideTask, make_task
+from ride_env.envs.tasks import BENCHMARK_VEHICLE, TASKS, RideTask, make_task
 from ride_env.metrics import EXCEEDANCE, ISO_METRICS, STROKE_PEAK_RATIO, VDV_Z, metric
 from ride_env.road import bump
 
@@ -180,7 +180,7 @@ def _specs(task: str, tuned: Mapping[str, Any], policies: Mapping[str, Path],
             warnings.warn(f"{task}: the learned policy {path} needs the 'train' extra "
                           f"({exc.name} is not installed: pip install 'ride_env[train]'); "
                           "its row is left out", stacklevel=2)
-    if TASKS[task].overrides or TASKS[task].config != "nominal":
+    if TASKS[task].overrides or TASKS[task].config != BENCHMARK_VEHICLE:
         specs.append(ControllerSpec("thesis nominal passive", make_spec("passive").build,
                                     full_state=False, kind="reference",
                                     vehicle_task="SeatDamper"))

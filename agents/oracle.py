@@ -836,12 +836,18 @@ def _model_of(task: RideTask) -> Any:
     return RideBatch(make_task(task, exact_road=False), 1).model
 
 
+#: Config names as the cache keys spell them: the benchmark vehicle was called ``nominal``
+#: when the shipped caches were computed and was frozen, unchanged, as ``benchmark_v1``
+#: (issue 13); its M, C, K are hashed too, so a changed vehicle still misses the cache.
+_KEY_CONFIG_NAMES = {"benchmark_v1": "nominal"}
+
+
 def cache_key(task: RideTask | str, scenarios: Scenarios) -> str:
     """sha256 of the physics-relevant task fields, the scenarios and the model's M, C, K."""
     task = _as_task(task)
     fields = {
         "version": _CACHE_VERSION,
-        "config": task.config,
+        "config": _KEY_CONFIG_NAMES.get(task.config, task.config),
         "overrides": [[k, v] for k, v in task.overrides],
         "dampers": [dataclasses.asdict(d) for d in task.dampers],
         "control_hz": task.control_hz, "physics_hz": task.physics_hz,

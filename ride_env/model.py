@@ -628,8 +628,8 @@ def output_table(model: VehicleModel) -> dict[str, OutputSpec]:
     add("driver_longitudinal_acc", "m/s^2", "driver longitudinal acceleration h1·θ̈c", ca=e_c)
     add("trailer_vertical_acc", "m/s^2", "trailer CG vertical acceleration z̈tlr", ca=e_tl)
     coords = list(COORDINATES) + [
-        Coordinate(i, name, f"{'tractor' if name.startswith('qt') and not name.startswith('qtlr') else 'trailer'} "
-                   f"frame bending mode {name.lstrip('qtlr')} (modal coordinate)", "m")
+        Coordinate(i, name, ("trailer" if name.startswith("qtlr") else "tractor")
+                   + f" frame bending mode {name.lstrip('qtlr')} (modal coordinate)", "m")
         for i, name in enumerate(model.coordinate_names) if i >= N_DOF]
     for c in coords:
         e = z15.copy()

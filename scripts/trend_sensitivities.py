@@ -78,8 +78,7 @@ def sensitivities(cfg: VehicleConfig, keys: list[str] | None = None) -> dict[str
         hi = hi if hi is not None else rng[1]
         v = float(cfg.get(key))
         a, b = max(lo, v - 0.05 * (hi - lo)), min(hi, v + 0.05 * (hi - lo))
-        ta, tb = trend_values(_with(cfg, key, links, a)), trend_values(_with(cfg, key, links, b))
-        tlo, thi = trend_values(_with(cfg, key, links, lo)), trend_values(_with(cfg, key, links, hi))
+        ta, tb, tlo, thi = (trend_values(_with(cfg, key, links, x)) for x in (a, b, lo, hi))
         scale = 0.1 * (hi - lo) / (b - a)
         out[key] = {"meaning": what, "range": [lo, hi], "value": v,
                     "per_10pct": {t.name: (tb[t.name] - ta[t.name]) * scale for t in TRENDS},

@@ -35,8 +35,8 @@ import numpy as np
 from ride_env.metrics import A_V, A_WZ, ISO_KEYS
 from ride_env.road import RoadEvent
 
-__all__ = ["DEFAULT_DAMPERS", "OBSERVATION_VERSIONS", "TASKS", "DamperSpec", "RideTask",
-           "make_task"]
+__all__ = ["BENCHMARK_VEHICLE", "DEFAULT_DAMPERS", "OBSERVATION_VERSIONS", "TASKS", "DamperSpec",
+           "RideTask", "make_task"]
 
 #: Observation versions: 0 (``ride_env/<Task>-v0``), 1 (``-v1``, Markov observations).
 OBSERVATION_VERSIONS = (0, 1)
@@ -237,30 +237,37 @@ class RideTask:
 
 _FW = (("options.fifth_wheel", "suspension"), ("options.cab_suspension", "full"))
 
+#: The vehicle every registered task is defined on: the round-1 reconstruction of the
+#: thesis's nominal vehicle, frozen as ``configs/vehicle/benchmark_v1.yaml`` when the
+#: reconstruction moved on (issue 13). Changed dynamics would need a new env version.
+BENCHMARK_VEHICLE = "benchmark_v1"
+
 #: The registered tasks.
 TASKS: dict[str, RideTask] = {
     "SeatDamper": RideTask(
-        "SeatDamper", "nominal", (DEFAULT_DAMPERS["seat"],), target_metric=A_WZ.key,
-        description="semi-active seat damper of the nominal vehicle"),
+        "SeatDamper", BENCHMARK_VEHICLE, (DEFAULT_DAMPERS["seat"],), target_metric=A_WZ.key,
+        description="semi-active seat damper of the benchmark (round-1 nominal) vehicle"),
     "CabDampers": RideTask(
-        "CabDampers", "nominal", (DEFAULT_DAMPERS["cab_front"], DEFAULT_DAMPERS["cab_rear"]),
+        "CabDampers", BENCHMARK_VEHICLE,
+        (DEFAULT_DAMPERS["cab_front"], DEFAULT_DAMPERS["cab_rear"]),
         overrides=(("options.cab_suspension", "full"),),
         description="semi-active front and rear cab mount dampers (full cab suspension)"),
     "FifthWheelDamper": RideTask(
-        "FifthWheelDamper", "nominal", (DEFAULT_DAMPERS["fifth_wheel"],), overrides=_FW,
+        "FifthWheelDamper", BENCHMARK_VEHICLE, (DEFAULT_DAMPERS["fifth_wheel"],), overrides=_FW,
         description="semi-active fifth-wheel damper (fifth-wheel suspension, full cab)"),
     "AllDampers": RideTask(
-        "AllDampers", "nominal",
+        "AllDampers", BENCHMARK_VEHICLE,
         tuple(DEFAULT_DAMPERS[k] for k in ("seat", "cab_front", "cab_rear", "fifth_wheel")),
         overrides=_FW,
         description="seat, cab and fifth-wheel dampers together (fifth-wheel suspension, "
                     "full cab)"),
     "SeatDamperPreview": RideTask(
-        "SeatDamperPreview", "nominal", (DEFAULT_DAMPERS["seat"],), target_metric=A_WZ.key,
+        "SeatDamperPreview", BENCHMARK_VEHICLE, (DEFAULT_DAMPERS["seat"],),
+        target_metric=A_WZ.key,
         observation_version=1, preview_s=0.5,
         description="semi-active seat damper with a road preview sensor (0.5 s ahead)"),
     "AllDampersPreview": RideTask(
-        "AllDampersPreview", "nominal",
+        "AllDampersPreview", BENCHMARK_VEHICLE,
         tuple(DEFAULT_DAMPERS[k] for k in ("seat", "cab_front", "cab_rear", "fifth_wheel")),
         overrides=_FW, observation_version=1, preview_s=0.5,
         description="all four dampers with a road preview sensor (0.5 s ahead)"),
