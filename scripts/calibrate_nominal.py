@@ -1,23 +1,28 @@
-"""Calibrate the reconstructed nominal vehicle to the thesis's nominal results.
+"""Calibrate the reconstructed nominal vehicle to the thesis's nominal results and trends.
 
 Two steps, both written back into ``configs/vehicle/nominal.yaml``:
 
 1. *Inferred*: the penalty stiffness of the "rigid" elements is set so that the
    rigid fifth-wheel mode (the mode with the largest share of its strain energy in
    the fifth-wheel element) has the thesis's imaginary part 33,462 rad/s.
-2. *Calibrated*: at most eight estimated parameters, each inside its documented
-   plausible range, are fitted by bounded least squares (scipy.optimize.least_squares)
-   so that the thesis band method reproduces driver a_wz 0.28, a_wx 0.35,
-   a_v 0.45 m/s², trailer a_wz about 0.32 m/s², and the printed modal facts. A weak
-   prior pulls each parameter toward its estimate so that the data, not the
-   optimiser's whims, decide what moves.
+2. *Calibrated*: estimated parameters, each inside its documented plausible range,
+   are fitted by bounded least squares (scipy.optimize.least_squares) so that the
+   thesis band method reproduces the *point targets* (driver a_wz 0.28, a_wx 0.35,
+   a_v 0.45 m/s², trailer a_wz about 0.32 m/s²), the printed modal facts and (round 2,
+   issue 13) the *trend targets* of :data:`ride_env.studies.trends.TRENDS`: a change in
+   % of a metric between two configurations with an allowed interval (zero residual
+   inside it). A weak prior pulls each parameter toward its estimate so that the data,
+   not the optimiser's whims, decide what moves.
 
 Usage::
 
-    python scripts/calibrate_nominal.py            # fit, report, write back
-    python scripts/calibrate_nominal.py --dry-run  # fit and report only
-    python scripts/calibrate_nominal.py --report   # residuals and sensitivities of the
-                                                   # current file, no fit (JSON to stdout)
+    python scripts/calibrate_nominal.py              # joint fit (points + trends), write back
+    python scripts/calibrate_nominal.py --dry-run    # fit and report only
+    python scripts/calibrate_nominal.py --no-trends  # round 1: point targets, 8 parameters
+    python scripts/calibrate_nominal.py --report     # residuals and sensitivities of the
+                                                     # current file, no fit (JSON to stdout)
+    python scripts/calibrate_nominal.py --targets    # every target: thesis, ours, residual
+                                                     # (markdown table of the current file)
 
 The starting point of the fit is the *estimate* of each parameter (the value it
 had before calibration, kept in its source text), so re-running is reproducible.
@@ -39,6 +44,7 @@ from ride_env import build_model, load_config, modal_analysis, ride_metrics, sta
 from ride_env._io import atomic_write_text
 from ride_env.config import Param, VehicleConfig, config_dir
 from ride_env.static import LB_PER_N
+from ride_env.studies.trends import TRENDS, trend_values
 
 #: Thesis nominal results (shared/reference/thesis_vehicle.md; copied in tests/data).
 TARGETS = {"driver_a_wz": (0.28, 0.005), "driver_a_wx": (0.35, 0.005),
@@ -47,9 +53,9 @@ FIFTH_WHEEL_MODE_RAD_S = 33462.0
 # inferred: over the federal 80,000 lb (by a margin), within South Carolina's 90,000 lb
 GROSS_WEIGHT_LB = (81000.0, 90000.0)
 
-#: The calibrated parameters (at most eight), chosen for their sensitivity (see
-#: docs/RECONSTRUCTION.md): each target is moved by at least one of them.
-CALIBRATED: tuple[str, ...] = (
+#: Round 1's calibrated parameters (point targets only), chosen for their sensitivity
+#: (see docs/RECONSTRUCTION.md): each point target is moved by at least one of them.
+CALIBRATED_ROUND1: tuple[str, ...] = (
     "mass.seat_kg",
     "geometry.h1_m",
     "geometry.b_seat_m",
@@ -59,10 +65,30 @@ CALIBRATED: tuple[str, ...] = (
     "cab_mounts.rear_k_N_per_m",
     "mass.trailer_loaded_kg",
 )
+#: Round 2 (issue 13): the round-1 set plus the unknowns that move the published trends
+#: (scripts/trend_sensitivities.py; docs/RECONSTRUCTION.md, "Round 2").
+CALIBRATED: tuple[str, ...] = (
+    *CALIBRATED_ROUND1,
+    "suspension.axle4_c_N_s_per_m",
+    "mass.trailer_loaded_pitch_inertia_kg_m2",
+    "geometry.b_fw_m",
+    "mass.tractor_frame_pitch_inertia_kg_m2",
+    "mass.axle2_kg",
+    "cab_mounts.front_k_N_per_m",
+    "cab_mounts.full_rear_c_N_s_per_m",
+    "cab_mounts.full_front_c_N_s_per_m",
+    "geometry.b_a4_m",
+    "mass.axle1_kg",
+)
 #: Parameters that follow a calibrated one: key -> (leader, offset). The trailer
-#: tandem keeps its 1.22 m (48 in) spread when its front axle moves.
-LINKED: dict[str, tuple[str, float]] = {"geometry.b_a5_m": ("geometry.b_a4_m", 1.22)}
+#: tandem keeps its 1.22 m (48 in) spread when its front axle moves; the two trailer
+#: axles share their damper, the two drive axles their mass.
+LINKED: dict[str, tuple[str, float]] = {"geometry.b_a5_m": ("geometry.b_a4_m", 1.22),
+                                        "suspension.axle5_c_N_s_per_m":
+                                            ("suspension.axle4_c_N_s_per_m", 0.0),
+                                        "mass.axle3_kg": ("mass.axle2_kg", 0.0)}
 PRIOR_WEIGHT = 0.05  # residual per unit of (normalised) distance from the estimate
+TREND_WEIGHT = 1.0  # residual per % (percentage point) outside a trend's interval
 
 _EST_RE = re.compile(r"estimate ([-+0-9.eE]+)")
 
@@ -171,13 +197,32 @@ def metric_vector(cfgs: list[VehicleConfig]) -> np.ndarray:
     return np.stack([r.driver_a_wz, r.driver_a_wx, r.driver_a_v, r.trailer_a_wz], axis=1)
 
 
-def fit(cfg: VehicleConfig, keys: tuple[str, ...] = CALIBRATED) -> dict[str, Any]:
-    """Bounded least squares of the thesis targets over ``keys`` (from their estimates)."""
+def trend_residuals(cfg: VehicleConfig) -> np.ndarray:
+    """Distance (percentage points) of each trend of :data:`TRENDS` outside its interval."""
+    t = trend_values(cfg)
+    return np.array([tr.residual(t[tr.name]) for tr in TRENDS])
+
+
+def fit(cfg: VehicleConfig, keys: tuple[str, ...] = CALIBRATED, trends: bool = True,
+        start: str = "estimate", max_nfev: int | None = None) -> dict[str, Any]:
+    """Bounded least squares of the thesis targets over ``keys``.
+
+    ``start``: ``estimate`` (each parameter's pre-calibration estimate, reproducible) or
+    ``current`` (the values in the file, to refine a previous fit). The prior always
+    pulls toward the estimates.
+    """
+    if start not in ("estimate", "current"):
+        raise ValueError(f"start {start!r} is not allowed; allowed: estimate, current")
     params = cfg.params()
+    missing = [k for k in keys if params[k].range is None]
+    if missing:
+        raise ValueError(f"{missing[0]}: a calibrated parameter needs a documented range")
     lo = np.array([params[k].range[0] for k in keys])
     hi = np.array([params[k].range[1] for k in keys])
     x0 = np.array([float(estimate_of(params[k])) for k in keys])
     u0 = (x0 - lo) / (hi - lo)
+    xs = x0 if start == "estimate" else np.array([float(params[k].value) for k in keys])
+    us = np.clip((xs - lo) / (hi - lo), 0.0, 1.0)
     tgt = np.array([v[0] for v in TARGETS.values()])
     tol = np.array([v[1] for v in TARGETS.values()])
 
@@ -189,10 +234,12 @@ def fit(cfg: VehicleConfig, keys: tuple[str, ...] = CALIBRATED) -> dict[str, Any
     def residuals(u: np.ndarray) -> np.ndarray:
         c = cfg_at(u)
         m = metric_vector([c])[0]
-        return np.concatenate([(m - tgt) / tol, 2.0 * modal_residuals(c),
+        tr = TREND_WEIGHT * trend_residuals(c) if trends else np.zeros(0)
+        return np.concatenate([(m - tgt) / tol, tr, 2.0 * modal_residuals(c),
                                [10.0 * gross_weight_residual(c)], PRIOR_WEIGHT * (u - u0)])
 
-    sol = least_squares(residuals, u0, bounds=(0.0, 1.0), diff_step=1e-3, x_scale=1.0)
+    sol = least_squares(residuals, us, bounds=(0.0, 1.0), diff_step=1e-3, x_scale=1.0,
+                        max_nfev=max_nfev)
     best = cfg_at(sol.x)
     return {"config": best, "u": sol.x, "values": dict(zip(keys, lo + sol.x * (hi - lo),
                                                            strict=True)),
@@ -224,11 +271,63 @@ def sensitivities(cfg: VehicleConfig, keys: tuple[str, ...] = CALIBRATED) -> dic
                 for j, n in enumerate(names)} for i, k in enumerate(keys)}
 
 
+def target_table(cfg: VehicleConfig) -> list[dict[str, Any]]:
+    """Every target (point and trend): thesis value, allowed interval, ours, residual, met.
+
+    Point targets: the residual is ours − thesis (m/s²), met within the tests' tolerance
+    (±0.01 driver, ±0.03 trailer). Trends: the residual is the distance outside the
+    allowed interval (percentage points).
+    """
+    m = metric_vector([cfg])[0]
+    rows: list[dict[str, Any]] = []
+    tol_test = {"trailer_a_wz": 0.03}
+    for (name, (thesis, _)), v in zip(TARGETS.items(), m, strict=True):
+        t = tol_test.get(name, 0.01)
+        rows.append({"target": name, "kind": "point", "unit": "m/s²", "thesis": thesis,
+                     "allowed": [thesis - t, thesis + t], "ours": float(v),
+                     "residual": float(v - thesis), "met": bool(abs(v - thesis) <= t + 1e-12)})
+    t = trend_values(cfg)
+    for tr in TRENDS:
+        rows.append({"target": tr.name, "kind": "trend", "unit": tr.unit, "thesis": tr.thesis,
+                     "allowed": [tr.lo, tr.hi], "ours": t[tr.name],
+                     "residual": tr.residual(t[tr.name]), "met": tr.met(t[tr.name]),
+                     "meaning": tr.meaning})
+    rows.append({"target": "fw_full_cab_minimum_k_c", "kind": "trend", "unit": "N/m, N s/m",
+                 "thesis": [800000.0, 14000.0], "allowed": "k 500,000-1,000,000, "
+                 "c 7,000-28,000, interior", "ours": [t["fw_full_cab_k_N_per_m"],
+                                                     t["fw_full_cab_c_N_s_per_m"]],
+                 "residual": t["fw_full_cab_gap_pct"],
+                 "met": bool(t["fw_full_cab_gap_pct"] <= 1e-9 and t["fw_full_cab_interior"]),
+                 "meaning": "grid minimum of driver a_v over the full-cab fifth-wheel surface "
+                            "(11 x 11)"})
+    return rows
+
+
+def target_markdown(rows: list[dict[str, Any]]) -> str:
+    """The target table as markdown."""
+    def f(v: Any) -> str:
+        if isinstance(v, list):
+            return ", ".join(f(x) for x in v)
+        if isinstance(v, float):
+            return f"{v:,.0f}" if abs(v) >= 1000 else f"{v:+.3g}" if v < 0 else f"{v:.3g}"
+        return str(v)
+
+    out = ["| target | unit | thesis | allowed | ours | residual | met |",
+           "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        allowed = r["allowed"]
+        a = (f"{f(allowed[0])} … {f(allowed[1])}" if isinstance(allowed, list) else allowed)
+        out.append(f"| `{r['target']}` | {r['unit']} | {f(r['thesis'])} | {a} | {f(r['ours'])} "
+                   f"| {r['residual']:.3g} | {'yes' if r['met'] else '**no**'} |")
+    return "\n".join(out)
+
+
 def report(cfg: VehicleConfig) -> dict[str, Any]:
     """Residuals, modes and sensitivities of a configuration."""
     m = metric_vector([cfg])[0]
     exact = ride_metrics(cfg, method="exact")
     return {
+        "targets_all": target_table(cfg),
         "thesis_bands": dict(zip(TARGETS, map(float, m), strict=True)),
         "exact": {"driver_a_wz": float(exact.driver_a_wz[0]),
                   "driver_a_wx": float(exact.driver_a_wx[0]),
@@ -314,7 +413,8 @@ def write_back(cfg: VehicleConfig, fitted: dict[str, float], estimates: dict[str
         lead, off = LINKED[key]
         p = params[key]
         updates[key] = {"value": round(float(value), 6), "unit": p.unit, "provenance": "inferred",
-                        "source": f"{lead} + {off} m (follows the calibrated {lead})"}
+                        "source": (f"{lead} + {off} m (follows the calibrated {lead})" if off
+                                   else f"equal to the calibrated {lead}")}
     rp = params["rigid.k_N_per_m"]
     updates["rigid.k_N_per_m"] = {
         "value": float(f"{rigid_k:.6g}"), "unit": rp.unit, "provenance": "inferred",
@@ -329,6 +429,13 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--dry-run", action="store_true", help="fit and report, do not write")
     ap.add_argument("--report", action="store_true", help="report the current file only")
+    ap.add_argument("--targets", action="store_true",
+                    help="print every target (thesis, ours, residual) of the current file")
+    ap.add_argument("--no-trends", action="store_true",
+                    help="round 1: point targets only, the round-1 parameters")
+    ap.add_argument("--start", default="estimate", choices=("estimate", "current"),
+                    help="start the fit from the estimates (default) or the file's values")
+    ap.add_argument("--max-nfev", type=int, default=None, help="limit on residual evaluations")
     ap.add_argument("--config", default=str(config_dir() / "vehicle" / "nominal.yaml"))
     args = ap.parse_args(argv)
     path = Path(args.config)
@@ -336,12 +443,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.report:
         print(json.dumps(report(cfg), indent=2))
         return 0
+    if args.targets:
+        print(target_markdown(target_table(cfg)))
+        return 0
+    keys = CALIBRATED_ROUND1 if args.no_trends else CALIBRATED
     print("inferring the rigid penalty stiffness ...", file=sys.stderr)
     rigid_k = infer_rigid_k(cfg)
     cfg = cfg.with_values({"rigid.k_N_per_m": rigid_k})
     print(f"  rigid k = {rigid_k:.4g} N/m", file=sys.stderr)
-    print(f"fitting {len(CALIBRATED)} parameters ...", file=sys.stderr)
-    res = fit(cfg)
+    print(f"fitting {len(keys)} parameters "
+          f"({'points' if args.no_trends else 'points and trends'}) ...", file=sys.stderr)
+    res = fit(cfg, keys, trends=not args.no_trends, start=args.start, max_nfev=args.max_nfev)
     for k, v in res["values"].items():
         print(f"  {k:45s} {res['estimates'][k]:>12.6g} -> {v:>12.6g}", file=sys.stderr)
     rigid_k = infer_rigid_k(res["config"])  # geometry moved: infer again at the fit
@@ -350,6 +462,7 @@ def main(argv: list[str] | None = None) -> int:
     rep = report(res["config"])
     print(json.dumps({k: rep[k] for k in ("thesis_bands", "exact", "residuals", "modes_hz",
                                           "modal_penalties_hz")}, indent=2))
+    print(target_markdown(rep["targets_all"]))
     if not args.dry_run:
         write_back(cfg, res["values"], res["estimates"], rigid_k, path)
         print(f"wrote {path}", file=sys.stderr)

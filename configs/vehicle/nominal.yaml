@@ -87,8 +87,8 @@ cab_mounts:
   rear_k_N_per_m: {value: 58229.095268, unit: "N/m", provenance: calibrated, range: [30000.0, 400000.0], source: "calibrated by scripts/calibrate_nominal.py from the estimate 150000.0 || cab rear air springs, as on current heavy-truck cabs (Gross and Van Wynsberghe, SAE 2001-01-2708; ContiTech sleeve air springs for cab suspension give a low natural frequency), cab pitch/bounce 1.5-3 Hz"}
   front_only_front_c_N_s_per_m: {value: 7062.0, unit: "N s/m", provenance: thesis, source: "thesis: ccf, front-only configuration"}
   rear_only_rear_c_N_s_per_m: {value: 8000.0, unit: "N s/m", provenance: thesis, source: "thesis: ccr, rear-only configuration (nominal)"}
-  full_front_c_N_s_per_m: {value: 7062.0, unit: "N s/m", provenance: inferred, source: "full configuration taken with the front-only damper (the thesis's full-set values are lost)"}
-  full_rear_c_N_s_per_m: {value: 8000.0, unit: "N s/m", provenance: inferred, source: "full configuration taken with the rear-only damper"}
+  full_front_c_N_s_per_m: {value: 7062.0, unit: "N s/m", provenance: estimated, range: [2000.0, 20000.0], source: "full cab suspension front damper (the thesis's Table C.4 full-set values are lost); estimate: the thesis's front-only damper 7,062 N s/m; range: cab-mount shock absorbers of 2-20 kN s/m, i.e. 0.1-0.9 of critical for a 1,208 kg cab on 2 x 250 kN/m mounts (critical 2 sqrt(k m/2) = 15.5 kN s/m per mount)"}
+  full_rear_c_N_s_per_m: {value: 8000.0, unit: "N s/m", provenance: estimated, range: [2000.0, 20000.0], source: "full cab suspension rear damper (Table C.4 lost); estimate: the thesis's rear-only damper 8,000 N s/m; range as the front damper"}
   rigid_c_N_s_per_m: {value: 0.0, unit: "N s/m", provenance: estimated, range: [0.0, 10000.0], source: "a mount without suspension has no damper (MODEL.md: zero where the tables give none)"}
 
 frames:
