@@ -34,7 +34,7 @@ def test_roots_match_the_closed_form_tables(k):
 def test_bad_mode_numbers():
     with pytest.raises(ValueError, match="mode"):
         beta_l("free_free", 0)
-    with pytest.raises(ConfigError, match="frames.n_modes.*allowed: 1, 2, 3, 4"):
+    with pytest.raises(ConfigError, match=r"frames\.n_modes.*allowed: 1, 2, 3, 4"):
         load_config("nominal").replace({"frames.n_modes": 5})
 
 
@@ -132,9 +132,9 @@ def test_frequency_response_matches_the_exact_time_discretisation(nominal):
 def test_higher_modes_raise_clear_errors_where_unsupported(nominal):
     m2 = build_model(nominal.replace({"frames.n_modes": 2}))
     assert m2.n_dof == 17 and m2.coordinate_names[-2:] == ("qt2", "qtlr2")
-    with pytest.raises(ValueError, match="frames.n_modes"):
+    with pytest.raises(ValueError, match=r"frames\.n_modes"):
         Simulator(m2)
-    with pytest.raises(ValueError, match="same frames.n_modes"):
+    with pytest.raises(ValueError, match=r"same frames\.n_modes"):
         build_model([nominal, nominal.replace({"frames.n_modes": 2})])
     r = ride_metrics(nominal.replace({"frames.n_modes": 2}))
     assert np.all(np.isfinite(r.driver_a_v))
