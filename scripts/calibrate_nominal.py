@@ -211,8 +211,13 @@ def fit(cfg: VehicleConfig, keys: tuple[str, ...] = CALIBRATED, trends: bool = T
     ``current`` (the values in the file, to refine a previous fit). The prior always
     pulls toward the estimates.
     """
+    start_values: dict[str, float] = {}
     if start not in ("estimate", "current"):
-        raise ValueError(f"start {start!r} is not allowed; allowed: estimate, current")
+        path = Path(start)
+        if not path.is_file():
+            raise ValueError(f"start {start!r} is not allowed; allowed: estimate, current or "
+                             "a JSON file of {key: value}")
+        start_values = {k: float(v) for k, v in json.loads(path.read_text()).items()}
     params = cfg.params()
     missing = [k for k in keys if params[k].range is None]
     if missing:
@@ -221,7 +226,8 @@ def fit(cfg: VehicleConfig, keys: tuple[str, ...] = CALIBRATED, trends: bool = T
     hi = np.array([params[k].range[1] for k in keys])
     x0 = np.array([float(estimate_of(params[k])) for k in keys])
     u0 = (x0 - lo) / (hi - lo)
-    xs = x0 if start == "estimate" else np.array([float(params[k].value) for k in keys])
+    xs = (x0 if start == "estimate" else
+          np.array([start_values.get(k, float(params[k].value)) for k in keys]))
     us = np.clip((xs - lo) / (hi - lo), 0.0, 1.0)
     tgt = np.array([v[0] for v in TARGETS.values()])
     tol = np.array([v[1] for v in TARGETS.values()])
@@ -308,6 +314,8 @@ def target_markdown(rows: list[dict[str, Any]]) -> str:
     def f(v: Any) -> str:
         if isinstance(v, list):
             return ", ".join(f(x) for x in v)
+        if v is None:
+            return "(in words)"
         if isinstance(v, float):
             return f"{v:,.0f}" if abs(v) >= 1000 else f"{v:+.3g}" if v < 0 else f"{v:.3g}"
         return str(v)
@@ -433,8 +441,12 @@ def main(argv: list[str] | None = None) -> int:
                     help="print every target (thesis, ours, residual) of the current file")
     ap.add_argument("--no-trends", action="store_true",
                     help="round 1: point targets only, the round-1 parameters")
-    ap.add_argument("--start", default="estimate", choices=("estimate", "current"),
-                    help="start the fit from the estimates (default) or the file's values")
+    ap.add_argument("--start", default="estimate",
+                    help="start the fit from the estimates (default), 'current' (the file's "
+                         "values) or a JSON file of {key: value}; the prior always pulls "
+                         "toward the estimates")
+    ap.add_argument("--save-values", default=None, metavar="JSON",
+                    help="write the fitted values to this JSON file (a later --start)")
     ap.add_argument("--max-nfev", type=int, default=None, help="limit on residual evaluations")
     ap.add_argument("--config", default=str(config_dir() / "vehicle" / "nominal.yaml"))
     args = ap.parse_args(argv)
@@ -456,6 +468,8 @@ def main(argv: list[str] | None = None) -> int:
     res = fit(cfg, keys, trends=not args.no_trends, start=args.start, max_nfev=args.max_nfev)
     for k, v in res["values"].items():
         print(f"  {k:45s} {res['estimates'][k]:>12.6g} -> {v:>12.6g}", file=sys.stderr)
+    if args.save_values:
+        atomic_write_text(Path(args.save_values), json.dumps(res["values"], indent=1) + "\n")
     rigid_k = infer_rigid_k(res["config"])  # geometry moved: infer again at the fit
     res["config"] = res["config"].with_values({"rigid.k_N_per_m": rigid_k})
     print(f"  rigid k at the fit = {rigid_k:.4g} N/m", file=sys.stderr)

@@ -92,14 +92,17 @@ def markdown(res: dict[str, dict]) -> str:
              "tires_driver_a_v_pct": "tires a_v", "trailer700_driver_a_v_pct": "700k a_v",
              "trailer700_trailer_a_wz_pct": "700k tlr", "trailer_sweep_driver_a_v_pct":
              "sweep a_v", "trailer_sweep_trailer_a_wz_pct": "sweep tlr",
-             "fw_full_cab_gap_pct": "fw gap"}
+             "fw_full_cab_gap_pct": "fw full-cab gap",
+             "fw_rear_cab_stiff_end_gap_pct": "fw rear-cab stiff-end gap",
+             "fw_rear_cab_best_vs_nominal_pct": "fw rear-cab best vs nominal"}
     base = res["_base"]["trends"]
     hdr = "| parameter | range | " + " | ".join(short[t.name] for t in TRENDS) + " |"
     lines = [hdr, "|" + "---|" * (len(TRENDS) + 2),
              "| *nominal value* | | " + " | ".join(f"{base[t.name]:+.1f}" for t in TRENDS)
              + " |",
              "| *thesis (allowed)* | | " + " | ".join(
-                 f"{t.thesis:+.1f} ({t.lo:g}…{t.hi:g})" for t in TRENDS) + " |"]
+                 ("–" if t.thesis is None else f"{t.thesis:+.1f}") + f" ({t.lo:g}…{t.hi:g})"
+                 for t in TRENDS) + " |"]
     for key, r in res.items():
         if key.startswith("_"):
             continue

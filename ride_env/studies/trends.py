@@ -11,6 +11,8 @@ trends use the thesis band method, 60 mph and the Smooth Highway, as the case st
 * ``trailer_sweep_*``: the spread (max − min) / min over the sweep k4 = k5 =
   700,000 … 1,300,000 N/m with the trailer beaming at its base value and the tractor
   beaming held at 14 Hz (``opt_tlr_axlebeam.m``);
+* ``fw_rear_cab_*``: the same surface with the rear-only cab (results today's model
+  already reproduced in round 1: the stiff end is best and beats the nominal vehicle);
 * ``fw_full_cab_*``: the fifth-wheel suspension surface k 50,000 … 1,000,000 N/m ×
   c 2,000 … 40,000 N s/m with the full cab suspension (``opt_5wkc_freq.m``): the
   location of the driver a_v minimum, and ``fw_full_cab_gap_pct``, the % by which the
@@ -46,10 +48,11 @@ TRAILER_SWEEP_TRACTOR_BEAMING_HZ = 14.0
 
 @dataclass(frozen=True)
 class Trend:
-    """One published trend: name, thesis value, allowed interval (same unit), meaning."""
+    """One published trend: name, thesis value (None: stated in words only), allowed
+    interval (same unit), meaning."""
 
     name: str
-    thesis: float
+    thesis: float | None
     lo: float
     hi: float
     unit: str
@@ -84,6 +87,15 @@ TRENDS: tuple[Trend, ...] = (
     Trend("fw_full_cab_gap_pct", 0.0, 0.0, 0.0, "%",
           "full-cab fifth-wheel surface: % by which the best point in the box "
           "k 500-1000 kN/m, c 7-28 kN s/m is worse than the best of the whole surface"),
+    # results today's model already reproduces (kept by the re-calibration)
+    Trend("fw_rear_cab_stiff_end_gap_pct", 0.0, 0.0, 0.0, "%",
+          "rear-only-cab fifth-wheel surface: % by which the best point at the stiff end "
+          "(k = 1,000 kN/m) is worse than the best of the whole surface (thesis: the "
+          "stiffest, most rigid connection is best)"),
+    Trend("fw_rear_cab_best_vs_nominal_pct", None, -10.0, 0.0, "%",
+          "rear-only-cab fifth-wheel surface: its best driver a_v against the nominal "
+          "vehicle's (thesis: the rigid free-free connection rides slightly better than "
+          "the nominal 0.45)"),
 )
 
 
@@ -151,4 +163,7 @@ def trend_values(base: VehicleConfig, n_sweep: int = 13, n_fw: int = 11
     out["fw_full_cab_k_N_per_m"] = float(k[i])
     out["fw_full_cab_c_N_s_per_m"] = float(c[j])
     out["fw_full_cab_interior"] = float(0 < i < len(k) - 1 and 0 < j < len(c) - 1)
+    k, c, av = fw_surface(base, n_fw, cab_suspension="rear")
+    out["fw_rear_cab_stiff_end_gap_pct"] = 100.0 * (av[-1].min() / av.min() - 1.0)
+    out["fw_rear_cab_best_vs_nominal_pct"] = 100.0 * (av.min() / b[2] - 1.0)
     return {kk: float(v) for kk, v in out.items()}
