@@ -333,10 +333,14 @@ class Suspension:
 
 @dataclass(frozen=True)
 class CabMounts:
-    """Cab mount springs and dampers for each cab-suspension option."""
+    """Cab mount springs and dampers for each cab-suspension option (the thesis's Table
+    C.4 gives each configuration its own; ``front_k``/``rear_k`` serve the front-only and
+    rear-only configurations, ``full_front_k``/``full_rear_k`` the full one)."""
 
     front_k_N_per_m: Param = P("N/m")
     rear_k_N_per_m: Param = P("N/m")
+    full_front_k_N_per_m: Param = P("N/m")
+    full_rear_k_N_per_m: Param = P("N/m")
     front_only_front_c_N_s_per_m: Param = P("N s/m", lo_open=False)
     rear_only_rear_c_N_s_per_m: Param = P("N s/m", lo_open=False)
     full_front_c_N_s_per_m: Param = P("N s/m", lo_open=False)
@@ -792,6 +796,21 @@ def _load_raw(name_or_path: str | Path, depth: int = 0) -> dict[str, Any]:
                 warnings.warn(f"{path}: no 'rollover' section; using the nominal vehicle's "
                               "roll parameters (ride_env.rollover)", stacklevel=3)
                 raw["rollover"] = _read_yaml(nominal)["rollover"]
+        cm = raw.get("cab_mounts")
+        if isinstance(cm, dict) and not {"full_front_k_N_per_m", "full_rear_k_N_per_m"} & set(cm):
+            # a vehicle file written before the full cab had its own springs (issue 13):
+            # the full cab uses the front-only and rear-only springs, as it did then
+            import warnings
+
+            warnings.warn(f"{path}: no cab_mounts.full_front_k_N_per_m / full_rear_k_N_per_m; "
+                          "the full cab uses front_k_N_per_m and rear_k_N_per_m", stacklevel=3)
+            for side in ("front", "rear"):
+                src = cm.get(f"{side}_k_N_per_m")
+                if isinstance(src, dict):
+                    cm[f"full_{side}_k_N_per_m"] = {
+                        **src, "provenance": "inferred",
+                        "source": f"equal to cab_mounts.{side}_k_N_per_m (file predates the "
+                                  "full cab's own springs)"}
         return raw
     extra = set(raw) - {"base", "name", "description", "overrides"}
     if extra:

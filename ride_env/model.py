@@ -163,8 +163,11 @@ def resolve(cfg: VehicleConfig) -> dict[str, float]:
     rc = cm.rigid_c_N_s_per_m.value
     front_susp = o.cab_suspension in ("front", "full")
     rear_susp = o.cab_suspension in ("rear", "full")
-    p["k_cab_front"] = cm.front_k_N_per_m.value if front_susp else k_rigid
-    p["k_cab_rear"] = cm.rear_k_N_per_m.value if rear_susp else k_rigid
+    full = o.cab_suspension == "full"
+    p["k_cab_front"] = ((cm.full_front_k_N_per_m if full else cm.front_k_N_per_m).value
+                        if front_susp else k_rigid)
+    p["k_cab_rear"] = ((cm.full_rear_k_N_per_m if full else cm.rear_k_N_per_m).value
+                       if rear_susp else k_rigid)
     p["c_cab_front"] = {"front": cm.front_only_front_c_N_s_per_m.value,
                         "full": cm.full_front_c_N_s_per_m.value}.get(o.cab_suspension, rc)
     p["c_cab_rear"] = {"rear": cm.rear_only_rear_c_N_s_per_m.value,

@@ -74,7 +74,8 @@ CALIBRATED: tuple[str, ...] = (
     "geometry.b_fw_m",
     "mass.tractor_frame_pitch_inertia_kg_m2",
     "mass.axle2_kg",
-    "cab_mounts.front_k_N_per_m",
+    "cab_mounts.full_front_k_N_per_m",
+    "cab_mounts.full_rear_k_N_per_m",
     "cab_mounts.full_rear_c_N_s_per_m",
     "cab_mounts.full_front_c_N_s_per_m",
     "geometry.b_a4_m",
@@ -88,7 +89,7 @@ LINKED: dict[str, tuple[str, float]] = {"geometry.b_a5_m": ("geometry.b_a4_m", 1
                                             ("suspension.axle4_c_N_s_per_m", 0.0),
                                         "mass.axle3_kg": ("mass.axle2_kg", 0.0)}
 PRIOR_WEIGHT = 0.05  # residual per unit of (normalised) distance from the estimate
-TREND_WEIGHT = 1.0  # residual per % (percentage point) outside a trend's interval
+TREND_WEIGHT = 2.0  # residual per % (percentage point) outside a trend's interval
 
 _EST_RE = re.compile(r"estimate ([-+0-9.eE]+)")
 

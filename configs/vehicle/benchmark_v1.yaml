@@ -1,6 +1,7 @@
-# FROZEN: the round-1 reconstruction of the thesis's nominal vehicle (issue 13), byte for
-# byte the configs/vehicle/nominal.yaml of commit 361ec98 except this header, the name
-# and the description. The Gymnasium tasks (-v0/-v1), the tuned baselines, the cached
+# FROZEN: the round-1 reconstruction of the thesis's nominal vehicle (issue 13): the
+# configs/vehicle/nominal.yaml of commit 361ec98 except this header, the name, the
+# description and the two full-cab spring keys (added with their then values, so the
+# physics is bit-identical). The Gymnasium tasks (-v0/-v1), the tuned baselines, the cached
 # clairvoyant oracle, the shipped policies and every number of docs/BENCHMARKS.md and
 # docs/benchmark/ are defined on this vehicle; changed dynamics need a new env version
 # (Gymnasium's rule), so do not edit it. The thesis reconstruction continues in
@@ -84,6 +85,8 @@ suspension:
 cab_mounts:
   front_k_N_per_m: {value: 250000.0, unit: "N/m", provenance: estimated, range: [100000.0, 600000.0], source: "cab-over front mount springs, cab front bounce 1.5-3 Hz; conventional-cab practice is stiff front rubber mounts that pass harsher high frequencies and rear air springs (Gross and Van Wynsberghe, Development of a 4-point-Air Cab Suspension System for Conventional Heavy Trucks, SAE 2001-01-2708); no public mount rate was found"}
   rear_k_N_per_m: {value: 58229.095268, unit: "N/m", provenance: calibrated, range: [30000.0, 400000.0], source: "calibrated by scripts/calibrate_nominal.py from the estimate 150000.0 || cab rear air springs, as on current heavy-truck cabs (Gross and Van Wynsberghe, SAE 2001-01-2708; ContiTech sleeve air springs for cab suspension give a low natural frequency), cab pitch/bounce 1.5-3 Hz"}
+  full_front_k_N_per_m: {value: 250000.0, unit: "N/m", provenance: inferred, source: "equal to cab_mounts.front_k_N_per_m (the full cab used the front-only spring when this vehicle was frozen)"}
+  full_rear_k_N_per_m: {value: 58229.095268, unit: "N/m", provenance: inferred, source: "equal to cab_mounts.rear_k_N_per_m (the full cab used the rear-only spring when this vehicle was frozen)"}
   front_only_front_c_N_s_per_m: {value: 7062.0, unit: "N s/m", provenance: thesis, source: "thesis: ccf, front-only configuration"}
   rear_only_rear_c_N_s_per_m: {value: 8000.0, unit: "N s/m", provenance: thesis, source: "thesis: ccr, rear-only configuration (nominal)"}
   full_front_c_N_s_per_m: {value: 7062.0, unit: "N s/m", provenance: inferred, source: "full configuration taken with the front-only damper (the thesis's full-set values are lost)"}
