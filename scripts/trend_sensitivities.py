@@ -9,6 +9,7 @@ of the range. Frequency domain, thesis band method, 60 mph, Smooth Highway.
 Usage::
 
     python scripts/trend_sensitivities.py                  # table to stdout
+    python scripts/trend_sensitivities.py --summary        # strongest drivers per trend
     python scripts/trend_sensitivities.py --json out.json  # and the numbers as JSON
     python scripts/trend_sensitivities.py --config configs/vehicle/benchmark_v1.yaml
 """
@@ -44,10 +45,11 @@ CANDIDATES: dict[str, tuple[float | None, float | None, tuple[str, ...], str]] =
     "geometry.b_a4_m": (None, None, ("geometry.b_a5_m",), "trailer tandem station"),
     "mass.axle4_kg": (None, None, ("mass.axle5_kg",), "trailer axle masses"),
     "geometry.b_fw_m": (None, None, (), "fifth-wheel station"),
-    "cab_mounts.front_k_N_per_m": (None, None, (), "cab front mount spring (front/full cab)"),
+    "cab_mounts.full_front_k_N_per_m": (100e3, 600e3, (), "full-cab front mount spring"),
+    "cab_mounts.full_rear_k_N_per_m": (30e3, 400e3, (), "full-cab rear mount spring"),
     "cab_mounts.full_front_c_N_s_per_m": (2000.0, 20000.0, (), "full-cab front damper"),
     "cab_mounts.full_rear_c_N_s_per_m": (2000.0, 20000.0, (), "full-cab rear damper"),
-    "cab_mounts.rear_k_N_per_m": (None, None, (), "cab rear mount spring"),
+    "cab_mounts.rear_k_N_per_m": (None, None, (), "cab rear mount spring (rear-only cab)"),
     "mass.axle2_kg": (None, None, ("mass.axle3_kg",), "drive axle masses"),
     "mass.axle1_kg": (None, None, (), "steer axle mass"),
     "frames.frame_damping_ratio": (None, None, (), "frame structural damping"),
@@ -116,11 +118,34 @@ def markdown(res: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
+def summary(res: dict[str, dict], top: int = 4) -> str:
+    """Per trend: its value, the allowed interval and the ``top`` strongest drivers
+    (points per 10 % of range; in brackets the trend at the range end that helps most)."""
+    base = res["_base"]["trends"]
+    lines = ["| trend | ours | thesis (allowed) | strongest drivers: points per 10 % of range "
+             "[trend at the better range end] |", "|---|---|---|---|"]
+    for t in TRENDS:
+        ranked = sorted((k for k in res if not k.startswith("_")),
+                        key=lambda k: -abs(res[k]["per_10pct"][t.name]))[:top]
+        cells = []
+        for k in ranked:
+            r = res[k]
+            ends = (r["at_lo"][t.name], r["at_hi"][t.name])
+            best = min(ends, key=t.residual)
+            cells.append(f"`{k.split('.')[-1]}` {r['per_10pct'][t.name]:+.2f} [{best:+.1f}]")
+        th = "–" if t.thesis is None else f"{t.thesis:+.1f}"
+        lines.append(f"| `{t.name}` | {base[t.name]:+.1f} | {th} ({t.lo:g} … {t.hi:g}) | "
+                     + "; ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--config", default="nominal")
     ap.add_argument("--json", default=None, help="write the numbers to this JSON file")
     ap.add_argument("--keys", default=None, help="comma-separated subset of the candidates")
+    ap.add_argument("--summary", action="store_true",
+                    help="print the strongest drivers of each trend instead of the full table")
     args = ap.parse_args(argv)
     cfg = load_config(args.config)
     keys = args.keys.split(",") if args.keys else None
@@ -129,7 +154,7 @@ def main(argv: list[str] | None = None) -> int:
         if bad:
             ap.error(f"unknown candidate {bad[0]!r}; allowed: {', '.join(CANDIDATES)}")
     res = sensitivities(cfg, keys)
-    print(markdown(res))
+    print(summary(res) if args.summary else markdown(res))
     if args.json:
         atomic_write_text(Path(args.json), json.dumps(res, indent=1) + "\n")
     return 0
