@@ -89,7 +89,9 @@ LINKED: dict[str, tuple[str, float]] = {"geometry.b_a5_m": ("geometry.b_a4_m", 1
                                             ("suspension.axle4_c_N_s_per_m", 0.0),
                                         "mass.axle3_kg": ("mass.axle2_kg", 0.0)}
 PRIOR_WEIGHT = 0.05  # residual per unit of (normalised) distance from the estimate
-TREND_WEIGHT = 2.0  # residual per % (percentage point) outside a trend's interval
+SMOOTH_MIN = 2e-3  # soft-minimum temperature of the surface trends (relative), fit only
+POINT_WEIGHT_WITH_TRENDS = 2.0  # point residuals weigh double in the joint fit (±0.01 firm)
+TREND_WEIGHT = 4.0  # residual per % (percentage point) outside a trend's interval
 
 _EST_RE = re.compile(r"estimate ([-+0-9.eE]+)")
 
@@ -198,9 +200,10 @@ def metric_vector(cfgs: list[VehicleConfig]) -> np.ndarray:
     return np.stack([r.driver_a_wz, r.driver_a_wx, r.driver_a_v, r.trailer_a_wz], axis=1)
 
 
-def trend_residuals(cfg: VehicleConfig) -> np.ndarray:
-    """Distance (percentage points) of each trend of :data:`TRENDS` outside its interval."""
-    t = trend_values(cfg)
+def trend_residuals(cfg: VehicleConfig, smooth: float = 0.0) -> np.ndarray:
+    """Distance (percentage points) of each trend of :data:`TRENDS` outside its interval
+    (``smooth``: soft grid minima, see :func:`ride_env.studies.trends.trend_values`)."""
+    t = trend_values(cfg, smooth=smooth)
     return np.array([tr.residual(t[tr.name]) for tr in TRENDS])
 
 
@@ -241,8 +244,9 @@ def fit(cfg: VehicleConfig, keys: tuple[str, ...] = CALIBRATED, trends: bool = T
     def residuals(u: np.ndarray) -> np.ndarray:
         c = cfg_at(u)
         m = metric_vector([c])[0]
-        tr = TREND_WEIGHT * trend_residuals(c) if trends else np.zeros(0)
-        return np.concatenate([(m - tgt) / tol, tr, 2.0 * modal_residuals(c),
+        tr = TREND_WEIGHT * trend_residuals(c, SMOOTH_MIN) if trends else np.zeros(0)
+        pw = POINT_WEIGHT_WITH_TRENDS if trends else 1.0
+        return np.concatenate([pw * (m - tgt) / tol, tr, 2.0 * modal_residuals(c),
                                [10.0 * gross_weight_residual(c)], PRIOR_WEIGHT * (u - u0)])
 
     sol = least_squares(residuals, us, bounds=(0.0, 1.0), diff_step=1e-3, x_scale=1.0,

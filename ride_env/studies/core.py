@@ -599,7 +599,10 @@ class Evaluator:
                           road=[c.operating.road for c in cfgs], n_exact=self.n_exact,
                           freq_method=self.freq_method,  # type: ignore[arg-type]
                           wheel_forces=False)
-        st = static_analysis(model)
+        # no equilibrium check: a sweep may reach a linear static state with a lifted wheel
+        # (a 50 kN/m fifth wheel under a loaded trailer); its ride-height change (metres)
+        # violates the ride-height constraint, so the point is reported as infeasible
+        st = static_analysis(model, check=False)
         self.n_evaluated += len(cfgs)
         return self._metrics(rm, st)
 

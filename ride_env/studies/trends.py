@@ -132,13 +132,25 @@ def fw_surface(base: VehicleConfig, n: int = 11, cab_suspension: str = "full"
     return k, c, _metrics(cfgs)[:, 2].reshape(n, n)
 
 
-def trend_values(base: VehicleConfig, n_sweep: int = 13, n_fw: int = 11
-                 ) -> dict[str, float]:
+def _min(x: np.ndarray, smooth: float) -> float:
+    """min(x), or with ``smooth`` > 0 the soft minimum −τ log Σ e^(−x/τ), τ = smooth·min(x)
+    (differentiable in the parameters; for the calibration's finite differences)."""
+    m = float(np.min(x))
+    if smooth <= 0.0:
+        return m
+    tau = smooth * m
+    return float(m - tau * np.log(np.sum(np.exp(-(x - m) / tau))))
+
+
+def trend_values(base: VehicleConfig, n_sweep: int = 13, n_fw: int = 11,
+                 smooth: float = 0.0) -> dict[str, float]:
     """Every trend of :data:`TRENDS` (and the fifth-wheel minimum's location) of ``base``.
 
     Returns name → value; besides the :data:`TRENDS` names, ``fw_full_cab_k_N_per_m``
     and ``fw_full_cab_c_N_s_per_m`` (the grid minimum) and ``fw_full_cab_interior``
-    (1.0 when the minimum is not on the edge of the sweep).
+    (1.0 when the minimum is not on the edge of the sweep). ``smooth`` > 0 replaces the
+    grid minima of the ``*_gap_pct`` and ``*_best_vs_nominal_pct`` trends by soft minima
+    (:func:`_min`), for a least-squares fit; reports use the plain minima.
     """
     groups = trend_configs(base, n_sweep)
     cfgs = [c for g in groups.values() for c in g]
@@ -158,12 +170,13 @@ def trend_values(base: VehicleConfig, n_sweep: int = 13, n_fw: int = 11
     k, c, av = fw_surface(base, n_fw)
     (klo, khi), (clo, chi) = FW_BOX
     box = av[np.ix_((k >= klo) & (k <= khi), (c >= clo) & (c <= chi))]
-    out["fw_full_cab_gap_pct"] = 100.0 * (box.min() / av.min() - 1.0)
+    out["fw_full_cab_gap_pct"] = 100.0 * (_min(box, smooth) / _min(av, smooth) - 1.0)
     i, j = np.unravel_index(int(np.argmin(av)), av.shape)
     out["fw_full_cab_k_N_per_m"] = float(k[i])
     out["fw_full_cab_c_N_s_per_m"] = float(c[j])
     out["fw_full_cab_interior"] = float(0 < i < len(k) - 1 and 0 < j < len(c) - 1)
     k, c, av = fw_surface(base, n_fw, cab_suspension="rear")
-    out["fw_rear_cab_stiff_end_gap_pct"] = 100.0 * (av[-1].min() / av.min() - 1.0)
-    out["fw_rear_cab_best_vs_nominal_pct"] = 100.0 * (av.min() / b[2] - 1.0)
+    out["fw_rear_cab_stiff_end_gap_pct"] = 100.0 * (_min(av[-1], smooth) / _min(av, smooth)
+                                                     - 1.0)
+    out["fw_rear_cab_best_vs_nominal_pct"] = 100.0 * (_min(av, smooth) / b[2] - 1.0)
     return {kk: float(v) for kk, v in out.items()}

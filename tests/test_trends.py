@@ -1,0 +1,93 @@
+"""The thesis's published trends (issue 13): the trend definitions against a second path
+(the shipped adjusted configs and ride_env.studies.sweep), the round-1 numbers the
+issue quotes, and the targets the round-2 nominal vehicle meets."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ride_env import load_config, ride_metrics
+from ride_env.studies import sweep
+from ride_env.studies.trends import FW_C_RANGE, FW_K_RANGE, TRENDS, fw_surface, trend_values
+
+
+@pytest.fixture(scope="module")
+def round1():
+    return trend_values(load_config("benchmark_v1"))
+
+
+@pytest.fixture(scope="module")
+def round2():
+    return trend_values(load_config("nominal"))
+
+
+def _pct(a, b):
+    return 100.0 * (a / b - 1.0)
+
+
+def test_tire_and_trailer_trends_equal_the_shipped_adjusted_configs(nominal, round2):
+    """The shipped YAML sets (adjusted_tires, adjusted_trailer: overrides on nominal) give
+    the same changes as the trend module's with_values path."""
+    r = ride_metrics([nominal, load_config("adjusted_tires"), load_config("adjusted_trailer")])
+    assert round2["tires_driver_a_wz_pct"] == pytest.approx(
+        _pct(r.driver_a_wz[1], r.driver_a_wz[0]), abs=1e-9)
+    assert round2["tires_driver_a_wx_pct"] == pytest.approx(
+        _pct(r.driver_a_wx[1], r.driver_a_wx[0]), abs=1e-9)
+    assert round2["tires_driver_a_v_pct"] == pytest.approx(
+        _pct(r.driver_a_v[1], r.driver_a_v[0]), abs=1e-9)
+    assert round2["trailer700_driver_a_v_pct"] == pytest.approx(
+        _pct(r.driver_a_v[2], r.driver_a_v[0]), abs=1e-9)
+    assert round2["trailer700_trailer_a_wz_pct"] == pytest.approx(
+        _pct(r.trailer_a_wz[2], r.trailer_a_wz[0]), abs=1e-9)
+
+
+def test_fifth_wheel_surface_equals_the_sweep_tool(nominal):
+    base = nominal.replace({"options.fifth_wheel": "suspension",
+                            "options.cab_suspension": "full"})
+    k, c, av = fw_surface(nominal, n=5)
+    res = sweep(base, x=("suspension.fifth_wheel_k_N_per_m", np.linspace(*FW_K_RANGE, 5)),
+                y=("suspension.fifth_wheel_c_N_s_per_m", np.linspace(*FW_C_RANGE, 5)),
+                progress=False)
+    # sweep grids are (y, x) = (c, k); the trend surface is (k, c)
+    np.testing.assert_allclose(res.driver_a_v, av.T, rtol=1e-9)
+
+
+def test_round1_vehicle_gives_the_numbers_issue_13_quotes(round1):
+    """The frozen round-1 vehicle (benchmark_v1) reproduces the 'ours' column of issue 13
+    (measured on main before round 2)."""
+    assert round1["tires_driver_a_wz_pct"] == pytest.approx(-5.9, abs=0.05)
+    assert round1["tires_driver_a_wx_pct"] == pytest.approx(-8.7, abs=0.05)
+    assert round1["tires_driver_a_v_pct"] == pytest.approx(-7.6, abs=0.05)
+    assert round1["trailer700_driver_a_v_pct"] == pytest.approx(-0.7, abs=0.05)
+    assert round1["trailer700_trailer_a_wz_pct"] == pytest.approx(-18.9, abs=0.05)
+    assert round1["trailer_sweep_driver_a_v_pct"] == pytest.approx(1.0, abs=0.05)
+    assert round1["trailer_sweep_trailer_a_wz_pct"] == pytest.approx(54.0, abs=0.5)
+    assert (round1["fw_full_cab_k_N_per_m"], round1["fw_full_cab_c_N_s_per_m"]) == (
+        FW_K_RANGE[0], FW_C_RANGE[1])  # the soft corner, no interior optimum
+    assert round1["fw_rear_cab_stiff_end_gap_pct"] == 0.0  # rear-only cab: stiff end best
+
+
+#: The trends the round-2 nominal vehicle meets (docs/RECONSTRUCTION.md, "Round 2");
+#: the others are reported there as unmet.
+MET_ROUND2: tuple[str, ...] = tuple(t.name for t in TRENDS)
+UNMET_ROUND2: tuple[str, ...] = ()
+
+
+@pytest.mark.parametrize("name", MET_ROUND2)
+def test_round2_nominal_meets_its_trend_targets(round2, name):
+    t = next(t for t in TRENDS if t.name == name)
+    assert t.met(round2[name]), f"{name} = {round2[name]:.3f} outside [{t.lo}, {t.hi}]"
+
+
+@pytest.mark.parametrize("name", UNMET_ROUND2)
+def test_round2_unmet_trends_are_documented_as_unmet(round2, name):
+    t = next(t for t in TRENDS if t.name == name)
+    assert not t.met(round2[name])  # if this fails the documentation is out of date
+
+
+def test_trend_residuals_and_intervals():
+    t = next(t for t in TRENDS if t.name == "tires_driver_a_v_pct")
+    assert t.residual(-4.4) == 0.0 and t.met(-4.4)
+    assert t.residual(-8.0) == pytest.approx(1.0) and not t.met(-8.0)
+    assert t.residual(0.0) == pytest.approx(2.0)
