@@ -31,7 +31,17 @@ def test_every_parameter_has_provenance_and_source(nominal):
         if p.provenance in ("estimated", "calibrated"):
             assert p.range is not None and p.range[0] <= p.value <= p.range[1], key
     calibrated = [k for k, p in params.items() if p.provenance == "calibrated"]
-    assert 1 <= len(calibrated) <= 8
+    # exactly the parameters scripts/calibrate_nominal.py fits (round 2: points and trends)
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "calibrate_nominal", Path(__file__).resolve().parents[1] / "scripts" /
+        "calibrate_nominal.py")
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert sorted(calibrated) == sorted(mod.CALIBRATED)
+    assert set(mod.CALIBRATED_ROUND1) <= set(mod.CALIBRATED)
     for t in load_tire_catalogue().tires.values():
         assert t.k_ref_N_per_m.source and t.k_ref_N_per_m.provenance in PROVENANCES
 

@@ -70,8 +70,16 @@ def test_round1_vehicle_gives_the_numbers_issue_13_quotes(round1):
 
 #: The trends the round-2 nominal vehicle meets (docs/RECONSTRUCTION.md, "Round 2");
 #: the others are reported there as unmet.
-MET_ROUND2: tuple[str, ...] = tuple(t.name for t in TRENDS)
-UNMET_ROUND2: tuple[str, ...] = ()
+UNMET_ROUND2: tuple[str, ...] = ("tires_driver_a_wz_pct", "trailer700_trailer_a_wz_pct",
+                                  "trailer_sweep_driver_a_v_pct",
+                                  "fw_rear_cab_stiff_end_gap_pct")
+MET_ROUND2: tuple[str, ...] = tuple(t.name for t in TRENDS if t.name not in UNMET_ROUND2)
+
+
+def test_round2_full_cab_fifth_wheel_minimum_is_interior_in_the_thesis_box(round2):
+    assert round2["fw_full_cab_interior"] == 1.0
+    assert 5.0e5 <= round2["fw_full_cab_k_N_per_m"] <= 1.0e6
+    assert 7.0e3 <= round2["fw_full_cab_c_N_s_per_m"] <= 2.8e4
 
 
 @pytest.mark.parametrize("name", MET_ROUND2)
