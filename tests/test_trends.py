@@ -45,7 +45,7 @@ def test_tire_and_trailer_trends_equal_the_shipped_adjusted_configs(nominal, rou
 def test_fifth_wheel_surface_equals_the_sweep_tool(nominal):
     base = nominal.replace({"options.fifth_wheel": "suspension",
                             "options.cab_suspension": "full"})
-    k, c, av = fw_surface(nominal, n=5)
+    _, _, av = fw_surface(nominal, n=5)
     res = sweep(base, x=("suspension.fifth_wheel_k_N_per_m", np.linspace(*FW_K_RANGE, 5)),
                 y=("suspension.fifth_wheel_c_N_s_per_m", np.linspace(*FW_C_RANGE, 5)),
                 progress=False)
