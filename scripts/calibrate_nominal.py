@@ -91,7 +91,7 @@ LINKED: dict[str, tuple[str, float]] = {"geometry.b_a5_m": ("geometry.b_a4_m", 1
 PRIOR_WEIGHT = 0.05  # residual per unit of (normalised) distance from the estimate
 SMOOTH_MIN = 2e-3  # soft-minimum temperature of the surface trends (relative), fit only
 POINT_WEIGHT_WITH_TRENDS = 2.0  # point residuals weigh double in the joint fit (±0.01 firm)
-TREND_WEIGHT = 16.0  # residual per % (percentage point) outside a trend's interval
+TREND_WEIGHT = 64.0  # residual per % (percentage point) outside a trend's interval
 
 _EST_RE = re.compile(r"estimate ([-+0-9.eE]+)")
 
