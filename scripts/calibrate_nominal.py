@@ -89,6 +89,7 @@ LINKED: dict[str, tuple[str, float]] = {"geometry.b_a5_m": ("geometry.b_a4_m", 1
                                             ("suspension.axle4_c_N_s_per_m", 0.0),
                                         "mass.axle3_kg": ("mass.axle2_kg", 0.0)}
 PRIOR_WEIGHT = 0.05  # residual per unit of (normalised) distance from the estimate
+TREND_MARGIN = 0.1  # fit the trends 0.1 point inside their intervals (land inside, not on)
 SMOOTH_MIN = 2e-3  # soft-minimum temperature of the surface trends (relative), fit only
 POINT_WEIGHT_WITH_TRENDS = 2.0  # point residuals weigh double in the joint fit (±0.01 firm)
 TREND_WEIGHT = 64.0  # residual per % (percentage point) outside a trend's interval
@@ -200,11 +201,21 @@ def metric_vector(cfgs: list[VehicleConfig]) -> np.ndarray:
     return np.stack([r.driver_a_wz, r.driver_a_wx, r.driver_a_v, r.trailer_a_wz], axis=1)
 
 
-def trend_residuals(cfg: VehicleConfig, smooth: float = 0.0) -> np.ndarray:
+def trend_residuals(cfg: VehicleConfig, smooth: float = 0.0, margin: float = 0.0
+                    ) -> np.ndarray:
     """Distance (percentage points) of each trend of :data:`TRENDS` outside its interval
-    (``smooth``: soft grid minima, see :func:`ride_env.studies.trends.trend_values`)."""
+    (``smooth``: soft grid minima, see :func:`ride_env.studies.trends.trend_values`;
+    ``margin``: the interval shrunk by this many points at each end where it is wider than
+    twice the margin, so that a fit lands inside rather than on the edge)."""
     t = trend_values(cfg, smooth=smooth)
-    return np.array([tr.residual(t[tr.name]) for tr in TRENDS])
+    out = []
+    for tr in TRENDS:
+        lo, hi = tr.lo, tr.hi
+        if hi - lo > 2.0 * margin:
+            lo, hi = lo + margin, hi - margin
+        v = t[tr.name]
+        out.append(max(lo - v, 0.0) + max(v - hi, 0.0))
+    return np.array(out)
 
 
 def fit(cfg: VehicleConfig, keys: tuple[str, ...] = CALIBRATED, trends: bool = True,
@@ -244,7 +255,8 @@ def fit(cfg: VehicleConfig, keys: tuple[str, ...] = CALIBRATED, trends: bool = T
     def residuals(u: np.ndarray) -> np.ndarray:
         c = cfg_at(u)
         m = metric_vector([c])[0]
-        tr = TREND_WEIGHT * trend_residuals(c, SMOOTH_MIN) if trends else np.zeros(0)
+        tr = (TREND_WEIGHT * trend_residuals(c, SMOOTH_MIN, TREND_MARGIN) if trends
+              else np.zeros(0))
         pw = POINT_WEIGHT_WITH_TRENDS if trends else 1.0
         return np.concatenate([pw * (m - tgt) / tol, tr, 2.0 * modal_residuals(c),
                                [10.0 * gross_weight_residual(c)], PRIOR_WEIGHT * (u - u0)])
