@@ -68,12 +68,8 @@ def test_round1_vehicle_gives_the_numbers_issue_13_quotes(round1):
     assert round1["fw_rear_cab_stiff_end_gap_pct"] == 0.0  # rear-only cab: stiff end best
 
 
-#: The trends the round-2 nominal vehicle meets (docs/RECONSTRUCTION.md, "Round 2");
-#: the others are reported there as unmet.
-UNMET_ROUND2: tuple[str, ...] = ("tires_driver_a_wz_pct", "trailer700_trailer_a_wz_pct",
-                                  "trailer_sweep_driver_a_v_pct",
-                                  "fw_rear_cab_stiff_end_gap_pct")
-MET_ROUND2: tuple[str, ...] = tuple(t.name for t in TRENDS if t.name not in UNMET_ROUND2)
+#: The trends the round-2 nominal vehicle meets (docs/RECONSTRUCTION.md, "Round 2"): all.
+MET_ROUND2: tuple[str, ...] = tuple(t.name for t in TRENDS)
 
 
 def test_round2_full_cab_fifth_wheel_minimum_is_interior_in_the_thesis_box(round2):
@@ -86,12 +82,6 @@ def test_round2_full_cab_fifth_wheel_minimum_is_interior_in_the_thesis_box(round
 def test_round2_nominal_meets_its_trend_targets(round2, name):
     t = next(t for t in TRENDS if t.name == name)
     assert t.met(round2[name]), f"{name} = {round2[name]:.3f} outside [{t.lo}, {t.hi}]"
-
-
-@pytest.mark.parametrize("name", UNMET_ROUND2)
-def test_round2_unmet_trends_are_documented_as_unmet(round2, name):
-    t = next(t for t in TRENDS if t.name == name)
-    assert not t.met(round2[name])  # if this fails the documentation is out of date
 
 
 def test_trend_residuals_and_intervals():
