@@ -1,9 +1,9 @@
-"""The oracle-imitation policy class (:mod:`agents.imitation`), in a module of its own.
+"""The oracle-imitation policy class (:mod:`ride_env_agents.imitation`), in a module of its own.
 
-``agents.policies`` builds shipped policies from their files and ``agents.imitation``
-trains them; both need the class, and neither may import the other at load time. The
-class derives from SB3's ``ActorCriticPolicy`` and is defined on first use, so importing
-this module imports neither torch nor SB3.
+``ride_env_agents.policies`` builds shipped policies from their files and
+``ride_env_agents.imitation`` trains them; both need the class, and neither may import the
+other at load time. The class derives from SB3's ``ActorCriticPolicy`` and is defined on
+first use, so importing this module imports neither torch nor SB3.
 """
 
 from __future__ import annotations
@@ -24,14 +24,16 @@ def force_policy_class() -> type:
     ``c = f̂ / Δ̇`` clipped to [c_min, c_max] (``Δ̇ = rate_w·x + rate_b`` from the
     normalised observation x, kept away from 0 by ``rate_eps``), as an action in
     [−1, 1]: the structure of the clipped (ISO) LQRs, ``c = c_nom − v/Δ̇``, with the
-    linear desired force replaced by a network. The buffers are set by
+    linear desired force replaced by a network. In residual mode the network's force is
+    weighted by the buffer ``alpha`` (a scalar, or one value per damper, so that a damper
+    whose stroke is the binding limit can keep more of its base law). The buffers are set by
     :func:`fit_policy` and saved with the weights.
     """
     global _FORCE_POLICY
     if _FORCE_POLICY is None:
         _FORCE_POLICY = _make_force_policy()
-        # pickled models of training runs name it agents.imitation.ForcePolicy
-        _FORCE_POLICY.__module__ = "agents.imitation"
+        # pickled models of training runs name it ride_env_agents.imitation.ForcePolicy
+        _FORCE_POLICY.__module__ = "ride_env_agents.imitation"
         _FORCE_POLICY.__qualname__ = "ForcePolicy"
     return _FORCE_POLICY
 
@@ -62,12 +64,24 @@ def _make_force_policy() -> type:
             #: residual mode (residual_scale > 0): the observation ends with the base
             #: law's action a_b = base_w·x + base_b; the desired force is the base's
             #: force c(a_b)·Δ̇ plus alpha × the network's, and the output is the
-            #: residual (a − a_b)/residual_scale that agents.residual adds back
+            #: residual (a − a_b)/residual_scale that ride_env_agents.residual adds back
             self.register_buffer("base_w", th.zeros(n_act, d))
             self.register_buffer("base_b", th.zeros(n_act))
-            self.register_buffer("alpha", th.tensor(1.0))
+            self.register_buffer("alpha", th.tensor(1.0))  # or one per damper
             self.register_buffer("residual_scale", th.tensor(0.0))
             self._obs: Any = None
+
+        def _load_from_state_dict(self, state_dict: Any, prefix: str, *args: Any,
+                                  **kwargs: Any) -> None:
+            # alpha is a scalar or one per damper (the share of the network's force
+            # chosen per damper): take the stored shape
+            a = state_dict.get(prefix + "alpha")
+            if a is not None and tuple(a.shape) != tuple(self.alpha.shape):
+                if tuple(a.shape) not in ((), (int(self.action_space.shape[0]),)):
+                    raise RuntimeError(f"alpha of shape {tuple(a.shape)}: must be a scalar "
+                                       f"or one per damper")
+                self.alpha = th.zeros_like(a)
+            super()._load_from_state_dict(state_dict, prefix, *args, **kwargs)
 
         def extract_features(self, obs: Any, features_extractor: Any = None) -> Any:
             self._obs = obs

@@ -1,22 +1,22 @@
 """Imitation of the clairvoyant oracle (behaviour cloning, BC).
 
-The oracle (:mod:`agents.oracle`) optimises every damper command of an episode with the
+The oracle (:mod:`ride_env_agents.oracle`) optimises every damper command of an episode with the
 whole road known. It is not a controller, but on **training** roads its commands are
 targets a causal (or preview) policy can be taught to reproduce from what it observes:
 
 1. :func:`imitation_scenarios`: training episodes (seeds below the validation seeds);
-   ``scripts/oracle_training_data.py`` runs :func:`agents.oracle.compute_oracle` on them.
+   ``scripts/oracle_training_data.py`` runs :func:`ride_env_agents.oracle.compute_oracle` on them.
 2. :func:`record_observations`: the oracle's commands are replayed through the
-   environment (:func:`agents.evaluation.rollout`, the real simulator, sensor noise off),
+   environment (:func:`ride_env_agents.evaluation.rollout`, the real simulator, sensor noise off),
    logging the observation the policy would see before each command (and, for a
    residual policy, the base law's action on that observation).
 3. :func:`build_model` + :func:`fit_policy`: an SB3 PPO ``MlpPolicy`` whose deterministic
    action is regressed on the oracle's command (torch, one thread), the observations
    normalised by a frozen ``VecNormalize`` whose statistics are the data's.
 4. :func:`save_policy`: a policy directory of the shipped, pickle-free format
-   (:mod:`agents.policies`: ``policy.json``, ``policy.safetensors``,
+   (:mod:`ride_env_agents.policies`: ``policy.json``, ``policy.safetensors``,
    ``vecnormalize.json``, with ``train_config.yaml`` and ``meta.json``), evaluated with
-   :func:`agents.policies.policy_spec` like any learned policy.
+   :func:`ride_env_agents.policies.policy_spec` like any learned policy.
 
 Loss. A semi-active command sets a damping coefficient c, and the damper force is
 c·Δ̇: where the stroke rate Δ̇ is small the command hardly matters, and laws that are
@@ -47,15 +47,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from agents.evaluation import ControllerSpec, Rollout, rollout
-from agents.force_policy import force_policy_class
-from agents.oracle import ReplayController
 from ride_env.envs.core import VALIDATION_SEED_BASE, RideBatch
 from ride_env.envs.tasks import RideTask, make_task
+from ride_env_agents.evaluation import ControllerSpec, Rollout, rollout
+from ride_env_agents.force_policy import force_policy_class
+from ride_env_agents.oracle import ReplayController
 
 __all__ = ["FitHistory", "ImitationData", "build_model", "fit_policy", "force_policy_class",
            "imitation_scenarios", "load_oracle_chunks", "rate_map", "record_observations",
-           "save_policy"]
+           "save_policy", "set_policy_alpha"]
 
 FloatArray = NDArray[np.float64]
 Scenarios = Sequence[tuple[int, Mapping[str, Any]]]
@@ -111,12 +111,13 @@ class ImitationData:
 
     Attributes:
         obs: (n_episodes, n_steps, obs_dim) float32, the observation before each command
-            (with the base action appended for a residual policy).
+            (with the base action appended for a residual policy, after the base's
+            severity estimate if the residual observes it).
         actions: (n_episodes, n_steps, n_act) float32, the commands (targets).
         base: (n_episodes, n_steps, n_act) float32 base-law actions, or None.
         weights: (n_episodes, n_steps, n_act) float32 force weights (module docstring):
             mean of Δ̇² over the command's physics samples, divided by its mean per damper.
-        rollout: the replay's :class:`~agents.evaluation.Rollout` (per-episode metrics).
+        rollout: the replay's :class:`~ride_env_agents.evaluation.Rollout` (per-episode metrics).
     """
 
     obs: NDArray[np.float32]
@@ -137,15 +138,17 @@ class _ObservationLogger:
 
     def __call__(self, obs: ArrayLike, config_index: ArrayLike | None = None) -> FloatArray:
         o = np.asarray(obs, dtype=np.float32)
-        self.obs_log.append(o.copy())
         if self.residual is not None:
-            self.base_log.append(self.residual.base_action(o, config_index))
+            b = self.residual.base_action(o, config_index)
+            self.base_log.append(b)
+            o = self.residual.augment(o, b)  # [o, (severity,) a_base]
+        self.obs_log.append(o.copy())
         return self.replay(obs, config_index)
 
     def reset(self, mask: ArrayLike | None = None) -> None:
         self.replay.reset(mask)
         if self.residual is not None:
-            self.residual.base.reset(mask)
+            self.residual.reset(mask)
 
 
 def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Scenarios, *,
@@ -158,7 +161,8 @@ def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Sce
         task: the policy's task (e.g. ``AllDampersPreview``: the same physics as the
             ``AllDampers`` oracle, with the preview observation).
         full_state, observation_version: the observation (as the env's).
-        residual: ``{family, params, scale}`` of a residual policy (:mod:`agents.residual`):
+        residual: ``{family, params, scale}`` of a residual policy
+            (:mod:`ride_env_agents.residual`):
             the base action on each observation is logged and appended to it.
     """
     obs_log: list[FloatArray] = []
@@ -168,7 +172,7 @@ def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Sce
     def build(core: RideBatch) -> _ObservationLogger:
         res = None
         if residual:
-            from agents.residual import ResidualAction
+            from ride_env_agents.residual import ResidualAction
 
             res = ResidualAction(core, residual)
         return _ObservationLogger(a, res, obs_log, base_log)
@@ -183,10 +187,8 @@ def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Sce
     w = (rate.reshape(n, n_samples // task.steps_per_action, task.steps_per_action, n_act)
          ** 2).mean(axis=2)
     w = (w / np.maximum(w.mean(axis=(0, 1), keepdims=True), 1e-12)).astype(np.float32)
-    obs = np.stack(obs_log, axis=1).astype(np.float32)
+    obs = np.stack(obs_log, axis=1).astype(np.float32)  # augmented by the residual
     base = np.stack(base_log, axis=1).astype(np.float32) if residual else None
-    if base is not None:
-        obs = np.concatenate([obs, base], axis=2)
     return ImitationData(obs, a[:, :obs.shape[1]], base, w, r)
 
 
@@ -195,8 +197,8 @@ def rate_map(task: RideTask | str, stroke: bool = False) -> FloatArray:
     version-1 full-state observation ``o`` (its velocity entries, un-scaled; the damper
     geometry averaged over the trailer loads, which the observation does not report);
     ``stroke``: the map of the stroke Δ (m) from the displacement entries instead."""
-    from agents.iso_lqr import ClippedISOLQR
     from ride_env.model import N_DOF
+    from ride_env_agents.iso_lqr import ClippedISOLQR
 
     task = make_task(task) if isinstance(task, str) else task
     core = RideBatch(make_task(task, full_state=True, observation_version=1), 1)
@@ -208,7 +210,7 @@ def rate_map(task: RideTask | str, stroke: bool = False) -> FloatArray:
     return G
 
 
-def __getattr__(name: str) -> Any:  # pickled models name agents.imitation.ForcePolicy
+def __getattr__(name: str) -> Any:  # pickled models name ride_env_agents.imitation.ForcePolicy
     if name == "ForcePolicy":
         return force_policy_class()
     raise AttributeError(name)
@@ -216,14 +218,14 @@ def __getattr__(name: str) -> Any:  # pickled models name agents.imitation.Force
 
 def build_model(config: Any, force: bool = False) -> tuple[Any, Any]:
     """An untrained SB3 model and a ``VecNormalize`` of a
-    :class:`~agents.train.TrainConfig` (its env, env_kwargs, residual, normalize,
+    :class:`~ride_env_agents.train.TrainConfig` (its env, env_kwargs, residual, normalize,
     policy_kwargs and hyperparams), on a one-member env (the model needs the spaces).
     ``force``: the :func:`force_policy_class` policy instead of ``config.policy``."""
     import torch
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.train import _algo_class, _sb3_kwargs, _wrap
     from ride_env.envs.sb3 import RideSB3VecEnv
+    from ride_env_agents.train import _algo_class, _sb3_kwargs, _wrap
 
     torch.set_num_threads(1)
     task = config.make_task()
@@ -249,7 +251,8 @@ class FitHistory:
     best_epoch: int
 
 
-def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, scale: float) -> Any:
+def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, _ow: Any,
+          scale: float) -> Any:
     import torch
 
     a_hat = base + scale * pred
@@ -261,16 +264,19 @@ def _loss(pred: Any, target: Any, base: Any, weight: Any, _sw: Any, scale: float
     return (weight * err * err + over * over).mean()
 
 
-def _force_loss(pred: Any, target: Any, side: Any, weight: Any, sw: Any, _scale: float
-                ) -> Any:
+def _force_loss(pred: Any, target: Any, side: Any, weight: Any, sw: Any, ow: Any,
+                _scale: float) -> Any:
     """Force-space loss: (f̂ − f*)² with f̂ = ``weight`` (a residual base's force) +
     ``pred``, one-sided (only f̂ short of f* on ``side``) where the target coefficient
-    is saturated (``side`` = ±1; 0: interior), times the sample weights ``sw``."""
+    is saturated (``side`` = ±1; 0: interior), times the sample weights ``sw``, and
+    times 1 + |ow| where f̂ is softer than f* (err·ow < 0; ``ow`` = k·sign(Δ̇) near an end
+    stop while the stroke moves outward, else 0: :func:`fit_policy`'s end_stop_weight)."""
     import torch
 
     err = pred + weight - target  # weight: the residual base's force (0 without)
     short = torch.relu(-side * err)
-    return (sw * torch.where(side == 0, err * err, short * short)).mean()
+    soft = 1.0 + torch.where(err * ow < 0, ow.abs(), torch.zeros_like(ow))
+    return (sw * soft * torch.where(side == 0, err * err, short * short)).mean()
 
 
 def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike, *,
@@ -279,6 +285,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
                batch_size: int = 1024, learning_rate: float = 1e-3,
                holdout_episodes: int = 0, seed: int = 0,
                task: RideTask | str | None = None, stroke_weight: float = 0.0,
+               end_stop_weight: float = 0.0, end_stop_from: float = 0.7,
                log: Callable[[str], None] | None = None) -> FitHistory:
     """Regress the deterministic action of ``model``'s policy on ``target``.
 
@@ -301,6 +308,11 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
             ``base``, the network learns the force beyond the base action's.
         stroke_weight: force policies only: sample weight 1 + k·(|Δ|/limit)² per damper
             (Δ its stroke), so that the oracle's behaviour near the end stops counts more.
+        end_stop_weight, end_stop_from: force policies only: a one-sided weight near the
+            end stops: where |Δ| is beyond ``end_stop_from`` × the usable stroke and moving
+            outward (Δ·Δ̇ > 0), a force softer than the oracle's (less dissipation, more
+            stroke) costs 1 + ``end_stop_weight`` times as much as a stiffer one, so that
+            the clone's errors there spend no stroke.
     """
     import torch
 
@@ -326,6 +338,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
 
 
     sw = np.ones_like(t)  # sample weights of the force loss
+    ow = np.zeros_like(t)  # one-sided end-stop weights (signed by the stroke rate)
     pol = model.policy
     force = isinstance(pol, force_policy_class())
     loss_fn = _loss
@@ -371,6 +384,11 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
             u = np.abs(o.astype(np.float64) @ S.T) / lim
             sw = (1.0 + stroke_weight * u * u).astype(np.float32)
         sgn = np.sign(rate)
+        if end_stop_weight > 0.0:
+            lim = np.array([d.stroke_limit_m for d in task.dampers])
+            stroke = o.astype(np.float64) @ S.T  # m
+            out_ = (np.abs(stroke) > end_stop_from * lim) & (stroke * rate > 0)
+            ow = (float(end_stop_weight) * out_ * sgn).astype(np.float32)
         side = np.where(t >= _SATURATED, sgn, np.where(t <= -_SATURATED, -sgn, 0.0))
         t = f_star.astype(np.float32)  # the targets become forces
         b = side.astype(np.float32)    # ... and "base" the saturation side
@@ -379,9 +397,9 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
     def tensors(sl: slice) -> tuple[Any, ...]:
         x = vecnormalize.normalize_obs(o[sl].reshape(-1, o.shape[2])).astype(np.float32)
         return (torch.as_tensor(x), *(torch.as_tensor(v[sl].reshape(-1, t.shape[2]))
-                                      for v in (t, b, w, sw)))
+                                      for v in (t, b, w, sw, ow)))
 
-    x_tr, y_tr, b_tr, w_tr, sw_tr = tensors(slice(0, n_tr))
+    x_tr, y_tr, b_tr, w_tr, sw_tr, ow_tr = tensors(slice(0, n_tr))
     val = tensors(slice(n_tr, n_ep)) if holdout_episodes else None
     pol.set_training_mode(True)
 
@@ -406,7 +424,7 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
         for i in range(0, x_tr.shape[0], int(batch_size)):
             idx = perm[i:i + int(batch_size)]
             loss = loss_fn(actor(x_tr[idx]), y_tr[idx], b_tr[idx], w_tr[idx], sw_tr[idx],
-                           scale)
+                           ow_tr[idx], scale)
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -431,11 +449,11 @@ def fit_policy(model: Any, vecnormalize: Any, obs: ArrayLike, target: ArrayLike,
 def save_policy(out_dir: str | Path, model: Any, vecnormalize: Any, config: Any,
                 meta: Mapping[str, Any] | None = None) -> Path:
     """Write a policy directory (``policy.json``, ``policy.safetensors``,
-    ``vecnormalize.json``: :mod:`agents.policies`' format, nothing pickled; with
-    ``train_config.yaml`` and ``meta.json``) that :func:`agents.policies.policy_spec`
+    ``vecnormalize.json``: :mod:`ride_env_agents.policies`' format, nothing pickled; with
+    ``train_config.yaml`` and ``meta.json``) that :func:`ride_env_agents.policies.policy_spec`
     loads. Call it again after changing the policy (e.g. its ``alpha``)."""
-    from agents.policies import save_policy_files
     from ride_env._io import atomic_write_json, atomic_write_text
+    from ride_env_agents.policies import save_policy_files
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -445,3 +463,25 @@ def save_policy(out_dir: str | Path, model: Any, vecnormalize: Any, config: Any,
     if meta is not None or not (out / "meta.json").exists():
         atomic_write_json(out / "meta.json", dict(meta or {}))
     return out
+
+
+def set_policy_alpha(policy_dir: str | Path, alpha: float | Sequence[float]) -> None:
+    """Replace the ``alpha`` of a saved force policy (``policy.safetensors``; a scalar or
+    one value per damper: the share of the network's force added to the residual base's),
+    written atomically; refits nothing."""
+    import torch
+    from safetensors.torch import load_file, save_file
+
+    wf = Path(policy_dir) / "policy.safetensors"
+    state = load_file(wf, device="cpu")
+    if "alpha" not in state:
+        raise ValueError(f"{wf}: no 'alpha' tensor (not a force policy)")
+    a = torch.as_tensor(alpha, dtype=state["alpha"].dtype)
+    n_act = state["c_min"].shape[0]
+    if a.ndim > 1 or (a.ndim == 1 and a.shape[0] != n_act) or not torch.isfinite(a).all():
+        raise ValueError(f"alpha={alpha!r}: a finite number or {n_act} of them (one per "
+                         f"damper)")
+    state["alpha"] = a
+    tmp = wf.with_name(wf.name + ".tmp")
+    save_file(state, str(tmp))
+    tmp.replace(wf)

@@ -1,7 +1,8 @@
 # FROZEN: the round-1 reconstruction of the thesis's nominal vehicle (issue 13): the
 # configs/vehicle/nominal.yaml of commit 361ec98 except this header, the name, the
-# description and the two full-cab spring keys (added with their then values, so the
-# physics is bit-identical). The Gymnasium tasks (-v0/-v1), the tuned baselines, the cached
+# description, the two full-cab spring keys (added with their then values, so the ride
+# physics is bit-identical) and the roll key fifth_wheel_spring_spacing_m (added later to
+# the roll model, the nominal's value; the ride model does not use it). The Gymnasium tasks (-v0/-v1), the tuned baselines, the cached
 # clairvoyant oracle, the shipped policies and every number of docs/BENCHMARKS.md and
 # docs/benchmark/ are defined on this vehicle; changed dynamics need a new env version
 # (Gymnasium's rule), so do not edit it. The thesis reconstruction continues in
@@ -143,3 +144,4 @@ rollover:
   axle5_wheel_centre_height_m: {value: 0.52, unit: "m", provenance: estimated, range: [0.49, 0.55], source: "as axle 4"}
   axle5_aux_roll_N_m_per_rad: {value: 600000.0, unit: "N m/rad", provenance: estimated, range: [250000.0, 1200000.0], source: "as axle 4"}
   axle5_lash_deg: {value: 4.0, unit: "deg", provenance: estimated, range: [2.0, 8.0], source: "as axle 4"}
+  fifth_wheel_spring_spacing_m: {value: 0.9, unit: "m", provenance: estimated, range: [0.6, 1.1], source: "fifth-wheel suspension (used only when options.fifth_wheel = suspension): two springs under the plate at about its width (36 in plates); no public dimension of a fifth-wheel suspension was found, the thesis gives only its vertical kfw and cfw"}

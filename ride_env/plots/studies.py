@@ -27,6 +27,7 @@ _SHADES: tuple[tuple[str, str, str], ...] = (
     ("load", "////", "axle-group load over the legal limit"),
     ("ride_height_change", "\\\\\\\\", "ride height change over its limit"),
     ("stroke_rms", "xx", "fifth-wheel stroke RMS over its limit"),
+    ("rollover", "..", "rollover threshold below its minimum"),
 )
 _SHADE_RGBA = (0.35, 0.35, 0.35, 0.30)
 
@@ -64,12 +65,24 @@ def axis_display(info: KeyInfo) -> tuple[float, str]:
 
 def length_display(values_m: Any) -> tuple[float, str]:
     """Display factor and unit for lengths in metres: mm, µm or nm by magnitude."""
-    peak = float(np.max(np.abs(values_m))) if np.size(values_m) else 0.0
+    finite = np.abs(np.asarray(values_m, dtype=float))
+    finite = finite[np.isfinite(finite)]
+    peak = float(np.max(finite)) if finite.size else 0.0
     if peak >= 1e-3 or peak == 0.0:
         return 1e3, "mm"
     if peak >= 1e-6:
         return 1e6, "µm"
     return 1e9, "nm"
+
+
+def _no_stroke(ax: Any) -> None:
+    """The stroke panel of a study whose fifth wheel is rigid everywhere."""
+    ax.set_title("fifth-wheel stroke")
+    ax.text(0.5, 0.5, "rigid fifth wheel: no stroke\n(its penalty spring's deflection is a\n"
+            "constraint artefact, left out)", ha="center", va="center",
+            transform=ax.transAxes, fontsize=9)
+    ax.set_xticks([])
+    ax.set_yticks([])
 
 
 def _coords(axis: Axis) -> tuple[np.ndarray, str, float]:
@@ -246,7 +259,8 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
 
     2-D sweeps: ``heatmaps.png`` (driver a_v, trailer a_wz, fifth-wheel stroke RMS,
     largest ride height change), ``J_weightings.png`` (J at each K1 of ``weightings``),
-    ``surfaces.png`` (driver a_v, trailer a_wz and J as 3-D surfaces). 1-D sweeps:
+    ``surfaces.png`` (driver a_v, trailer a_wz and J as 3-D surfaces), ``rollover.png`` when
+    the sweep computed the rollover threshold. 1-D sweeps:
     ``curves.png``. ``prefix`` is prepended to the file names; ``compact`` writes
     palette PNGs (smaller files, for the repository's docs).
     """
@@ -260,22 +274,28 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
     head = f"{title}: " if title else ""
     sub = f"{res.method}; J = 1 at {res.reference['config']}"
 
-    # --- heat maps of the metrics
-    sf, su = length_display(res.fifth_wheel_stroke_rms_m)
+    # --- heat maps of the metrics (no stroke where the fifth wheel is rigid: there the
+    # "stroke" is the joint's penalty spring, a constraint artefact)
+    stroke = np.where(res.fifth_wheel_rigid, np.nan, res.fifth_wheel_stroke_rms_m)
+    sf, su = length_display(stroke)
     rf, ru = length_display(res.max_abs_ride_height_change_m)
     fig, axes = new_figure(2, 2, figsize=(11, 8.6))
     panels = (
         (res.driver_a_v, A_V.title, A_V.description, None),
         (res.trailer_a_wz, TRAILER_A_WZ.title, TRAILER_A_WZ.description, None),
-        (res.fifth_wheel_stroke_rms_m * sf, f"fifth-wheel stroke RMS ({su})",
-         "fifth-wheel stroke RMS", None),
+        (stroke * sf, f"fifth-wheel stroke RMS ({su})",
+         "fifth-wheel stroke RMS" + (" (blank: rigid fifth wheel)"
+                                     if res.fifth_wheel_rigid.any() else ""), None),
         (res.max_abs_ride_height_change_m * rf, f"max |ride height change| ({ru})",
          "largest static ride height change vs base", None),
     )
     handles: list[Any] = []
     best = res.best()
     for ax, (Z, zl, t, lev) in zip(axes.flat, panels, strict=True):
-        handles += _heatmap(ax, fig, res, Z, zl, t, contour_levels=lev)
+        if np.isnan(Z).all():
+            _no_stroke(ax)
+            continue
+        handles += _heatmap(ax, fig, res, np.ma.masked_invalid(Z), zl, t, contour_levels=lev)
     fig.suptitle(f"{head}ride metrics ({sub})", fontsize=10)
     fig.tight_layout(rect=(0, 0.05, 1, 0.97))
     _legend(fig, handles)
@@ -284,7 +304,26 @@ def plot_sweep(res: SweepResult, out_dir: str | Path, title: str = "",
     written.append(_sidecar(path, res, {
         A_V.study_key: res.driver_a_v.tolist(), TRAILER_A_WZ.study_key: res.trailer_a_wz.tolist(),
         "fifth_wheel_stroke_rms_m": res.fifth_wheel_stroke_rms_m.tolist(),
+        "fifth_wheel_rigid": res.fifth_wheel_rigid.tolist(),
         "max_abs_ride_height_change_m": res.max_abs_ride_height_change_m.tolist()}))
+
+    # --- the rollover threshold, when the sweep computed it
+    if res.has_rollover:
+        fig, axes = new_figure(1, 1, figsize=(6.2, 4.9), squeeze=False)
+        lim = res.constraints.min_rollover_g
+        handles = _heatmap(axes[0, 0], fig, res, res.rollover_threshold_g,
+                           "rollover threshold (g)",
+                           "steady-cornering rollover threshold"
+                           + (f" (minimum {lim:g} g)" if lim is not None else ""),
+                           contour_levels=None if lim is None else [lim])
+        fig.suptitle(f"{head}rollover threshold (ride_env.rollover)", fontsize=10)
+        fig.tight_layout(rect=(0, 0.08, 1, 0.96))
+        _legend(fig, handles)
+        path = out / f"{prefix}rollover.png"
+        written.append(_save(fig, path, dpi, compact))
+        written.append(_sidecar(path, res, {
+            "rollover_threshold_g": res.rollover_threshold_g.tolist()},
+            min_rollover_g=lim))
 
     # --- J at the weightings
     ws = list(weightings)[:4]
@@ -400,10 +439,15 @@ def _plot_1d(res: SweepResult, out: Path, title: str, weightings: Sequence[float
             a[2].plot([xc[b["index"][1]]], [b["J"]], "k*", ms=9)
     a[2].set_ylabel("J")
     a[2].set_title("J (★: best within constraints)")
-    sf, su = length_display(res.fifth_wheel_stroke_rms_m)
-    a[3].plot(xc, res.fifth_wheel_stroke_rms_m[0] * sf, "-o", ms=3)
-    a[3].set_ylabel(f"fifth-wheel stroke RMS ({su})")
-    a[3].set_title("fifth-wheel stroke")
+    stroke = np.where(res.fifth_wheel_rigid, np.nan, res.fifth_wheel_stroke_rms_m)[0]
+    if np.isnan(stroke).all():
+        _no_stroke(a[3])
+    else:
+        sf, su = length_display(stroke)
+        a[3].plot(xc, stroke * sf, "-o", ms=3)
+        a[3].set_ylabel(f"fifth-wheel stroke RMS ({su})")
+        a[3].set_title("fifth-wheel stroke" + (" (gaps: rigid fifth wheel)"
+                                               if np.isnan(stroke).any() else ""))
     for k in range(5):
         a[4].plot(xc, res.ride_height_change_m[0, :, k] * 1e3, label=f"axle {k + 1}")
     lim = res.constraints.max_ride_height_change_m
@@ -453,6 +497,7 @@ def _plot_1d(res: SweepResult, out: Path, title: str, weightings: Sequence[float
            for m in (A_V, A_WZ, A_WX, TRAILER_A_WZ)},
         "J_by_K1": {f"{k1:g}": res.j(k1)[0].tolist() for k1 in weightings},
         "fifth_wheel_stroke_rms_m": res.fifth_wheel_stroke_rms_m[0].tolist(),
+        "fifth_wheel_rigid": res.fifth_wheel_rigid[0].tolist(),
         "ride_height_change_m": res.ride_height_change_m[0].tolist(),
         "group_load_lb": {g: v[0].tolist() for g, v in res.group_load_lb.items()}}))
     return written
