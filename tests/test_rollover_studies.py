@@ -79,7 +79,10 @@ def test_sweep_plot_of_the_threshold(tmp_path):
     written = plot_sweep(res, tmp_path, compact=True)
     assert tmp_path / "rollover.png" in written
     d = json.loads((tmp_path / "rollover.json").read_text())
-    np.testing.assert_allclose(d["panels"]["rollover_threshold_g"], res.rollover_threshold_g)
+    # the sidecar holds 7 significant digits (ride_env.plots.studies._round): up to 5e-7
+    # relative for a value near 0.1 g, 1.2e-7 near 0.42 g
+    np.testing.assert_allclose(d["panels"]["rollover_threshold_g"], res.rollover_threshold_g,
+                               rtol=6e-7)
     assert d["min_rollover_g"] == 0.4195
     assert d["masks"]["rollover"] == (res.rollover_threshold_g < 0.4195 * (1 - 1e-6)).tolist()
     plain = sweep("nominal", x=("suspension.axle1_k_N_per_m", [4.1e5, 7.5e5]),
