@@ -220,6 +220,9 @@ def P(unit: str, lo: float | None = 0.0, lo_open: bool = True, hi: float | None 
 
 # --------------------------------------------------------------------------- schema
 
+#: Allowed numbers of bending modes per frame (``frames.n_modes``).
+MODE_COUNTS = (1, 2, 3, 4)
+
 
 @dataclass(frozen=True)
 class Options:
@@ -330,10 +333,14 @@ class Suspension:
 
 @dataclass(frozen=True)
 class CabMounts:
-    """Cab mount springs and dampers for each cab-suspension option."""
+    """Cab mount springs and dampers for each cab-suspension option (the thesis's Table
+    C.4 gives each configuration its own; ``front_k``/``rear_k`` serve the front-only and
+    rear-only configurations, ``full_front_k``/``full_rear_k`` the full one)."""
 
     front_k_N_per_m: Param = P("N/m")
     rear_k_N_per_m: Param = P("N/m")
+    full_front_k_N_per_m: Param = P("N/m")
+    full_rear_k_N_per_m: Param = P("N/m")
     front_only_front_c_N_s_per_m: Param = P("N s/m", lo_open=False)
     rear_only_rear_c_N_s_per_m: Param = P("N s/m", lo_open=False)
     full_front_c_N_s_per_m: Param = P("N s/m", lo_open=False)
@@ -343,11 +350,14 @@ class CabMounts:
 
 @dataclass(frozen=True)
 class Frames:
-    """Bare-frame beaming frequencies (Hz) and structural damping ratio."""
+    """Bare-frame beaming frequencies (Hz), structural damping ratio and the number of
+    bending modes per frame (``n_modes``: 1 = the thesis; 2 … 4 add the higher
+    free-free / pinned-free modes, appended after the 15 thesis coordinates)."""
 
     tractor_beaming_hz: Param = P("Hz")
     trailer_beaming_hz: Param = P("Hz")
     frame_damping_ratio: Param = P("1", lo=0.0, lo_open=False, hi=1.0)
+    n_modes: int = 1
 
 
 @dataclass(frozen=True)
@@ -605,6 +615,9 @@ def _validate_vehicle(cfg: VehicleConfig, catalogue: TireCatalogue) -> None:
         if spec.per_axle not in (1, 2, 4):
             raise ConfigError(f"tires.{group}.per_axle: {spec.per_axle!r} is not allowed; "
                               "allowed: 1, 2, 4")
+    if cfg.frames.n_modes not in MODE_COUNTS:
+        raise ConfigError(f"frames.n_modes: {cfg.frames.n_modes!r} is not allowed; allowed: "
+                          f"{', '.join(map(str, MODE_COUNTS))} (1 = the thesis's first mode)")
     names = road_mod.ROAD_NAMES
     if cfg.operating.road.lower() not in names:
         raise ConfigError(f"operating.road: {cfg.operating.road!r} is not allowed; allowed: "
@@ -800,6 +813,21 @@ def _load_raw(name_or_path: str | Path, depth: int = 0) -> dict[str, Any]:
                     warnings.warn(f"{path}: rollover section without {', '.join(missing)}; "
                                   "using the nominal vehicle's value", stacklevel=3)
                     raw["rollover"] = {**raw["rollover"], **{k: ref[k] for k in missing}}
+        cm = raw.get("cab_mounts")
+        if isinstance(cm, dict) and not {"full_front_k_N_per_m", "full_rear_k_N_per_m"} & set(cm):
+            # a vehicle file written before the full cab had its own springs (issue 13):
+            # the full cab uses the front-only and rear-only springs, as it did then
+            import warnings
+
+            warnings.warn(f"{path}: no cab_mounts.full_front_k_N_per_m / full_rear_k_N_per_m; "
+                          "the full cab uses front_k_N_per_m and rear_k_N_per_m", stacklevel=3)
+            for side in ("front", "rear"):
+                src = cm.get(f"{side}_k_N_per_m")
+                if isinstance(src, dict):
+                    cm[f"full_{side}_k_N_per_m"] = {
+                        **src, "provenance": "inferred",
+                        "source": f"equal to cab_mounts.{side}_k_N_per_m (file predates the "
+                                  "full cab's own springs)"}
         return raw
     extra = set(raw) - {"base", "name", "description", "overrides"}
     if extra:
