@@ -466,11 +466,19 @@ def history(study: Any) -> dict[str, Any]:
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                importances = {k: float(v) for k, v in
-                               optuna.importance.get_param_importances(study).items()}
+                importances = {k: float(v) for k, v in optuna.importance.get_param_importances(
+                    study, evaluator=_importance_evaluator()).items()}
         except (ValueError, RuntimeError, ZeroDivisionError):
             importances = None
     return {"trials": rows, "param_importances": importances}
+
+
+def _importance_evaluator() -> Any:
+    """PED-ANOVA, Optuna 5's default parameter importance; it needs no scikit-learn (Optuna
+    4's default, fANOVA, does, and fails without it)."""
+    from optuna.importance import PedAnovaImportanceEvaluator
+
+    return PedAnovaImportanceEvaluator()
 
 
 def _plots(study: Any, out: Path) -> list[str]:
@@ -488,12 +496,8 @@ def _plots(study: Any, out: Path) -> list[str]:
         return files
     import functools
 
-    from optuna.importance import PedAnovaImportanceEvaluator
-
-    # PED-ANOVA: Optuna 5's default importance, needs no scikit-learn (Optuna 4's default,
-    # fANOVA, does and fails without it)
     importances = functools.partial(ovm.plot_param_importances,
-                                    evaluator=PedAnovaImportanceEvaluator())
+                                    evaluator=_importance_evaluator())
     for name, fn in (("optimization_history.png", ovm.plot_optimization_history),
                      ("param_importances.png", importances)):
         try:
