@@ -406,3 +406,23 @@ def test_the_progress_total_is_the_steps_sb3_really_makes(tmp_path):
     T.train(cfg, tmp_path / "run", progress=False)
     assert json.loads((tmp_path / "run" / "evaluations.json").read_text())["steps"] == [384]
     assert planned_steps(tiny("sac", timesteps=301)) == 302  # whole steps of both envs
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+def test_the_checked_arguments_are_sb3s_own(algo):
+    """Every hyperparameter and policy_kwargs key a training config may set is a parameter
+    of SB3's own constructor (read from SB3 here), so the checks cannot drift from SB3;
+    TD3's ``action_noise_std`` is ride-env's, turned into SB3's ``action_noise``."""
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.policies import ActorCriticPolicy
+    from stable_baselines3.sac.policies import SACPolicy
+    from stable_baselines3.td3.policies import TD3Policy
+
+    from ride_env_agents.train.checks import HYPERPARAMS, POLICY_KWARGS
+
+    cls, policy = {"ppo": (sb3.PPO, ActorCriticPolicy), "sac": (sb3.SAC, SACPolicy),
+                   "td3": (sb3.TD3, TD3Policy)}[algo]
+    own = set(inspect.signature(cls.__init__).parameters)
+    translated = {"action_noise_std": "action_noise"} if algo == "td3" else {}
+    assert {translated.get(k, k) for k in HYPERPARAMS[algo]} <= own
+    assert set(POLICY_KWARGS[algo]) <= set(inspect.signature(policy.__init__).parameters)
