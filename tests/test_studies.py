@@ -472,3 +472,16 @@ def test_cli_reference_option(capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["reference"]["config"] == "nominal"
     assert d["base"]["J"] != pytest.approx(1.0)
+
+
+def test_a_lifted_wheel_at_rest_is_always_infeasible(nominal):
+    """A very soft fifth wheel under the loaded trailer: the linear static state lifts an
+    axle (a negative load); with no constraint asked for, that point is still infeasible."""
+    fw = nominal.replace({"options.fifth_wheel": "suspension"})
+    res = sweep(fw, x="suspension.fifth_wheel_k_N_per_m=2e4:8e5:4",
+                constraints=Constraints(load_limits=None))
+    lifted = res.points.axle_load_lb.min(axis=1) < 0.0
+    assert lifted.tolist() == [True, False, False, False]
+    np.testing.assert_array_equal(res.violation_mask("axle_lift")[0], lifted)
+    np.testing.assert_array_equal(res.feasible[0], ~lifted)
+    assert res.point(0, 0)["violated"] == ["axle_lift"]

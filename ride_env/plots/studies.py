@@ -28,6 +28,7 @@ _SHADES: tuple[tuple[str, str, str], ...] = (
     ("ride_height_change", "\\\\\\\\", "ride height change over its limit"),
     ("stroke_rms", "xx", "fifth-wheel stroke RMS over its limit"),
     ("rollover", "..", "rollover threshold below its minimum"),
+    ("axle_lift", "++", "a wheel lifted at rest (negative static axle load)"),
 )
 _SHADE_RGBA = (0.35, 0.35, 0.35, 0.30)
 

@@ -34,7 +34,13 @@ from ride_env.analysis import METHODS, ride_metrics
 from ride_env.config import ConfigError, VehicleConfig
 from ride_env.metrics import A_V, ISO_METRICS, SIM_KEYS, TRAILER_A_WZ
 from ride_env.model import assemble, build_model, resolve
-from ride_env.static import LOAD_LIMITS_LB, StaticResult, ride_height_change, static_analysis
+from ride_env.static import (
+    LOAD_LIMITS_LB,
+    StaticResult,
+    check_equilibrium,
+    ride_height_change,
+    static_analysis,
+)
 
 __all__ = [
     "FEASIBILITY_TOL",
@@ -630,6 +636,9 @@ class Evaluator:
             assert rollover_g is not None
             value["rollover"] = rollover_g
             slack["rollover"] = rollover_g - c.min_rollover_g
+        # always on: a linear static state with a lifted wheel (a negative axle load) is no
+        # vehicle, whatever else is constrained (slack: the smallest axle load, N)
+        value["axle_lift"] = slack["axle_lift"] = st.axle_load_N.min(axis=1)
         return PointMetrics(
             driver_a_wz=rm.driver_a_wz, driver_a_wx=rm.driver_a_wx, driver_a_v=rm.driver_a_v,
             trailer_a_wz=rm.trailer_a_wz, fifth_wheel_stroke_rms_m=rm.fifth_wheel_stroke_rms_m,
@@ -655,6 +664,10 @@ class Evaluator:
         # (a 50 kN/m fifth wheel under a loaded trailer); its ride-height change (metres)
         # violates the ride-height constraint, so the point is reported as infeasible
         st = static_analysis(model, check=False)
+        loads = st.axle_load_N
+        if not (np.isfinite(loads).all() and np.allclose(loads.sum(axis=1), st.gross_weight_N,
+                                                        rtol=1e-6, atol=0.0)):
+            check_equilibrium(st, tuple(model.names), params=model.params)  # raises, naming it
         self.n_evaluated += len(cfgs)
         return self._metrics(rm, st, self._rollover(cfgs, st))
 

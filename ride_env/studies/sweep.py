@@ -209,8 +209,8 @@ class SweepResult:
 
     def violation_mask(self, kind: str) -> np.ndarray:
         """True where constraints of one kind are violated: ``load`` (any axle group),
-        ``ride_height_change``, ``stroke_rms`` or ``rollover``; all False when not
-        constrained."""
+        ``ride_height_change``, ``stroke_rms``, ``rollover`` or ``axle_lift`` (a negative
+        static axle load: always checked); all False when not constrained."""
         mask = np.zeros(self.shape, dtype=bool)
         for k in self.points.slack:
             if k == kind or (kind == "load" and k.startswith("load_")):
