@@ -172,19 +172,23 @@ def _assert_close(got, want, names, rel=1e-9):
     assert not bad, bad
 
 
-# numpy; numba by configuration groups (BLAS products, compiled recursion); numba member by
-# member in one call (small batches)
-PATHS = [("numpy", None), ("numba", 0), ("numba", 64)]
+# numpy; numba in chunks of each group's members (BLAS products, compiled recursion and
+# cascades; chunks of 64, or of 1 and 2 members: several chunks per group, a partial last
+# one); numba member by member in one call (small batches)
+PATHS = [("numpy", None, None), ("numba", 0, None), ("numba", 0, 1), ("numba", 0, 2),
+         ("numba", 64, None)]
 
 
-@pytest.mark.parametrize(("backend", "fused_max"), PATHS)
+@pytest.mark.parametrize(("backend", "fused_max", "chunk"), PATHS)
 @pytest.mark.parametrize("nd", [0, 1, 4])
 @pytest.mark.parametrize(("groups", "per_step"), [((0,), False), ((1, 0, 1), True),
                                                   ((0, 0, 1, 1), False)])
-def test_engine_equals_the_step_by_step_reference(model, backend, fused_max, nd, groups,
-                                                  per_step, monkeypatch):
+def test_engine_equals_the_step_by_step_reference(model, backend, fused_max, chunk, nd,
+                                                  groups, per_step, monkeypatch):
     if fused_max is not None:
         monkeypatch.setattr(engine, "FUSED_MAX_BATCH", fused_max)
+    if chunk is not None:
+        monkeypatch.setattr(engine, "CHUNK_MEMBERS", chunk)
     blocks = (10, 1, 7, 33, 10, 10) if not per_step else (10, 23, 5)
     sim, refs, got, want, names = _run_pair(model, nd, backend, groups, per_step, blocks,
                                             chunk=16 if per_step else None)
@@ -204,12 +208,15 @@ def test_engine_equals_the_step_by_step_reference(model, backend, fused_max, nd,
         assert rms["driver_a_v"][b] == pytest.approx(np.hypot(wz, wx), rel=1e-9)
 
 
-@pytest.mark.parametrize(("backend", "fused_max"), PATHS)
-def test_advance_last_sample_equals_the_recorded_block(model, backend, fused_max, monkeypatch):
+@pytest.mark.parametrize(("backend", "fused_max", "chunk"), PATHS)
+def test_advance_last_sample_equals_the_recorded_block(model, backend, fused_max, chunk,
+                                                       monkeypatch):
     """The environments' lean path (outputs at the last sample only) and the recording
     path give the same numbers; strokes and rates come from the force recursion."""
     if fused_max is not None:
         monkeypatch.setattr(engine, "FUSED_MAX_BATCH", fused_max)
+    if chunk is not None:
+        monkeypatch.setattr(engine, "CHUNK_MEMBERS", chunk)
     dampers = DAMPERS[4]
     outs = ["driver_vertical_acc", "seat_stroke", "fifth_wheel_stroke_rate", "zt_acc"]
     road = random_road(model.select([0]), "iso_d", 2.0, DT, np.random.default_rng(1),

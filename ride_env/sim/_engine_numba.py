@@ -352,3 +352,139 @@ def road_window(axle, n_t, k0, out):  # pragma: no cover - compiled
             k += 1
             if k == period:
                 k = 0
+
+
+@numba.njit(cache=True, error_model="numpy")
+def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, order, starts,
+                   x, c, cmds, U, sos, z, sum_sq, m, n_iso, n_out, n_s,
+                   chunk):  # pragma: no cover - compiled
+    """A whole block of a batch in one call, the members of each configuration group in
+    chunks of at most ``chunk`` (members last inside a chunk, so the recursion and the
+    cascades run across members and a chunk's data stays in cache between the stages).
+
+    Per chunk: the inputs ``[x_0, U]`` gathered, part 1 by BLAS (``M1T @ Vᵀ``),
+    :func:`recursion`, part 3 by BLAS with ``M3T`` (the plan's part-3 map without the rows
+    of the sample forces ``h``, whose only effect is ``Of h_i`` on the outputs of their own
+    sample: added here with ``ofw`` (G, n_iso, nd) for the weighted signals' inputs and
+    ``ofy`` (G, n_out, nd) for the recorded outputs), then the cascades (sosfilt's
+    arithmetic, the operations of :func:`_cascade_one` member by member) and the results
+    scattered to the members.
+
+    order (n,) the members sorted by group, group g being ``order[starts[g]:starts[g+1]]``;
+    x (n, 30), c (n, nd), z (n_iso, n_sections, n, 2), sum_sq (n, n_iso) updated; cmds
+    (mc, n, nd); U (n, 5 (m + 2)). Returns w (n, n_iso, m), y (n, n_out, n_s), and Δ,
+    vel, c at the samples (n, nd, m). Only for dominant plans, as :func:`recursion`.
+    """
+    n, ns = x.shape
+    nd = c.shape[1]
+    nu = U.shape[1]
+    n_in = ns + nu
+    r3 = n_in + m * nd
+    c3 = M3T.shape[1]
+    mc = cmds.shape[0]
+    n_sec = sos.shape[1]
+    w = np.empty((n, n_iso, m))
+    y = np.empty((n, n_out, n_s))
+    Dl = np.empty((n, nd, m))
+    Vl = np.empty((n, nd, m))
+    Cl = np.empty((n, nd, m))
+    vbuf = np.empty(r3 * chunk)
+    obuf = np.empty(c3 * chunk)
+    cbuf = np.empty(nd * chunk)
+    mbuf = np.empty(mc * nd * chunk)
+    zc = np.empty((n_sec, 2, chunk))
+    yv = np.empty(chunk)
+    acc = np.empty(chunk)
+    base = ns + n_iso * m
+    for g in range(starts.shape[0] - 1):
+        for s0 in range(starts[g], starts[g + 1], chunk):
+            nc = min(chunk, starts[g + 1] - s0)
+            mem = order[s0:s0 + nc]
+            VT = vbuf[:r3 * nc].reshape(r3, nc)
+            for bb in range(nc):
+                b = mem[bb]
+                for k in range(ns):
+                    VT[k, bb] = x[b, k]
+                for k in range(nu):
+                    VT[ns + k, bb] = U[b, k]
+            if nd > 0:
+                P1T = np.dot(M1T[g], vbuf[:n_in * nc].reshape(n_in, nc))
+                cT = cbuf[:nd * nc].reshape(nd, nc)
+                cmdT = mbuf[:mc * nd * nc].reshape(mc, nd, nc)
+                for bb in range(nc):
+                    b = mem[bb]
+                    for k in range(nd):
+                        cT[k, bb] = c[b, k]
+                        for i in range(mc):
+                            cmdT[i, k, bb] = cmds[i, b, k]
+                F, H, D3, V3, C3 = recursion(P1T, E[g], KV[g], S[g], cnom[g], alpha, beta,
+                                             inv_dt, cT, cmdT, m)
+                for i in range(m):
+                    for k in range(nd):
+                        row = n_in + i * nd + k
+                        for bb in range(nc):
+                            VT[row, bb] = F[i, k, bb]
+                for bb in range(nc):
+                    b = mem[bb]
+                    for k in range(nd):
+                        c[b, k] = cT[k, bb]
+                        for i in range(m):
+                            Dl[b, k, i] = D3[i, k, bb]
+                            Vl[b, k, i] = V3[i, k, bb]
+                            Cl[b, k, i] = C3[i, k, bb]
+            OT = obuf[:c3 * nc].reshape(c3, nc)
+            np.dot(M3T[g], VT, OT)
+            if nd > 0:
+                # the sample forces: Of h_i on the outputs of sample i only
+                for i in range(m):
+                    for k in range(nd):
+                        for q in range(n_iso):
+                            e = ofw[g, q, k]
+                            row = ns + q * m + i
+                            for bb in range(nc):
+                                OT[row, bb] += e * H[i, k, bb]
+                        if n_s == m or i == m - 1:
+                            col = i if n_s == m else 0
+                            for o in range(n_out):
+                                e = ofy[g, o, k]
+                                row = base + o * n_s + col
+                                for bb in range(nc):
+                                    OT[row, bb] += e * H[i, k, bb]
+            for bb in range(nc):
+                b = mem[bb]
+                for k in range(ns):
+                    x[b, k] = OT[k, bb]
+                for o in range(n_out):
+                    for i in range(n_s):
+                        y[b, o, i] = OT[base + o * n_s + i, bb]
+            # the cascades across the chunk's members (each member's own arithmetic)
+            for q in range(n_iso):
+                for k in range(n_sec):
+                    for bb in range(nc):
+                        zc[k, 0, bb] = z[q, k, mem[bb], 0]
+                        zc[k, 1, bb] = z[q, k, mem[bb], 1]
+                for bb in range(nc):
+                    acc[bb] = 0.0
+                for i in range(m):
+                    row = ns + q * m + i
+                    for bb in range(nc):
+                        yv[bb] = OT[row, bb]
+                    for k in range(n_sec):
+                        b0, b1, b2 = sos[q, k, 0], sos[q, k, 1], sos[q, k, 2]
+                        a1, a2 = sos[q, k, 4], sos[q, k, 5]
+                        for bb in range(nc):
+                            yi = yv[bb]
+                            out = b0 * yi + zc[k, 0, bb]
+                            zc[k, 0, bb] = b1 * yi - a1 * out + zc[k, 1, bb]
+                            zc[k, 1, bb] = b2 * yi - a2 * out
+                            yv[bb] = out
+                    for bb in range(nc):
+                        w[mem[bb], q, i] = yv[bb]
+                        acc[bb] += yv[bb] * yv[bb]
+                for bb in range(nc):
+                    b = mem[bb]
+                    sum_sq[b, q] += acc[bb]
+                    for k in range(n_sec):
+                        z[q, k, b, 0] = zc[k, 0, bb]
+                        z[q, k, b, 1] = zc[k, 1, bb]
+    return w, y, Dl, Vl, Cl

@@ -68,6 +68,9 @@ Backend = Literal["auto", "numpy", "numba"]
 #: largest batch the numba backend advances member by member in one compiled call (the
 #: per-call overhead of the products dominates below it)
 FUSED_MAX_BATCH = 16
+#: members per chunk of the numba backend's larger batches (a chunk's inputs, forces and
+#: outputs stay in the core's cache between the stages of a block)
+CHUNK_MEMBERS = 64
 
 _numba_module: Any = None  # the compiled helpers once loaded, False when unavailable
 
@@ -181,6 +184,11 @@ class BlockPlan:
             the dampers' ranges, so the compiled recursion may solve without pivoting.
         M3: (G, 30 + 5(m+2) + 2 m nd, 30 + n_iso m + n_out n_s):
             ``[x_0, U, F, H] → [x_m, S, Y]`` (S the weighted signals' inputs, n_s = m or 1).
+        M3T: (G, 30 + n_iso m + n_out n_s, 30 + 5(m+2) + m nd): the rows ``[x_0, U, F]``
+            of ``M3`` transposed, contiguous (the rows of ``H`` only carry ``Of h_i`` to
+            the outputs of sample i: the compiled chunks add them with ``ofw``, ``ofy``).
+        ofw: (G, n_iso, nd) the rows of ``Of`` of the weighted signals' inputs.
+        ofy: (G, n_out, nd) the rows of ``Of`` of the recorded outputs.
     """
 
     m: int
@@ -192,6 +200,9 @@ class BlockPlan:
     S: FloatArray
     M3: FloatArray
     M1T: FloatArray
+    M3T: FloatArray
+    ofw: FloatArray
+    ofy: FloatArray
     dominant: bool = True
 
     @property
@@ -274,9 +285,22 @@ def build_plan(gm: GroupMatrices, m: int, out_rows: tuple[int, ...] = (),
     # |δ| <= max |c − c_nom| / dt over the range; rows of |diag(δ) S| summed
     dl_max = np.maximum(np.abs(gm.c_max - gm.cnom), np.abs(gm.c_min - gm.cnom)) / dt
     dominant = bool(np.all((dl_max[:, :, None] * np.abs(S)).sum(axis=2) < 0.25)) if nd else True
+    # without the rows of H: they are zero but for Of h_i at sample i (checked here)
+    M3T = np.ascontiguousarray(np.swapaxes(M3[:, :r_h], 1, 2))
+    ofw = np.ascontiguousarray(gm.of[:, list(gm.iso_src)].reshape(G, n_iso, nd))
+    ofy = np.ascontiguousarray(gm.of[:, rows].reshape(G, n_out, nd))
+    check = np.zeros_like(M3[:, r_h:])
+    for i in range(m):
+        h = slice(nd * i, nd * (i + 1))
+        for q in range(n_iso):
+            check[:, h, c_w + q * m + i] = ofw[:, q].reshape(G, nd)
+        if per_sample or i == m - 1:
+            for o in range(n_out):
+                check[:, h, c_y + o * n_s + (i if per_sample else 0)] = ofy[:, o]
+    assert np.array_equal(check, M3[:, r_h:])
     return BlockPlan(m=m, out_rows=tuple(rows), per_sample=bool(per_sample), dominant=dominant,
                      M1=M1, M1T=np.ascontiguousarray(np.swapaxes(M1, 1, 2)), E=E,
-                     KV=KV, S=S, M3=M3)
+                     KV=KV, S=S, M3=M3, M3T=M3T, ofw=ofw, ofy=ofy)
 
 
 @dataclass(eq=False)
@@ -304,6 +328,8 @@ class EngineState:
     count: NDArray[np.int64]
     group: NDArray[np.intp]
     _runs: list[tuple[NDArray[np.intp] | slice, int]] | None = field(default=None, repr=False)
+    _order: tuple[NDArray[np.intp], NDArray[np.intp]] | None = field(default=None,
+                                                                      repr=False)
 
     @classmethod
     def zeros(cls, n: int, nd: int, n_iso: int, n_sections: int) -> EngineState:
@@ -317,6 +343,18 @@ class EngineState:
         """Assign each member its configuration group."""
         self.group = np.asarray(group, dtype=np.intp).copy()
         self._runs = None
+        self._order = None
+
+    def group_order(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """(order, starts): the members sorted by group (stable), group g's members being
+        ``order[starts[g]:starts[g + 1]]`` (groups 0 .. max present)."""
+        if self._order is None:
+            g = self.group
+            n_g = int(g.max()) + 1 if g.size else 0
+            order = np.argsort(g, kind="stable").astype(np.intp)
+            starts = np.searchsorted(g[order], np.arange(n_g + 1)).astype(np.intp)
+            self._order = (order, starts)
+        return self._order
 
     def group_members(self) -> list[tuple[NDArray[np.intp] | slice, int]]:
         """(members, group) pairs: a slice for one group, index arrays otherwise."""
@@ -427,7 +465,22 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
             state.cmd[...] = cmd[-1]
         return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl,
                            u=U.reshape(n, m + 2, N_AXLES))
-    recursion = nb.recursion if nb is not None and plan.dominant else _recursion_numpy
+    if nb is not None and plan.dominant:
+        # larger batches: every group in chunks of members, in one compiled call
+        order, starts = state.group_order()
+        w, y, Dl, Vl, Cl = nb.advance_chunks(
+            plan.M1T, plan.E, plan.KV, plan.S, gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
+            plan.M3T, plan.ofw, plan.ofy, order, starts, state.x, state.c,
+            np.ascontiguousarray(cmds), U, gm.sos_padded, state.z, state.sum_sq, m, n_iso,
+            len(plan.out_rows), plan.n_samples_out, CHUNK_MEMBERS)
+        if n_iso:
+            state.count += m
+        state.k += m
+        if nd and not held:
+            state.cmd[...] = cmd[-1]
+        return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl,
+                           u=U.reshape(n, m + 2, N_AXLES))
+    recursion = _recursion_numpy
     inv_dt = 1.0 / gm.dt_s
     n_out = len(plan.out_rows)
     Dl, Vl, Cl = (np.empty((n, nd, m)) for _ in range(3))
