@@ -118,3 +118,34 @@ def test_road_input_validation(model):
     x = np.array([0.0, 1.0, 3.0])
     with pytest.raises(ValueError, match="uniform grid"):
         RoadInput.from_profile(RoadProfile(x, np.zeros(3)), 20.0, model.axle_distance_m)
+
+
+@pytest.mark.parametrize("periodic", [True, False])
+def test_compiled_grid_reading_equals_heights_at_bit_for_bit(model, periodic):
+    """The compiled interpolation (vectorised positions, prefetching members ahead) reads
+    exactly what :meth:`RoadInput.heights` computes in numpy, for a batch larger than the
+    prefetch distance with different speeds, start positions and grids."""
+    from ride_env.sim.engine import compiled_helpers
+
+    kern = compiled_helpers()
+    if kern is None:
+        pytest.skip("numba not installed")
+    dt = 1e-3
+    rng = np.random.default_rng(5)
+    roads = [random_road(model, "iso_c", 2.0, dt, rng, speed_m_s=v, exact_delays=False)
+             for v in (11.0, 17.5, 23.3, 8.1, 30.0, 14.2, 19.9)]
+    if not periodic:
+        roads = [RoadInput.from_profile(RoadProfile(r.dx_m[0] * np.arange(r.z_m.shape[1]),
+                                                    r.z_m[0]), float(r.speed_m_s[0]),
+                                        model.axle_distance_m, x_start_m=20.0 + 3 * i,
+                                        periodic=False) for i, r in enumerate(roads)]
+    road = RoadInput.stack(roads)
+    n = road.n_batch
+    assert n > kern.ROAD_PREFETCH_AHEAD
+    for k0 in (np.zeros(n, np.int64), np.arange(n, dtype=np.int64) * 137 + 1500):
+        out = np.empty((n, 12, 5))
+        assert kern.road_heights(road.z_m, road.x_first_m, road.dx_m, road.n_x_member,
+                                 road.periodic, road.x_start_m, road.speed_m_s,
+                                 road.axle_distance_m, k0, 12, dt, out) == -1
+        want = np.moveaxis(road.heights(k0, 12, dt), 0, 1)
+        np.testing.assert_array_equal(out, want)

@@ -16,6 +16,14 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+from llvmlite import binding as _llvm
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+#: LLVM's prefetch intrinsic (opaque pointers from LLVM 15 on)
+_PREFETCH_NAME = "llvm.prefetch.p0" if _llvm.llvm_version_info[0] >= 15 else "llvm.prefetch.p0i8"
 
 __all__ = ["advance_members", "cascades", "recursion", "recursion_member", "road_heights",
            "road_window"]
@@ -152,30 +160,85 @@ def _cascade_one(sos, z, q, b, x, w):  # pragma: no cover - compiled
     return acc
 
 
+@intrinsic
+def _prefetch(typingctx, arr, i, j):  # pragma: no cover - compiled
+    """Prefetch the cache line of ``arr[i, j]`` (a 2-D array) for reading (a hint only:
+    no effect on any result)."""
+    sig = types.void(arr, i, j)
+
+    def codegen(context, builder, signature, args):  # type: ignore[no-untyped-def]
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1], args[2]],
+                                       wraparound=False)
+        i8p = ir.IntType(8).as_pointer()
+        i32 = ir.IntType(32)
+        fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+        fn = cgutils.get_or_insert_function(builder.module, fnty, _PREFETCH_NAME)
+        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(3), i32(1)])
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+#: members ahead whose road lines :func:`road_heights` prefetches
+ROAD_PREFETCH_AHEAD = 4
+
+
 @numba.njit(cache=True, error_model="numpy")
 def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps, dt,
                  out):  # pragma: no cover - compiled
     """Road heights under every axle at steps ``k0 + j`` (j < n_steps), interpolated on each
     member's grid exactly as :meth:`RoadInput.heights_at`, into out (n, n_steps, 5).
 
+    The positions of one axle are computed in one loop (it vectorises), then read; the
+    profile lines of the member :data:`ROAD_PREFETCH_AHEAD` ahead are prefetched (the
+    profiles of a large batch do not fit in the caches).
+
     Returns -1, or the first member whose finite profile does not cover a position (the
     caller then raises the numpy path's error).
     """
     n = z.shape[0]
     n_ax = axle_dist.shape[1]
+    s = np.empty(n_steps)
+    pf = ROAD_PREFETCH_AHEAD
     for b in range(n):
+        bp = b + pf
+        if bp < n:
+            # the lines member bp will read (approximate positions: a hint only)
+            t0 = k0[bp] * dt
+            nxp = n_x[bp]
+            span = np.int64(speed[bp] * dt * n_steps / dx[bp]) + 2
+            for a in range(n_ax):
+                s0 = ((x_start[bp] + speed[bp] * t0 - axle_dist[bp, a]) - x_first[bp]) / dx[bp]
+                if not (abs(s0) < 1e15):
+                    continue
+                i0 = np.int64(np.floor(s0))
+                for o in range(0, span + 8, 8):
+                    ii = i0 + o
+                    if periodic[bp]:
+                        ii = ii % nxp
+                    if 0 <= ii < nxp:
+                        _prefetch(z, bp, ii)
         nx = n_x[b]
         fnx = float(nx)
         inv_nx = 1.0 / fnx
-        per = periodic[b]
-        for j in range(n_steps):
-            t = (k0[b] + j) * dt
-            x1 = x_start[b] + speed[b] * t
-            for a in range(n_ax):
-                s = ((x1 - axle_dist[b, a]) - x_first[b]) / dx[b]
-                fl = np.floor(s)
-                frac = s - fl
-                if per:
+        xs = x_start[b]
+        sp = speed[b]
+        xf = x_first[b]
+        d = dx[b]
+        kb = k0[b]
+        for a in range(n_ax):
+            ad = axle_dist[b, a]
+            for j in range(n_steps):
+                t = (kb + j) * dt
+                x1 = xs + sp * t
+                s[j] = ((x1 - ad) - xf) / d
+            if periodic[b]:
+                for j in range(n_steps):
+                    sj = s[j]
+                    fl = np.floor(sj)
+                    frac = sj - fl
                     # fl mod nx without an integer division (exact: integers < 2^53)
                     q = np.floor(fl * inv_nx)
                     w = fl - q * fnx
@@ -187,18 +250,21 @@ def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n
                     i1 = i + 1
                     if i1 >= nx:
                         i1 = 0
-                else:
-                    i = np.int64(fl)
-                    if s < -1e-9 or s > nx - 1 + 1e-9:
+                    z0 = z[b, i]
+                    out[b, j, a] = z0 + frac * (z[b, i1] - z0)
+            else:
+                for j in range(n_steps):
+                    sj = s[j]
+                    if sj < -1e-9 or sj > nx - 1 + 1e-9:
                         return b
+                    i = np.int64(np.floor(sj))
                     if i < 0:
                         i = 0
                     elif i > nx - 2:
                         i = nx - 2
-                    frac = s - i
-                    i1 = i + 1
-                z0 = z[b, i]
-                out[b, j, a] = z0 + frac * (z[b, i1] - z0)
+                    frac = sj - i
+                    z0 = z[b, i]
+                    out[b, j, a] = z0 + frac * (z[b, i + 1] - z0)
     return -1
 
 
