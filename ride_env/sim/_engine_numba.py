@@ -421,6 +421,19 @@ def road_window(axle, n_t, k0, out):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _section_rows(y, z0, z1, b0, b1, b2, a1, a2, n):  # pragma: no cover - compiled
+    """One second-order section for the first n members of a row, sosfilt's arithmetic
+    (as :func:`_cascade_one`): y (the section's input, replaced by its output), z0, z1
+    its two states. One-dimensional rows: the loop vectorises."""
+    for b in range(n):
+        yi = y[b]
+        out = b0 * yi + z0[b]
+        z0[b] = b1 * yi - a1 * out + z1[b]
+        z1[b] = b2 * yi - a2 * out
+        y[b] = out
+
+
+@numba.njit(cache=True, error_model="numpy")
 def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, order, starts,
                    x, c, cmds, U, sos, z, sum_sq, m, n_iso, n_out, n_s,
                    chunk):  # pragma: no cover - compiled
@@ -536,14 +549,8 @@ def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, orde
                     for bb in range(nc):
                         yv[bb] = OT[row, bb]
                     for k in range(n_sec):
-                        b0, b1, b2 = sos[q, k, 0], sos[q, k, 1], sos[q, k, 2]
-                        a1, a2 = sos[q, k, 4], sos[q, k, 5]
-                        for bb in range(nc):
-                            yi = yv[bb]
-                            out = b0 * yi + zc[k, 0, bb]
-                            zc[k, 0, bb] = b1 * yi - a1 * out + zc[k, 1, bb]
-                            zc[k, 1, bb] = b2 * yi - a2 * out
-                            yv[bb] = out
+                        _section_rows(yv, zc[k, 0], zc[k, 1], sos[q, k, 0], sos[q, k, 1],
+                                      sos[q, k, 2], sos[q, k, 4], sos[q, k, 5], nc)
                     for bb in range(nc):
                         w[mem[bb], q, i] = yv[bb]
                         acc[bb] += yv[bb] * yv[bb]
