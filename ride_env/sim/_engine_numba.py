@@ -234,7 +234,17 @@ def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n
                 t = (kb + j) * dt
                 x1 = xs + sp * t
                 s[j] = ((x1 - ad) - xf) / d
-            if periodic[b]:
+            lo = min(s[0], s[n_steps - 1])  # the positions are monotonic in j
+            hi = max(s[0], s[n_steps - 1])
+            if periodic[b] and lo >= 0.0 and np.floor(hi) + 1.0 < fnx:
+                # no wrap in this block: the arithmetic below with q = 0 (w = fl, i1 = i + 1)
+                for j in range(n_steps):
+                    sj = s[j]
+                    fl = np.floor(sj)
+                    i = np.int64(fl)
+                    z0 = z[b, i]
+                    out[b, j, a] = z0 + (sj - fl) * (z[b, i + 1] - z0)
+            elif periodic[b]:
                 for j in range(n_steps):
                     sj = s[j]
                     fl = np.floor(sj)
