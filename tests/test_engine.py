@@ -221,22 +221,28 @@ def test_advance_last_sample_equals_the_recorded_block(model, backend, fused_max
     outs = ["driver_vertical_acc", "seat_stroke", "fifth_wheel_stroke_rate", "zt_acc"]
     road = random_road(model.select([0]), "iso_d", 2.0, DT, np.random.default_rng(1),
                        n_batch=3)
-    a, b = (Simulator(model, DT, dampers=dampers, outputs=outs, backend=backend)
-            for _ in range(2))
-    for s in (a, b):
+    a, b, d = (Simulator(model, DT, dampers=dampers, outputs=outs, backend=backend)
+               for _ in range(3))
+    for s in (a, b, d):
         s.reset(road, config_index=[1, 0, 1])
     rng = np.random.default_rng(3)
     for _ in range(5):
         c = rng.uniform(a.c_min_N_s_per_m, a.c_max_N_s_per_m, size=(3, 4))
         full = a.step(c, n_steps=10)
         lean = b.advance(c, 10, per_sample=False)
+        bare = d.advance(c, 10, per_sample=False, outputs=False)  # no model outputs
         assert b.model_output_names == tuple(outs)
         np.testing.assert_allclose(lean.y[:, :, 0], full.y[:, :, -1], rtol=1e-12, atol=1e-14)
         np.testing.assert_allclose(lean.stroke[:, 0], full["seat_stroke"], rtol=1e-9,
                                    atol=1e-15)
         np.testing.assert_allclose(lean.stroke_rate[:, 3], full["fifth_wheel_stroke_rate"],
                                    rtol=1e-9, atol=1e-15)
+        assert bare.y.shape == (3, 0, 1)
+        for key in ("w", "stroke", "stroke_rate", "c", "u"):
+            np.testing.assert_allclose(getattr(bare, key), getattr(lean, key), rtol=1e-12,
+                                       atol=1e-15)
     np.testing.assert_allclose(a.state, b.state, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(d.state, b.state, rtol=0, atol=1e-13)
 
 
 def test_backend_names():

@@ -251,6 +251,10 @@ class RideBatch:
         self._half_span = 0.5 * (self.c_max - self.c_min)
         self._speed = np.zeros(self.n)
         self._compiled = self._obs_plan() if self.sim.backend == "numba" else None
+        # the sensors' outputs: read by sensor observations, the numpy bookkeeping and
+        # last_samples with record_samples; full-state observations compiled do without
+        self._needs_outputs = (self._compiled is None or not task.full_state
+                               or self.record_samples)
         self._no_extra = np.zeros((self.n, 0))
         unit_weights = task.reward_weights == (1.0, 1.0)
         # None: the default a_v² reward (no per-step weighting on the hot path)
@@ -518,7 +522,8 @@ class RideBatch:
         a, clipped = self.check_action(action)
         c = self.c_min + (a + 1.0) * self._half_span
         np.clip(c, self.c_min, self.c_max, out=c)  # exactly inside despite rounding
-        res = self.sim.advance(c, self.n_sub, per_sample=self.record_samples, validated=True)
+        res = self.sim.advance(c, self.n_sub, per_sample=self.record_samples, validated=True,
+                               outputs=self._needs_outputs)
         self._res = res
         self._samples = None
         self.prev_action = a

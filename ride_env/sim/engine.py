@@ -509,7 +509,7 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
         out = V @ plan.M3[g]
         state.x[idx] = out[:, :N_STATES]
         src[idx] = out[:, N_STATES:N_STATES + n_iso * m].reshape(-1, n_iso, m)
-        y[idx] = out[:, N_STATES + n_iso * m:].reshape(-1, n_out, plan.n_samples_out)
+        y[idx] = out[:, N_STATES + n_iso * m:].reshape(out.shape[0], n_out, plan.n_samples_out)
     if n_iso:
         if nb is not None:
             w = nb.cascades(src, gm.sos_padded, state.z, state.sum_sq)

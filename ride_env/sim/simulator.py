@@ -374,14 +374,16 @@ class Simulator:
         self._block = self.chunk_steps or DEFAULT_BLOCK_STEPS
         self.clip_count = np.zeros((n, len(self.dampers)), dtype=np.int64)
 
-    def plan(self, m: int, per_sample: bool = True) -> BlockPlan:
+    def plan(self, m: int, per_sample: bool = True, outputs: bool = True) -> BlockPlan:
         """The engine's plan of ``m``-step blocks recording this simulator's model outputs
-        at every sample (``per_sample``) or at the block's last sample (cached)."""
-        key = (int(m), bool(per_sample))
+        at every sample (``per_sample``) or at the block's last sample, or none of them
+        (``outputs=False``) (cached)."""
+        key = (int(m), bool(per_sample), bool(outputs))
         if key not in self._plans:
             if not 1 <= key[0] <= MAX_BLOCK_STEPS:
                 raise ValueError(f"a block has 1 to {MAX_BLOCK_STEPS} steps, got {m!r}")
-            self._plans[key] = build_plan(self._gm, key[0], self._rec_rows, key[1])
+            self._plans[key] = build_plan(self._gm, key[0], self._rec_rows if outputs else (),
+                                          key[1])
         return self._plans[key]
 
     # ------------------------------------------------------------------ reset
@@ -655,7 +657,8 @@ class Simulator:
         return self._run(n_steps, None, record=True)
 
     def advance(self, command: ArrayLike | None = None, n_steps: int = 1, *,
-                per_sample: bool = True, validated: bool = False) -> BlockResult:
+                per_sample: bool = True, validated: bool = False,
+                outputs: bool = True) -> BlockResult:
         """Advance ``n_steps`` (<= 64) physics steps as one engine block: the lean path of
         environment steps (no :class:`TimeResponse`, no copies of the running sums).
 
@@ -668,6 +671,8 @@ class Simulator:
             validated: the caller guarantees ``command`` is a float array (n_batch,
                 n_dampers) inside every damper's range (the environments clip it), and
                 the checks are skipped.
+            outputs: False: no model outputs (:attr:`BlockResult.y` has no rows; the
+                weighted signals, strokes, rates and coefficients are there as always).
 
         Returns:
             The block's :class:`~ride_env.sim.engine.BlockResult`; ``y`` rows are
@@ -679,7 +684,7 @@ class Simulator:
             self._state.cmd[...] = command
         else:
             self._commands(command, n_steps, per_step_ok=False)
-        return self._block_step(self.plan(n_steps, per_sample), None)
+        return self._block_step(self.plan(n_steps, per_sample, outputs), None)
 
     @property
     def model_output_names(self) -> tuple[str, ...]:
