@@ -430,6 +430,13 @@ def road_window(axle, n_t, k0, out):  # pragma: no cover - compiled
                 k = 0
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _is_identity(sec):  # pragma: no cover - compiled
+    """A padding section ``[1, 0, 0, 1, 0, 0]`` (output = input, state stays zero)."""
+    return (sec[0] == 1.0 and sec[1] == 0.0 and sec[2] == 0.0 and sec[3] == 1.0
+            and sec[4] == 0.0 and sec[5] == 0.0)
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _section_rows(y, z0, z1, b0, b1, b2, a1, a2, n):  # pragma: no cover - compiled
     """One second-order section for the first n members of a row, sosfilt's arithmetic
@@ -548,6 +555,10 @@ def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, orde
                         y[b, o, i] = OT[base + o * n_s + i, bb]
             # the cascades across the chunk's members (each member's own arithmetic)
             for q in range(n_iso):
+                # the padding sections (identity, zero state) are skipped: no effect
+                n_sec_q = n_sec
+                while n_sec_q > 0 and _is_identity(sos[q, n_sec_q - 1]):
+                    n_sec_q -= 1
                 for k in range(n_sec):
                     for bb in range(nc):
                         zc[k, 0, bb] = z[q, k, mem[bb], 0]
@@ -558,7 +569,7 @@ def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, orde
                     row = ns + q * m + i
                     for bb in range(nc):
                         yv[bb] = OT[row, bb]
-                    for k in range(n_sec):
+                    for k in range(n_sec_q):
                         _section_rows(yv, zc[k, 0], zc[k, 1], sos[q, k, 0], sos[q, k, 1],
                                       sos[q, k, 2], sos[q, k, 4], sos[q, k, 5], nc)
                     for bb in range(nc):

@@ -538,8 +538,11 @@ class RoadReader:
         if not self.exact or n_steps > self.max_steps:
             if kern is not None:
                 out = np.empty((road.n_batch, n_steps, N_AXLES))
-                k = np.ascontiguousarray(np.broadcast_to(
-                    np.asarray(k_first, dtype=np.int64), (road.n_batch,)))
+                k = k_first
+                if not (type(k) is np.ndarray and k.dtype == np.int64
+                        and k.shape == (road.n_batch,)):
+                    k = np.ascontiguousarray(np.broadcast_to(
+                        np.asarray(k_first, dtype=np.int64), (road.n_batch,)))
                 if kern.road_heights(road.z_m, road.x_first_m, road.dx_m, road.n_x_member,
                                      road.periodic, road.x_start_m, road.speed_m_s,
                                      road.axle_distance_m, k, n_steps, self.dt_s, out) < 0:
