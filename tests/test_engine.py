@@ -271,3 +271,33 @@ def test_the_compiled_solve_needs_a_dominant_system(model):
     for c in (1e3, 4e7, 2e5):
         a, b = sim2.step([c], n_steps=10), ref.step([c], n_steps=10)
         np.testing.assert_allclose(a.y, b.y, rtol=1e-9, atol=1e-15)
+
+
+@pytest.mark.parametrize("chunk", [3, 64])
+def test_chunks_reading_the_grid_road_themselves(model, chunk, monkeypatch):
+    """A batch larger than the small-batch path on periodic grid roads: the compiled chunks
+    interpolate the road themselves (:class:`~ride_env.sim.engine.GridRoad`); the same
+    numbers as the numpy backend, whose heights come from :meth:`RoadInput.heights`."""
+    if resolve_backend("auto") != "numba":
+        pytest.skip("numba not installed")
+    monkeypatch.setattr(engine, "CHUNK_MEMBERS", chunk)
+    n = engine.FUSED_MAX_BATCH + 5
+    rng = np.random.default_rng(11)
+    road = random_road(model.select([0]), "iso_c", 1.5, DT, rng, n_batch=n,
+                       speed_m_s=rng.uniform(10.0, 28.0, n), exact_delays=False)
+    groups = rng.integers(0, 2, n)
+    outs = ["driver_vertical_acc", "seat_stroke", "road_height3"]
+    sims = [Simulator(model, DT, dampers=DAMPERS[4], outputs=outs, backend=b)
+            for b in ("numba", "numpy")]
+    for s in sims:
+        s.reset(road, config_index=groups)
+        assert not s._reader.exact
+    for _ in range(4):
+        c = rng.uniform(sims[0].c_min_N_s_per_m, sims[0].c_max_N_s_per_m, size=(n, 4))
+        got, want = (s.advance(c, 10, per_sample=False) for s in sims)
+        np.testing.assert_array_equal(got.u, want.u)  # the road read bit for bit
+        for key in ("w", "y", "stroke", "stroke_rate", "c"):
+            a, b = getattr(got, key), getattr(want, key)
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.abs(b).max())
+    np.testing.assert_allclose(sims[0].state, sims[1].state, rtol=0,
+                               atol=1e-9 * np.abs(sims[1].state).max())

@@ -185,6 +185,89 @@ def _prefetch(typingctx, arr, i, j):  # pragma: no cover - compiled
 ROAD_PREFETCH_AHEAD = 4
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _road_prefetch(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps,
+                   dt, bp):  # pragma: no cover - compiled
+    """Prefetch the profile lines member bp will read (approximate positions: a hint)."""
+    t0 = k0[bp] * dt
+    nxp = n_x[bp]
+    span = np.int64(speed[bp] * dt * n_steps / dx[bp]) + 2
+    for a in range(axle_dist.shape[1]):
+        s0 = ((x_start[bp] + speed[bp] * t0 - axle_dist[bp, a]) - x_first[bp]) / dx[bp]
+        if not (abs(s0) < 1e15):
+            continue
+        i0 = np.int64(np.floor(s0))
+        for o in range(0, span + 8, 8):
+            ii = i0 + o
+            if periodic[bp]:
+                ii = ii % nxp
+            if 0 <= ii < nxp:
+                _prefetch(z, bp, ii)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _road_member(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps, dt,
+                 b, s, out):  # pragma: no cover - compiled
+    """Member b's heights into out (n_steps, 5) (s: work array (n_steps,)); False when its
+    finite profile does not cover a position."""
+    nx = n_x[b]
+    fnx = float(nx)
+    inv_nx = 1.0 / fnx
+    xs = x_start[b]
+    sp = speed[b]
+    xf = x_first[b]
+    d = dx[b]
+    kb = k0[b]
+    for a in range(axle_dist.shape[1]):
+        ad = axle_dist[b, a]
+        for j in range(n_steps):
+            t = (kb + j) * dt
+            x1 = xs + sp * t
+            s[j] = ((x1 - ad) - xf) / d
+        lo = min(s[0], s[n_steps - 1])  # the positions are monotonic in j
+        hi = max(s[0], s[n_steps - 1])
+        if periodic[b] and lo >= 0.0 and np.floor(hi) + 1.0 < fnx:
+            # no wrap in this block: the arithmetic below with q = 0 (w = fl, i1 = i + 1)
+            for j in range(n_steps):
+                sj = s[j]
+                fl = np.floor(sj)
+                i = np.int64(fl)
+                z0 = z[b, i]
+                out[j, a] = z0 + (sj - fl) * (z[b, i + 1] - z0)
+        elif periodic[b]:
+            for j in range(n_steps):
+                sj = s[j]
+                fl = np.floor(sj)
+                frac = sj - fl
+                # fl mod nx without an integer division (exact: integers < 2^53)
+                q = np.floor(fl * inv_nx)
+                w = fl - q * fnx
+                if w >= fnx:
+                    w -= fnx
+                elif w < 0.0:
+                    w += fnx
+                i = np.int64(w)
+                i1 = i + 1
+                if i1 >= nx:
+                    i1 = 0
+                z0 = z[b, i]
+                out[j, a] = z0 + frac * (z[b, i1] - z0)
+        else:
+            for j in range(n_steps):
+                sj = s[j]
+                if sj < -1e-9 or sj > nx - 1 + 1e-9:
+                    return False
+                i = np.int64(np.floor(sj))
+                if i < 0:
+                    i = 0
+                elif i > nx - 2:
+                    i = nx - 2
+                frac = sj - i
+                z0 = z[b, i]
+                out[j, a] = z0 + frac * (z[b, i + 1] - z0)
+    return True
+
+
 @numba.njit(cache=True, error_model="numpy")
 def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps, dt,
                  out):  # pragma: no cover - compiled
@@ -199,82 +282,15 @@ def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n
     caller then raises the numpy path's error).
     """
     n = z.shape[0]
-    n_ax = axle_dist.shape[1]
     s = np.empty(n_steps)
     pf = ROAD_PREFETCH_AHEAD
     for b in range(n):
-        bp = b + pf
-        if bp < n:
-            # the lines member bp will read (approximate positions: a hint only)
-            t0 = k0[bp] * dt
-            nxp = n_x[bp]
-            span = np.int64(speed[bp] * dt * n_steps / dx[bp]) + 2
-            for a in range(n_ax):
-                s0 = ((x_start[bp] + speed[bp] * t0 - axle_dist[bp, a]) - x_first[bp]) / dx[bp]
-                if not (abs(s0) < 1e15):
-                    continue
-                i0 = np.int64(np.floor(s0))
-                for o in range(0, span + 8, 8):
-                    ii = i0 + o
-                    if periodic[bp]:
-                        ii = ii % nxp
-                    if 0 <= ii < nxp:
-                        _prefetch(z, bp, ii)
-        nx = n_x[b]
-        fnx = float(nx)
-        inv_nx = 1.0 / fnx
-        xs = x_start[b]
-        sp = speed[b]
-        xf = x_first[b]
-        d = dx[b]
-        kb = k0[b]
-        for a in range(n_ax):
-            ad = axle_dist[b, a]
-            for j in range(n_steps):
-                t = (kb + j) * dt
-                x1 = xs + sp * t
-                s[j] = ((x1 - ad) - xf) / d
-            lo = min(s[0], s[n_steps - 1])  # the positions are monotonic in j
-            hi = max(s[0], s[n_steps - 1])
-            if periodic[b] and lo >= 0.0 and np.floor(hi) + 1.0 < fnx:
-                # no wrap in this block: the arithmetic below with q = 0 (w = fl, i1 = i + 1)
-                for j in range(n_steps):
-                    sj = s[j]
-                    fl = np.floor(sj)
-                    i = np.int64(fl)
-                    z0 = z[b, i]
-                    out[b, j, a] = z0 + (sj - fl) * (z[b, i + 1] - z0)
-            elif periodic[b]:
-                for j in range(n_steps):
-                    sj = s[j]
-                    fl = np.floor(sj)
-                    frac = sj - fl
-                    # fl mod nx without an integer division (exact: integers < 2^53)
-                    q = np.floor(fl * inv_nx)
-                    w = fl - q * fnx
-                    if w >= fnx:
-                        w -= fnx
-                    elif w < 0.0:
-                        w += fnx
-                    i = np.int64(w)
-                    i1 = i + 1
-                    if i1 >= nx:
-                        i1 = 0
-                    z0 = z[b, i]
-                    out[b, j, a] = z0 + frac * (z[b, i1] - z0)
-            else:
-                for j in range(n_steps):
-                    sj = s[j]
-                    if sj < -1e-9 or sj > nx - 1 + 1e-9:
-                        return b
-                    i = np.int64(np.floor(sj))
-                    if i < 0:
-                        i = 0
-                    elif i > nx - 2:
-                        i = nx - 2
-                    frac = sj - i
-                    z0 = z[b, i]
-                    out[b, j, a] = z0 + frac * (z[b, i + 1] - z0)
+        if b + pf < n:
+            _road_prefetch(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0,
+                           n_steps, dt, b + pf)
+        if not _road_member(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0,
+                            n_steps, dt, b, s, out[b]):
+            return b
     return -1
 
 
@@ -452,8 +468,8 @@ def _section_rows(y, z0, z1, b0, b1, b2, a1, a2, n):  # pragma: no cover - compi
 
 @numba.njit(cache=True, error_model="numpy")
 def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, order, starts,
-                   x, c, cmds, U, sos, z, sum_sq, m, n_iso, n_out, n_s,
-                   chunk):  # pragma: no cover - compiled
+                   x, c, cmds, U, sos, z, sum_sq, m, n_iso, n_out, n_s, chunk,
+                   fused, road, k0):  # pragma: no cover - compiled
     """A whole block of a batch in one call, the members of each configuration group in
     chunks of at most ``chunk`` (members last inside a chunk, so the recursion and the
     cascades run across members and a chunk's data stays in cache between the stages).
@@ -468,13 +484,22 @@ def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, orde
 
     order (n,) the members sorted by group, group g being ``order[starts[g]:starts[g+1]]``;
     x (n, 30), c (n, nd), z (n_iso, n_sections, n, 2), sum_sq (n, n_iso) updated; cmds
-    (mc, n, nd); U (n, 5 (m + 2)). Returns w (n, n_iso, m), y (n, n_out, n_s), and Δ,
-    vel, c at the samples (n, nd, m). Only for dominant plans, as :func:`recursion`.
+    (mc, n, nd); U (n, m + 2, 5) the road heights at steps ``k .. k + m + 1``, or, when
+    ``fused``, filled here chunk by chunk from the periodic grid profiles
+    ``road = (z_m, x_first, dx, n_x, periodic, x_start, speed, axle_distance, dt)`` at
+    the steps ``k0`` (:func:`road_heights`' arithmetic; the profile lines prefetched
+    members ahead). Returns w (n, n_iso, m), y (n, n_out, n_s), and Δ, vel, c at the
+    samples (n, nd, m). Only for dominant plans, as :func:`recursion`.
     """
     n, ns = x.shape
     nd = c.shape[1]
-    nu = U.shape[1]
+    n_st = U.shape[1]
+    n_ax = U.shape[2]
+    nu = n_st * n_ax
     n_in = ns + nu
+    s_road = np.empty(n_st)
+    pf = ROAD_PREFETCH_AHEAD
+    rz, rx0, rdx, rnx, rper, rxs, rsp, rad, rdt = road
     r3 = n_in + m * nd
     c3 = M3T.shape[1]
     mc = cmds.shape[0]
@@ -499,10 +524,17 @@ def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, orde
             VT = vbuf[:r3 * nc].reshape(r3, nc)
             for bb in range(nc):
                 b = mem[bb]
+                if fused:
+                    if s0 + bb + pf < n:
+                        _road_prefetch(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt,
+                                       order[s0 + bb + pf])
+                    _road_member(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt, b,
+                                 s_road, U[b])
                 for k in range(ns):
                     VT[k, bb] = x[b, k]
-                for k in range(nu):
-                    VT[ns + k, bb] = U[b, k]
+                for j in range(n_st):
+                    for a in range(n_ax):
+                        VT[ns + j * n_ax + a, bb] = U[b, j, a]
             if nd > 0:
                 P1T = np.dot(M1T[g], vbuf[:n_in * nc].reshape(n_in, nc))
                 cT = cbuf[:nd * nc].reshape(nd, nc)

@@ -55,7 +55,7 @@ from scipy import signal
 
 from ride_env.model import N_AXLES
 
-__all__ = ["BACKENDS", "BlockPlan", "BlockResult", "EngineState", "GroupMatrices",
+__all__ = ["BACKENDS", "BlockPlan", "BlockResult", "EngineState", "GridRoad", "GroupMatrices",
            "advance", "build_plan", "compiled_helpers", "resolve_backend"]
 
 FloatArray = NDArray[np.float64]
@@ -368,6 +368,36 @@ class EngineState:
         return self._runs
 
 
+@dataclass(frozen=True, eq=False)
+class GridRoad:
+    """Periodic grid profiles that the numba backend reads itself, chunk by chunk (the
+    heights of a chunk's members are interpolated right before they are used), in place
+    of the heights ``U``; the arithmetic of
+    :func:`ride_env.sim._engine_numba.road_heights` (= :meth:`RoadInput.heights_at`).
+
+    Attributes:
+        arrays: ``(z_m, x_first_m, dx_m, n_x_member, periodic, x_start_m, speed_m_s,
+            axle_distance_m, dt_s)`` of a :class:`~ride_env.sim.RoadInput` whose members
+            are all periodic, and the physics step.
+    """
+
+    arrays: tuple[Any, ...]
+
+    def heights(self, k: NDArray[np.int64], n_steps: int) -> FloatArray:
+        """(n, n_steps, 5) heights at steps ``k + j`` (the other paths)."""
+        nb = compiled_helpers()
+        z = self.arrays[0]
+        out = np.empty((z.shape[0], n_steps, N_AXLES))
+        status = nb.road_heights(*self.arrays[:8], k, n_steps, self.arrays[8], out)
+        assert status < 0  # periodic profiles cover every position
+        return out
+
+
+#: the road arguments of the compiled chunks when they are given the heights
+_NO_ROAD = (np.zeros((1, 1)), np.zeros(1), np.ones(1), np.ones(1, dtype=np.int64),
+            np.ones(1, dtype=np.bool_), np.zeros(1), np.zeros(1), np.zeros((1, N_AXLES)), 1.0)
+
+
 @dataclass(eq=False, slots=True)
 class BlockResult:
     """What one block produced (arrays owned by the caller; sample ``i`` is step ``i+1``).
@@ -432,14 +462,16 @@ def _recursion_numpy(P1T: FloatArray, E: FloatArray, KV: FloatArray, S: FloatArr
     return F, H, Dl, Vl, Cl
 
 
-def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArray,
-            cmd: FloatArray | None, backend: str = "numpy") -> BlockResult:
+def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState,
+            U: FloatArray | GridRoad, cmd: FloatArray | None,
+            backend: str = "numpy") -> BlockResult:
     """Advance every member of ``state`` by one block of ``plan.m`` steps, in place.
 
     Args:
         plan, gm: the block plan and the group matrices it was built from.
         state: the batch state, updated (x, z, c, cmd, k, sum_sq, count).
-        U: (n, 5 (m + 2)) road heights (m) at steps ``k .. k + m + 1`` (member-major).
+        U: (n, 5 (m + 2)) road heights (m) at steps ``k .. k + m + 1`` (member-major),
+            or a :class:`GridRoad` to read them from (numba backend only).
         cmd: (m, n, nd) per-step commands (N s/m), or None to hold ``state.cmd``.
         backend: ``"numpy"`` or ``"numba"`` (see :func:`resolve_backend`).
     """
@@ -451,6 +483,8 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
     held = cmd is None
     cmds = state.cmd[None] if held else cmd
     nb = compiled_helpers() if backend == "numba" else None
+    if isinstance(U, GridRoad) and (nb is None or n <= FUSED_MAX_BATCH or not plan.dominant):
+        U = U.heights(state.k, m + 2).reshape(n, -1)  # only the chunks read the grid
     if nb is not None and n <= FUSED_MAX_BATCH and plan.dominant:
         # small batches: the whole block in one compiled call
         w, y, Dl, Vl, Cl = nb.advance_members(
@@ -468,18 +502,20 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
     if nb is not None and plan.dominant:
         # larger batches: every group in chunks of members, in one compiled call
         order, starts = state.group_order()
+        fused = isinstance(U, GridRoad)
+        U3 = np.empty((n, m + 2, N_AXLES)) if fused else U.reshape(n, m + 2, N_AXLES)
         w, y, Dl, Vl, Cl = nb.advance_chunks(
             plan.M1T, plan.E, plan.KV, plan.S, gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
             plan.M3T, plan.ofw, plan.ofy, order, starts, state.x, state.c,
-            np.ascontiguousarray(cmds), U, gm.sos_padded, state.z, state.sum_sq, m, n_iso,
-            len(plan.out_rows), plan.n_samples_out, CHUNK_MEMBERS)
+            np.ascontiguousarray(cmds), U3, gm.sos_padded, state.z, state.sum_sq, m, n_iso,
+            len(plan.out_rows), plan.n_samples_out, CHUNK_MEMBERS, fused,
+            U.arrays if fused else _NO_ROAD, state.k)
         if n_iso:
             state.count += m
         state.k += m
         if nd and not held:
             state.cmd[...] = cmd[-1]
-        return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl,
-                           u=U.reshape(n, m + 2, N_AXLES))
+        return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl, u=U3)
     recursion = _recursion_numpy
     inv_dt = 1.0 / gm.dt_s
     n_out = len(plan.out_rows)

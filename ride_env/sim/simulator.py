@@ -60,6 +60,7 @@ from numpy.typing import ArrayLike, NDArray
 from ride_env import iso2631
 from ride_env.metrics import A_WX, A_WZ, RIDE_OUTPUTS, TRAILER_A_WZ, iso_metrics
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
+from ride_env.sim import engine
 from ride_env.sim.dampers import SemiActiveDamper
 from ride_env.sim.discretize import (
     N_STATES,
@@ -73,6 +74,7 @@ from ride_env.sim.engine import (
     BlockPlan,
     BlockResult,
     EngineState,
+    GridRoad,
     GroupMatrices,
     advance,
     build_plan,
@@ -693,7 +695,16 @@ class Simulator:
 
     def _block_step(self, plan: BlockPlan, cmd: FloatArray | None) -> BlockResult:
         st = self._state
-        U = self._reader.heights(st.k, plan.m + 2).reshape(self._n_batch, -1)
+        rd = self._reader
+        road = rd.road
+        if (self.backend == "numba" and not rd.exact and self._n_batch > engine.FUSED_MAX_BATCH
+                and plan.m + 2 <= rd.max_steps and road.periodic.all()):
+            # the compiled chunks read the periodic grid themselves, chunk by chunk
+            grid = GridRoad((road.z_m, road.x_first_m, road.dx_m, road.n_x_member,
+                             road.periodic, road.x_start_m, road.speed_m_s,
+                             road.axle_distance_m, rd.dt_s))
+            return advance(plan, self._gm, st, grid, cmd, self.backend)
+        U = rd.heights(st.k, plan.m + 2).reshape(self._n_batch, -1)
         return advance(plan, self._gm, st, U, cmd, self.backend)
 
     def simulate(self, duration_s: float, command: ArrayLike | None = None, *,
