@@ -70,7 +70,7 @@ Backend = Literal["auto", "numpy", "numba"]
 FUSED_MAX_BATCH = 16
 #: members per chunk of the numba backend's larger batches (a chunk's inputs, forces and
 #: outputs stay in the core's cache between the stages of a block)
-CHUNK_MEMBERS = 64
+CHUNK_MEMBERS = 48
 
 _numba_module: Any = None  # the compiled helpers once loaded, False when unavailable
 
