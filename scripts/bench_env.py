@@ -11,7 +11,13 @@ Prints:
    shapes, ``x (N, 30) @ Φᵀ`` ten times per env step (100 Hz control over 1 kHz physics),
    measured in alternating windows — target ≥ 0.25 (issue 11; the goal beyond it is 0.5).
 
-Usage: ``python scripts/bench_env.py [--seconds 3] [--json] [--backend auto]``
+Usage: ``python scripts/bench_env.py [--seconds 3] [--json] [--backend auto] [--clock wall]``
+
+``--clock cpu`` times both sides by the process's CPU time instead of the wall clock: on a
+machine shared with other jobs the windows then leave out the time the process waits for
+the core. Both sides run in this one process (BLAS threads included: CPU time adds every
+thread's time, so a multi-threaded side gains nothing from it); pin the run to one core
+(``taskset -c 0``) for the one-core comparison.
 """
 
 from __future__ import annotations
@@ -28,16 +34,20 @@ import ride_env  # noqa: F401  (registers the envs)
 from ride_env.envs import ENV_IDS
 from ride_env.envs.sb3 import RideSB3VecEnv
 
+#: the clock of every window: time.perf_counter (wall) or time.process_time (--clock cpu)
+CLOCK: Callable[[], float] = time.perf_counter
+
 
 def rate(fn: Callable[[], object], seconds: float, per_call: int = 1) -> float:
     """Calls of ``fn`` per second (× per_call), best of three windows."""
+    clock = CLOCK
     best = 0.0
     for _ in range(3):
-        n, t0 = 0, time.perf_counter()
-        while time.perf_counter() - t0 < seconds / 3:
+        n, t0 = 0, clock()
+        while clock() - t0 < seconds / 3:
             fn()
             n += 1
-        best = max(best, n * per_call / (time.perf_counter() - t0))
+        best = max(best, n * per_call / (clock() - t0))
     return best
 
 
@@ -91,8 +101,13 @@ def main() -> int:
     ap.add_argument("--single-only", action="store_true", help="skip the batched part")
     ap.add_argument("--batched-only", action="store_true", help="skip the single-env part")
     ap.add_argument("--no-render", action="store_true", help="skip the render timing")
+    ap.add_argument("--clock", default="wall", choices=("wall", "cpu"),
+                    help="time the windows by the wall clock (default) or the process's "
+                         "CPU time")
     args = ap.parse_args()
-    res: dict[str, object] = {"single": {}, "batched": {}}
+    global CLOCK
+    CLOCK = time.process_time if args.clock == "cpu" else time.perf_counter
+    res: dict[str, object] = {"single": {}, "batched": {}, "clock": args.clock}
     carts = []
     for env_id in ([] if args.batched_only else ENV_IDS):
         for full in (False, True):

@@ -38,10 +38,14 @@ with the step-by-step recursion to round-off (``tests/test_engine.py`` checks it
 independent step-by-step implementation, for every backend and path).
 
 **Backends.** ``"numpy"``: products by BLAS, the recursion vectorised over members in
-numpy, the cascades by ``scipy.signal.sosfilt``. ``"numba"``: the same products, the
-recursion and the cascades compiled (:mod:`numba`, optional at run time); batches of at
-most :data:`FUSED_MAX_BATCH` members (single environments) run the whole block in one
-compiled call. ``"auto"``: numba when importable.
+numpy, the cascades by ``scipy.signal.sosfilt``. ``"numba"`` (:mod:`numba`, optional at
+run time): the whole block in one compiled call; batches of at most
+:data:`FUSED_MAX_BATCH` members (single environments) member by member, larger ones each
+group's members in chunks of :data:`CHUNK_MEMBERS` (members last inside a chunk: the
+inputs gathered, part 1 by BLAS, the recursion, part 3 by BLAS without the rows of ``H``,
+whose only effect ``Of h_i`` is added in the loop, the cascades across the chunk's
+members, the results scattered), on periodic grid roads reading the road itself
+(:class:`GridRoad`). ``"auto"``: numba when importable.
 """
 
 from __future__ import annotations
