@@ -371,3 +371,34 @@ def test_sb3_vecenv_renders_each_member_for_video_recorders():
     assert RideSB3VecEnv(1, "SeatDamper").get_images() == [None]
     with pytest.raises(ValueError, match="render_mode 'human' is not allowed"):
         RideSB3VecEnv(1, "SeatDamper", render_mode="human")
+
+
+@pytest.mark.parametrize("exact_road", [True, False])
+def test_batched_backends_give_the_same_env(exact_road):
+    """A batch beyond the small-batch path (the numba backend's chunks; on grid roads the
+    chunks read the road themselves), full-state observations, both loads mixed,
+    autoresets: the numba and numpy backends agree to round-off."""
+    from ride_env.envs.sb3 import RideSB3VecEnv
+
+    n = 21
+    envs = [RideSB3VecEnv(n, "AllDampers", seed=3, full_state=True, backend=b,
+                          exact_road=exact_road, **SHORT) for b in ("numba", "numpy")]
+    assert {e.core.sim.backend for e in envs} == {"numba", "numpy"}
+    obs = [e.reset() for e in envs]
+    np.testing.assert_array_equal(obs[0], obs[1])
+    assert {s["trailer_load"] for s in envs[0].reset_infos} == {"loaded", "unloaded"}
+    rng = np.random.default_rng(8)
+    for _ in range(15):
+        a = rng.uniform(-1.0, 1.0, (n, envs[0].action_space.shape[0])).astype(np.float32)
+        out = []
+        for e in envs:
+            e.step_async(a)
+            out.append(e.step_wait())
+        (o1, r1, d1, i1), (o2, r2, d2, i2) = out
+        np.testing.assert_allclose(o1, o2, rtol=1e-6, atol=1e-6)
+        np.testing.assert_allclose(r1, r2, rtol=1e-6, atol=1e-12)
+        np.testing.assert_array_equal(d1, d2)
+        for key in ("a_wz_m_s2", "a_v_m_s2", "stroke_m", "damper_c_N_s_per_m"):
+            np.testing.assert_allclose(np.array([i[key] for i in i1], dtype=float),
+                                       np.array([i[key] for i in i2], dtype=float),
+                                       rtol=1e-7, atol=1e-15, err_msg=key)

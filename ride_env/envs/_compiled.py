@@ -40,6 +40,11 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
     nd = stroke.shape[1]
     n_s = y.shape[2]
     n_sec = z.shape[1]
+    # a leading run of state entries x[b, j] (full-state observations): one plain loop
+    n_lead = 0
+    while (n_lead < src.shape[0] and n_lead < x.shape[1] and src[n_lead] == 0
+           and idx[n_lead] == n_lead):
+        n_lead += 1
     for b in range(n):
         acc = 0.0
         for q in range(2):
@@ -63,7 +68,16 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
         over[b] = anyover
         for q in range(3):
             rms[b, q] = np.sqrt(sum_sq[b, q] / max(count[b], 1))
-        for j in range(src.shape[0]):
+        for j in range(n_lead):
+            v = x[b, j]
+            v *= inv_scale[j]
+            if clip_bound > 0.0:
+                if v > clip_bound:
+                    v = clip_bound
+                elif v < -clip_bound:
+                    v = -clip_bound
+            obs[b, j] = v
+        for j in range(n_lead, src.shape[0]):
             s = src[j]
             i = idx[j]
             if s == 0:
