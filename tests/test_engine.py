@@ -172,19 +172,23 @@ def _assert_close(got, want, names, rel=1e-9):
     assert not bad, bad
 
 
-# numpy; numba by configuration groups (BLAS products, compiled recursion); numba member by
-# member in one call (small batches)
-PATHS = [("numpy", None), ("numba", 0), ("numba", 64)]
+# numpy; numba in chunks of each group's members (BLAS products, compiled recursion and
+# cascades; chunks of 64, or of 1 and 2 members: several chunks per group, a partial last
+# one); numba member by member in one call (small batches)
+PATHS = [("numpy", None, None), ("numba", 0, None), ("numba", 0, 1), ("numba", 0, 2),
+         ("numba", 64, None)]
 
 
-@pytest.mark.parametrize(("backend", "fused_max"), PATHS)
+@pytest.mark.parametrize(("backend", "fused_max", "chunk"), PATHS)
 @pytest.mark.parametrize("nd", [0, 1, 4])
 @pytest.mark.parametrize(("groups", "per_step"), [((0,), False), ((1, 0, 1), True),
                                                   ((0, 0, 1, 1), False)])
-def test_engine_equals_the_step_by_step_reference(model, backend, fused_max, nd, groups,
-                                                  per_step, monkeypatch):
+def test_engine_equals_the_step_by_step_reference(model, backend, fused_max, chunk, nd,
+                                                  groups, per_step, monkeypatch):
     if fused_max is not None:
         monkeypatch.setattr(engine, "FUSED_MAX_BATCH", fused_max)
+    if chunk is not None:
+        monkeypatch.setattr(engine, "CHUNK_MEMBERS", chunk)
     blocks = (10, 1, 7, 33, 10, 10) if not per_step else (10, 23, 5)
     sim, refs, got, want, names = _run_pair(model, nd, backend, groups, per_step, blocks,
                                             chunk=16 if per_step else None)
@@ -204,32 +208,41 @@ def test_engine_equals_the_step_by_step_reference(model, backend, fused_max, nd,
         assert rms["driver_a_v"][b] == pytest.approx(np.hypot(wz, wx), rel=1e-9)
 
 
-@pytest.mark.parametrize(("backend", "fused_max"), PATHS)
-def test_advance_last_sample_equals_the_recorded_block(model, backend, fused_max, monkeypatch):
+@pytest.mark.parametrize(("backend", "fused_max", "chunk"), PATHS)
+def test_advance_last_sample_equals_the_recorded_block(model, backend, fused_max, chunk,
+                                                       monkeypatch):
     """The environments' lean path (outputs at the last sample only) and the recording
     path give the same numbers; strokes and rates come from the force recursion."""
     if fused_max is not None:
         monkeypatch.setattr(engine, "FUSED_MAX_BATCH", fused_max)
+    if chunk is not None:
+        monkeypatch.setattr(engine, "CHUNK_MEMBERS", chunk)
     dampers = DAMPERS[4]
     outs = ["driver_vertical_acc", "seat_stroke", "fifth_wheel_stroke_rate", "zt_acc"]
     road = random_road(model.select([0]), "iso_d", 2.0, DT, np.random.default_rng(1),
                        n_batch=3)
-    a, b = (Simulator(model, DT, dampers=dampers, outputs=outs, backend=backend)
-            for _ in range(2))
-    for s in (a, b):
+    a, b, d = (Simulator(model, DT, dampers=dampers, outputs=outs, backend=backend)
+               for _ in range(3))
+    for s in (a, b, d):
         s.reset(road, config_index=[1, 0, 1])
     rng = np.random.default_rng(3)
     for _ in range(5):
         c = rng.uniform(a.c_min_N_s_per_m, a.c_max_N_s_per_m, size=(3, 4))
         full = a.step(c, n_steps=10)
         lean = b.advance(c, 10, per_sample=False)
+        bare = d.advance(c, 10, per_sample=False, outputs=False)  # no model outputs
         assert b.model_output_names == tuple(outs)
         np.testing.assert_allclose(lean.y[:, :, 0], full.y[:, :, -1], rtol=1e-12, atol=1e-14)
         np.testing.assert_allclose(lean.stroke[:, 0], full["seat_stroke"], rtol=1e-9,
                                    atol=1e-15)
         np.testing.assert_allclose(lean.stroke_rate[:, 3], full["fifth_wheel_stroke_rate"],
                                    rtol=1e-9, atol=1e-15)
+        assert bare.y.shape == (3, 0, 1)
+        for key in ("w", "stroke", "stroke_rate", "c", "u"):
+            np.testing.assert_allclose(getattr(bare, key), getattr(lean, key), rtol=1e-12,
+                                       atol=1e-15)
     np.testing.assert_allclose(a.state, b.state, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(d.state, b.state, rtol=0, atol=1e-13)
 
 
 def test_backend_names():
@@ -258,3 +271,33 @@ def test_the_compiled_solve_needs_a_dominant_system(model):
     for c in (1e3, 4e7, 2e5):
         a, b = sim2.step([c], n_steps=10), ref.step([c], n_steps=10)
         np.testing.assert_allclose(a.y, b.y, rtol=1e-9, atol=1e-15)
+
+
+@pytest.mark.parametrize("chunk", [3, 64])
+def test_chunks_reading_the_grid_road_themselves(model, chunk, monkeypatch):
+    """A batch larger than the small-batch path on periodic grid roads: the compiled chunks
+    interpolate the road themselves (:class:`~ride_env.sim.engine.GridRoad`); the same
+    numbers as the numpy backend, whose heights come from :meth:`RoadInput.heights`."""
+    if resolve_backend("auto") != "numba":
+        pytest.skip("numba not installed")
+    monkeypatch.setattr(engine, "CHUNK_MEMBERS", chunk)
+    n = engine.FUSED_MAX_BATCH + 5
+    rng = np.random.default_rng(11)
+    road = random_road(model.select([0]), "iso_c", 1.5, DT, rng, n_batch=n,
+                       speed_m_s=rng.uniform(10.0, 28.0, n), exact_delays=False)
+    groups = rng.integers(0, 2, n)
+    outs = ["driver_vertical_acc", "seat_stroke", "road_height3"]
+    sims = [Simulator(model, DT, dampers=DAMPERS[4], outputs=outs, backend=b)
+            for b in ("numba", "numpy")]
+    for s in sims:
+        s.reset(road, config_index=groups)
+        assert not s._reader.exact
+    for _ in range(4):
+        c = rng.uniform(sims[0].c_min_N_s_per_m, sims[0].c_max_N_s_per_m, size=(n, 4))
+        got, want = (s.advance(c, 10, per_sample=False) for s in sims)
+        np.testing.assert_array_equal(got.u, want.u)  # the road read bit for bit
+        for key in ("w", "y", "stroke", "stroke_rate", "c"):
+            a, b = getattr(got, key), getattr(want, key)
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.abs(b).max())
+    np.testing.assert_allclose(sims[0].state, sims[1].state, rtol=0,
+                               atol=1e-9 * np.abs(sims[1].state).max())

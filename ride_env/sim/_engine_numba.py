@@ -16,6 +16,14 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+from llvmlite import binding as _llvm
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+#: LLVM's prefetch intrinsic (opaque pointers from LLVM 15 on)
+_PREFETCH_NAME = "llvm.prefetch.p0" if _llvm.llvm_version_info[0] >= 15 else "llvm.prefetch.p0i8"
 
 __all__ = ["advance_members", "cascades", "recursion", "recursion_member", "road_heights",
            "road_window"]
@@ -152,53 +160,137 @@ def _cascade_one(sos, z, q, b, x, w):  # pragma: no cover - compiled
     return acc
 
 
+@intrinsic
+def _prefetch(typingctx, arr, i, j):  # pragma: no cover - compiled
+    """Prefetch the cache line of ``arr[i, j]`` (a 2-D array) for reading (a hint only:
+    no effect on any result)."""
+    sig = types.void(arr, i, j)
+
+    def codegen(context, builder, signature, args):  # type: ignore[no-untyped-def]
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1], args[2]],
+                                       wraparound=False)
+        i8p = ir.IntType(8).as_pointer()
+        i32 = ir.IntType(32)
+        fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+        fn = cgutils.get_or_insert_function(builder.module, fnty, _PREFETCH_NAME)
+        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(3), i32(1)])
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+#: members ahead whose road lines :func:`road_heights` prefetches
+ROAD_PREFETCH_AHEAD = 4
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _road_prefetch(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps,
+                   dt, bp):  # pragma: no cover - compiled
+    """Prefetch the profile lines member bp will read (approximate positions: a hint)."""
+    t0 = k0[bp] * dt
+    nxp = n_x[bp]
+    span = np.int64(speed[bp] * dt * n_steps / dx[bp]) + 2
+    for a in range(axle_dist.shape[1]):
+        s0 = ((x_start[bp] + speed[bp] * t0 - axle_dist[bp, a]) - x_first[bp]) / dx[bp]
+        if not (abs(s0) < 1e15):
+            continue
+        i0 = np.int64(np.floor(s0))
+        for o in range(0, span + 8, 8):
+            ii = i0 + o
+            if periodic[bp]:
+                ii = ii % nxp
+            if 0 <= ii < nxp:
+                _prefetch(z, bp, ii)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _road_member(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps, dt,
+                 b, s, out):  # pragma: no cover - compiled
+    """Member b's heights into out (n_steps, 5) (s: work array (n_steps,)); False when its
+    finite profile does not cover a position."""
+    nx = n_x[b]
+    fnx = float(nx)
+    inv_nx = 1.0 / fnx
+    xs = x_start[b]
+    sp = speed[b]
+    xf = x_first[b]
+    d = dx[b]
+    kb = k0[b]
+    for a in range(axle_dist.shape[1]):
+        ad = axle_dist[b, a]
+        for j in range(n_steps):
+            t = (kb + j) * dt
+            x1 = xs + sp * t
+            s[j] = ((x1 - ad) - xf) / d
+        lo = min(s[0], s[n_steps - 1])  # the positions are monotonic in j
+        hi = max(s[0], s[n_steps - 1])
+        if periodic[b] and lo >= 0.0 and np.floor(hi) + 1.0 < fnx:
+            # no wrap in this block: the arithmetic below with q = 0 (w = fl, i1 = i + 1)
+            for j in range(n_steps):
+                sj = s[j]
+                fl = np.floor(sj)
+                i = np.int64(fl)
+                z0 = z[b, i]
+                out[j, a] = z0 + (sj - fl) * (z[b, i + 1] - z0)
+        elif periodic[b]:
+            for j in range(n_steps):
+                sj = s[j]
+                fl = np.floor(sj)
+                frac = sj - fl
+                # fl mod nx without an integer division (exact: integers < 2^53)
+                q = np.floor(fl * inv_nx)
+                w = fl - q * fnx
+                if w >= fnx:
+                    w -= fnx
+                elif w < 0.0:
+                    w += fnx
+                i = np.int64(w)
+                i1 = i + 1
+                if i1 >= nx:
+                    i1 = 0
+                z0 = z[b, i]
+                out[j, a] = z0 + frac * (z[b, i1] - z0)
+        else:
+            for j in range(n_steps):
+                sj = s[j]
+                if sj < -1e-9 or sj > nx - 1 + 1e-9:
+                    return False
+                i = np.int64(np.floor(sj))
+                if i < 0:
+                    i = 0
+                elif i > nx - 2:
+                    i = nx - 2
+                frac = sj - i
+                z0 = z[b, i]
+                out[j, a] = z0 + frac * (z[b, i + 1] - z0)
+    return True
+
+
 @numba.njit(cache=True, error_model="numpy")
 def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps, dt,
                  out):  # pragma: no cover - compiled
     """Road heights under every axle at steps ``k0 + j`` (j < n_steps), interpolated on each
     member's grid exactly as :meth:`RoadInput.heights_at`, into out (n, n_steps, 5).
 
+    The positions of one axle are computed in one loop (it vectorises), then read; the
+    profile lines of the member :data:`ROAD_PREFETCH_AHEAD` ahead are prefetched (the
+    profiles of a large batch do not fit in the caches).
+
     Returns -1, or the first member whose finite profile does not cover a position (the
     caller then raises the numpy path's error).
     """
     n = z.shape[0]
-    n_ax = axle_dist.shape[1]
+    s = np.empty(n_steps)
+    pf = ROAD_PREFETCH_AHEAD
     for b in range(n):
-        nx = n_x[b]
-        fnx = float(nx)
-        inv_nx = 1.0 / fnx
-        per = periodic[b]
-        for j in range(n_steps):
-            t = (k0[b] + j) * dt
-            x1 = x_start[b] + speed[b] * t
-            for a in range(n_ax):
-                s = ((x1 - axle_dist[b, a]) - x_first[b]) / dx[b]
-                fl = np.floor(s)
-                frac = s - fl
-                if per:
-                    # fl mod nx without an integer division (exact: integers < 2^53)
-                    q = np.floor(fl * inv_nx)
-                    w = fl - q * fnx
-                    if w >= fnx:
-                        w -= fnx
-                    elif w < 0.0:
-                        w += fnx
-                    i = np.int64(w)
-                    i1 = i + 1
-                    if i1 >= nx:
-                        i1 = 0
-                else:
-                    i = np.int64(fl)
-                    if s < -1e-9 or s > nx - 1 + 1e-9:
-                        return b
-                    if i < 0:
-                        i = 0
-                    elif i > nx - 2:
-                        i = nx - 2
-                    frac = s - i
-                    i1 = i + 1
-                z0 = z[b, i]
-                out[b, j, a] = z0 + frac * (z[b, i1] - z0)
+        if b + pf < n:
+            _road_prefetch(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0,
+                           n_steps, dt, b + pf)
+        if not _road_member(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0,
+                            n_steps, dt, b, s, out[b]):
+            return b
     return -1
 
 
@@ -352,3 +444,173 @@ def road_window(axle, n_t, k0, out):  # pragma: no cover - compiled
             k += 1
             if k == period:
                 k = 0
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _is_identity(sec):  # pragma: no cover - compiled
+    """A padding section ``[1, 0, 0, 1, 0, 0]`` (output = input, state stays zero)."""
+    return (sec[0] == 1.0 and sec[1] == 0.0 and sec[2] == 0.0 and sec[3] == 1.0
+            and sec[4] == 0.0 and sec[5] == 0.0)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _section_rows(y, z0, z1, b0, b1, b2, a1, a2, n):  # pragma: no cover - compiled
+    """One second-order section for the first n members of a row, sosfilt's arithmetic
+    (as :func:`_cascade_one`): y (the section's input, replaced by its output), z0, z1
+    its two states. One-dimensional rows: the loop vectorises."""
+    for b in range(n):
+        yi = y[b]
+        out = b0 * yi + z0[b]
+        z0[b] = b1 * yi - a1 * out + z1[b]
+        z1[b] = b2 * yi - a2 * out
+        y[b] = out
+
+
+@numba.njit(cache=True, error_model="numpy")
+def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, order, starts,
+                   x, c, cmds, U, sos, z, sum_sq, m, n_iso, n_out, n_s, chunk,
+                   fused, road, k0):  # pragma: no cover - compiled
+    """A whole block of a batch in one call, the members of each configuration group in
+    chunks of at most ``chunk`` (members last inside a chunk, so the recursion and the
+    cascades run across members and a chunk's data stays in cache between the stages).
+
+    Per chunk: the inputs ``[x_0, U]`` gathered, part 1 by BLAS (``M1T @ Vᵀ``),
+    :func:`recursion`, part 3 by BLAS with ``M3T`` (the plan's part-3 map without the rows
+    of the sample forces ``h``, whose only effect is ``Of h_i`` on the outputs of their own
+    sample: added here with ``ofw`` (G, n_iso, nd) for the weighted signals' inputs and
+    ``ofy`` (G, n_out, nd) for the recorded outputs), then the cascades (sosfilt's
+    arithmetic, the operations of :func:`_cascade_one` member by member) and the results
+    scattered to the members.
+
+    order (n,) the members sorted by group, group g being ``order[starts[g]:starts[g+1]]``;
+    x (n, 30), c (n, nd), z (n_iso, n_sections, n, 2), sum_sq (n, n_iso) updated; cmds
+    (mc, n, nd); U (n, m + 2, 5) the road heights at steps ``k .. k + m + 1``, or, when
+    ``fused``, filled here chunk by chunk from the periodic grid profiles
+    ``road = (z_m, x_first, dx, n_x, periodic, x_start, speed, axle_distance, dt)`` at
+    the steps ``k0`` (:func:`road_heights`' arithmetic; the profile lines prefetched
+    members ahead). Returns w (n, n_iso, m), y (n, n_out, n_s), and Δ, vel, c at the
+    samples (n, nd, m). Only for dominant plans, as :func:`recursion`.
+    """
+    n, ns = x.shape
+    nd = c.shape[1]
+    n_st = U.shape[1]
+    n_ax = U.shape[2]
+    nu = n_st * n_ax
+    n_in = ns + nu
+    s_road = np.empty(n_st)
+    pf = ROAD_PREFETCH_AHEAD
+    rz, rx0, rdx, rnx, rper, rxs, rsp, rad, rdt = road
+    r3 = n_in + m * nd
+    c3 = M3T.shape[1]
+    mc = cmds.shape[0]
+    n_sec = sos.shape[1]
+    w = np.empty((n, n_iso, m))
+    y = np.empty((n, n_out, n_s))
+    Dl = np.empty((n, nd, m))
+    Vl = np.empty((n, nd, m))
+    Cl = np.empty((n, nd, m))
+    vbuf = np.empty(r3 * chunk)
+    obuf = np.empty(c3 * chunk)
+    cbuf = np.empty(nd * chunk)
+    mbuf = np.empty(mc * nd * chunk)
+    zc = np.empty((n_sec, 2, chunk))
+    yv = np.empty(chunk)
+    acc = np.empty(chunk)
+    base = ns + n_iso * m
+    for g in range(starts.shape[0] - 1):
+        for s0 in range(starts[g], starts[g + 1], chunk):
+            nc = min(chunk, starts[g + 1] - s0)
+            mem = order[s0:s0 + nc]
+            VT = vbuf[:r3 * nc].reshape(r3, nc)
+            for bb in range(nc):
+                b = mem[bb]
+                if fused:
+                    if s0 + bb + pf < n:
+                        _road_prefetch(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt,
+                                       order[s0 + bb + pf])
+                    _road_member(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt, b,
+                                 s_road, U[b])
+                for k in range(ns):
+                    VT[k, bb] = x[b, k]
+                for j in range(n_st):
+                    for a in range(n_ax):
+                        VT[ns + j * n_ax + a, bb] = U[b, j, a]
+            if nd > 0:
+                P1T = np.dot(M1T[g], vbuf[:n_in * nc].reshape(n_in, nc))
+                cT = cbuf[:nd * nc].reshape(nd, nc)
+                cmdT = mbuf[:mc * nd * nc].reshape(mc, nd, nc)
+                for bb in range(nc):
+                    b = mem[bb]
+                    for k in range(nd):
+                        cT[k, bb] = c[b, k]
+                        for i in range(mc):
+                            cmdT[i, k, bb] = cmds[i, b, k]
+                F, H, D3, V3, C3 = recursion(P1T, E[g], KV[g], S[g], cnom[g], alpha, beta,
+                                             inv_dt, cT, cmdT, m)
+                for i in range(m):
+                    for k in range(nd):
+                        row = n_in + i * nd + k
+                        for bb in range(nc):
+                            VT[row, bb] = F[i, k, bb]
+                for bb in range(nc):
+                    b = mem[bb]
+                    for k in range(nd):
+                        c[b, k] = cT[k, bb]
+                        for i in range(m):
+                            Dl[b, k, i] = D3[i, k, bb]
+                            Vl[b, k, i] = V3[i, k, bb]
+                            Cl[b, k, i] = C3[i, k, bb]
+            OT = obuf[:c3 * nc].reshape(c3, nc)
+            np.dot(M3T[g], VT, OT)
+            if nd > 0:
+                # the sample forces: Of h_i on the outputs of sample i only
+                for i in range(m):
+                    for k in range(nd):
+                        for q in range(n_iso):
+                            e = ofw[g, q, k]
+                            row = ns + q * m + i
+                            for bb in range(nc):
+                                OT[row, bb] += e * H[i, k, bb]
+                        if n_s == m or i == m - 1:
+                            col = i if n_s == m else 0
+                            for o in range(n_out):
+                                e = ofy[g, o, k]
+                                row = base + o * n_s + col
+                                for bb in range(nc):
+                                    OT[row, bb] += e * H[i, k, bb]
+            for bb in range(nc):
+                b = mem[bb]
+                for k in range(ns):
+                    x[b, k] = OT[k, bb]
+                for o in range(n_out):
+                    for i in range(n_s):
+                        y[b, o, i] = OT[base + o * n_s + i, bb]
+            # the cascades across the chunk's members (each member's own arithmetic)
+            for q in range(n_iso):
+                # the padding sections (identity, zero state) are skipped: no effect
+                n_sec_q = n_sec
+                while n_sec_q > 0 and _is_identity(sos[q, n_sec_q - 1]):
+                    n_sec_q -= 1
+                for k in range(n_sec):
+                    for bb in range(nc):
+                        zc[k, 0, bb] = z[q, k, mem[bb], 0]
+                        zc[k, 1, bb] = z[q, k, mem[bb], 1]
+                for bb in range(nc):
+                    acc[bb] = 0.0
+                for i in range(m):
+                    row = ns + q * m + i
+                    for bb in range(nc):
+                        yv[bb] = OT[row, bb]
+                    for k in range(n_sec_q):
+                        _section_rows(yv, zc[k, 0], zc[k, 1], sos[q, k, 0], sos[q, k, 1],
+                                      sos[q, k, 2], sos[q, k, 4], sos[q, k, 5], nc)
+                    for bb in range(nc):
+                        w[mem[bb], q, i] = yv[bb]
+                        acc[bb] += yv[bb] * yv[bb]
+                for bb in range(nc):
+                    b = mem[bb]
+                    sum_sq[b, q] += acc[bb]
+                    for k in range(n_sec):
+                        z[q, k, b, 0] = zc[k, 0, bb]
+                        z[q, k, b, 1] = zc[k, 1, bb]
+    return w, y, Dl, Vl, Cl

@@ -38,10 +38,14 @@ with the step-by-step recursion to round-off (``tests/test_engine.py`` checks it
 independent step-by-step implementation, for every backend and path).
 
 **Backends.** ``"numpy"``: products by BLAS, the recursion vectorised over members in
-numpy, the cascades by ``scipy.signal.sosfilt``. ``"numba"``: the same products, the
-recursion and the cascades compiled (:mod:`numba`, optional at run time); batches of at
-most :data:`FUSED_MAX_BATCH` members (single environments) run the whole block in one
-compiled call. ``"auto"``: numba when importable.
+numpy, the cascades by ``scipy.signal.sosfilt``. ``"numba"`` (:mod:`numba`, optional at
+run time): the whole block in one compiled call; batches of at most
+:data:`FUSED_MAX_BATCH` members (single environments) member by member, larger ones each
+group's members in chunks of :data:`CHUNK_MEMBERS` (members last inside a chunk: the
+inputs gathered, part 1 by BLAS, the recursion, part 3 by BLAS without the rows of ``H``,
+whose only effect ``Of h_i`` is added in the loop, the cascades across the chunk's
+members, the results scattered), on periodic grid roads reading the road itself
+(:class:`GridRoad`). ``"auto"``: numba when importable.
 """
 
 from __future__ import annotations
@@ -55,7 +59,7 @@ from scipy import signal
 
 from ride_env.model import N_AXLES
 
-__all__ = ["BACKENDS", "BlockPlan", "BlockResult", "EngineState", "GroupMatrices",
+__all__ = ["BACKENDS", "BlockPlan", "BlockResult", "EngineState", "GridRoad", "GroupMatrices",
            "advance", "build_plan", "compiled_helpers", "resolve_backend"]
 
 FloatArray = NDArray[np.float64]
@@ -68,6 +72,9 @@ Backend = Literal["auto", "numpy", "numba"]
 #: largest batch the numba backend advances member by member in one compiled call (the
 #: per-call overhead of the products dominates below it)
 FUSED_MAX_BATCH = 16
+#: members per chunk of the numba backend's larger batches (a chunk's inputs, forces and
+#: outputs stay in the core's cache between the stages of a block)
+CHUNK_MEMBERS = 48
 
 _numba_module: Any = None  # the compiled helpers once loaded, False when unavailable
 
@@ -181,6 +188,11 @@ class BlockPlan:
             the dampers' ranges, so the compiled recursion may solve without pivoting.
         M3: (G, 30 + 5(m+2) + 2 m nd, 30 + n_iso m + n_out n_s):
             ``[x_0, U, F, H] → [x_m, S, Y]`` (S the weighted signals' inputs, n_s = m or 1).
+        M3T: (G, 30 + n_iso m + n_out n_s, 30 + 5(m+2) + m nd): the rows ``[x_0, U, F]``
+            of ``M3`` transposed, contiguous (the rows of ``H`` only carry ``Of h_i`` to
+            the outputs of sample i: the compiled chunks add them with ``ofw``, ``ofy``).
+        ofw: (G, n_iso, nd) the rows of ``Of`` of the weighted signals' inputs.
+        ofy: (G, n_out, nd) the rows of ``Of`` of the recorded outputs.
     """
 
     m: int
@@ -192,6 +204,9 @@ class BlockPlan:
     S: FloatArray
     M3: FloatArray
     M1T: FloatArray
+    M3T: FloatArray
+    ofw: FloatArray
+    ofy: FloatArray
     dominant: bool = True
 
     @property
@@ -274,9 +289,22 @@ def build_plan(gm: GroupMatrices, m: int, out_rows: tuple[int, ...] = (),
     # |δ| <= max |c − c_nom| / dt over the range; rows of |diag(δ) S| summed
     dl_max = np.maximum(np.abs(gm.c_max - gm.cnom), np.abs(gm.c_min - gm.cnom)) / dt
     dominant = bool(np.all((dl_max[:, :, None] * np.abs(S)).sum(axis=2) < 0.25)) if nd else True
+    # without the rows of H: they are zero but for Of h_i at sample i (checked here)
+    M3T = np.ascontiguousarray(np.swapaxes(M3[:, :r_h], 1, 2))
+    ofw = np.ascontiguousarray(gm.of[:, list(gm.iso_src)].reshape(G, n_iso, nd))
+    ofy = np.ascontiguousarray(gm.of[:, rows].reshape(G, n_out, nd))
+    check = np.zeros_like(M3[:, r_h:])
+    for i in range(m):
+        h = slice(nd * i, nd * (i + 1))
+        for q in range(n_iso):
+            check[:, h, c_w + q * m + i] = ofw[:, q].reshape(G, nd)
+        if per_sample or i == m - 1:
+            for o in range(n_out):
+                check[:, h, c_y + o * n_s + (i if per_sample else 0)] = ofy[:, o]
+    assert np.array_equal(check, M3[:, r_h:])
     return BlockPlan(m=m, out_rows=tuple(rows), per_sample=bool(per_sample), dominant=dominant,
                      M1=M1, M1T=np.ascontiguousarray(np.swapaxes(M1, 1, 2)), E=E,
-                     KV=KV, S=S, M3=M3)
+                     KV=KV, S=S, M3=M3, M3T=M3T, ofw=ofw, ofy=ofy)
 
 
 @dataclass(eq=False)
@@ -304,6 +332,8 @@ class EngineState:
     count: NDArray[np.int64]
     group: NDArray[np.intp]
     _runs: list[tuple[NDArray[np.intp] | slice, int]] | None = field(default=None, repr=False)
+    _order: tuple[NDArray[np.intp], NDArray[np.intp]] | None = field(default=None,
+                                                                      repr=False)
 
     @classmethod
     def zeros(cls, n: int, nd: int, n_iso: int, n_sections: int) -> EngineState:
@@ -317,6 +347,18 @@ class EngineState:
         """Assign each member its configuration group."""
         self.group = np.asarray(group, dtype=np.intp).copy()
         self._runs = None
+        self._order = None
+
+    def group_order(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """(order, starts): the members sorted by group (stable), group g's members being
+        ``order[starts[g]:starts[g + 1]]`` (groups 0 .. max present)."""
+        if self._order is None:
+            g = self.group
+            n_g = int(g.max()) + 1 if g.size else 0
+            order = np.argsort(g, kind="stable").astype(np.intp)
+            starts = np.searchsorted(g[order], np.arange(n_g + 1)).astype(np.intp)
+            self._order = (order, starts)
+        return self._order
 
     def group_members(self) -> list[tuple[NDArray[np.intp] | slice, int]]:
         """(members, group) pairs: a slice for one group, index arrays otherwise."""
@@ -328,6 +370,36 @@ class EngineState:
             else:
                 self._runs = [(np.flatnonzero(g == v), int(v)) for v in present]
         return self._runs
+
+
+@dataclass(frozen=True, eq=False)
+class GridRoad:
+    """Periodic grid profiles that the numba backend reads itself, chunk by chunk (the
+    heights of a chunk's members are interpolated right before they are used), in place
+    of the heights ``U``; the arithmetic of
+    :func:`ride_env.sim._engine_numba.road_heights` (= :meth:`RoadInput.heights_at`).
+
+    Attributes:
+        arrays: ``(z_m, x_first_m, dx_m, n_x_member, periodic, x_start_m, speed_m_s,
+            axle_distance_m, dt_s)`` of a :class:`~ride_env.sim.RoadInput` whose members
+            are all periodic, and the physics step.
+    """
+
+    arrays: tuple[Any, ...]
+
+    def heights(self, k: NDArray[np.int64], n_steps: int) -> FloatArray:
+        """(n, n_steps, 5) heights at steps ``k + j`` (the other paths)."""
+        nb = compiled_helpers()
+        z = self.arrays[0]
+        out = np.empty((z.shape[0], n_steps, N_AXLES))
+        status = nb.road_heights(*self.arrays[:8], k, n_steps, self.arrays[8], out)
+        assert status < 0  # periodic profiles cover every position
+        return out
+
+
+#: the road arguments of the compiled chunks when they are given the heights
+_NO_ROAD = (np.zeros((1, 1)), np.zeros(1), np.ones(1), np.ones(1, dtype=np.int64),
+            np.ones(1, dtype=np.bool_), np.zeros(1), np.zeros(1), np.zeros((1, N_AXLES)), 1.0)
 
 
 @dataclass(eq=False, slots=True)
@@ -394,14 +466,16 @@ def _recursion_numpy(P1T: FloatArray, E: FloatArray, KV: FloatArray, S: FloatArr
     return F, H, Dl, Vl, Cl
 
 
-def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArray,
-            cmd: FloatArray | None, backend: str = "numpy") -> BlockResult:
+def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState,
+            U: FloatArray | GridRoad, cmd: FloatArray | None,
+            backend: str = "numpy") -> BlockResult:
     """Advance every member of ``state`` by one block of ``plan.m`` steps, in place.
 
     Args:
         plan, gm: the block plan and the group matrices it was built from.
         state: the batch state, updated (x, z, c, cmd, k, sum_sq, count).
-        U: (n, 5 (m + 2)) road heights (m) at steps ``k .. k + m + 1`` (member-major).
+        U: (n, 5 (m + 2)) road heights (m) at steps ``k .. k + m + 1`` (member-major),
+            or a :class:`GridRoad` to read them from (numba backend only).
         cmd: (m, n, nd) per-step commands (N s/m), or None to hold ``state.cmd``.
         backend: ``"numpy"`` or ``"numba"`` (see :func:`resolve_backend`).
     """
@@ -413,6 +487,8 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
     held = cmd is None
     cmds = state.cmd[None] if held else cmd
     nb = compiled_helpers() if backend == "numba" else None
+    if isinstance(U, GridRoad) and (nb is None or n <= FUSED_MAX_BATCH or not plan.dominant):
+        U = U.heights(state.k, m + 2).reshape(n, -1)  # only the chunks read the grid
     if nb is not None and n <= FUSED_MAX_BATCH and plan.dominant:
         # small batches: the whole block in one compiled call
         w, y, Dl, Vl, Cl = nb.advance_members(
@@ -427,7 +503,24 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
             state.cmd[...] = cmd[-1]
         return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl,
                            u=U.reshape(n, m + 2, N_AXLES))
-    recursion = nb.recursion if nb is not None and plan.dominant else _recursion_numpy
+    if nb is not None and plan.dominant:
+        # larger batches: every group in chunks of members, in one compiled call
+        order, starts = state.group_order()
+        fused = isinstance(U, GridRoad)
+        U3 = np.empty((n, m + 2, N_AXLES)) if fused else U.reshape(n, m + 2, N_AXLES)
+        w, y, Dl, Vl, Cl = nb.advance_chunks(
+            plan.M1T, plan.E, plan.KV, plan.S, gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
+            plan.M3T, plan.ofw, plan.ofy, order, starts, state.x, state.c,
+            np.ascontiguousarray(cmds), U3, gm.sos_padded, state.z, state.sum_sq, m, n_iso,
+            len(plan.out_rows), plan.n_samples_out, CHUNK_MEMBERS, fused,
+            U.arrays if fused else _NO_ROAD, state.k)
+        if n_iso:
+            state.count += m
+        state.k += m
+        if nd and not held:
+            state.cmd[...] = cmd[-1]
+        return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl, u=U3)
+    recursion = _recursion_numpy
     inv_dt = 1.0 / gm.dt_s
     n_out = len(plan.out_rows)
     Dl, Vl, Cl = (np.empty((n, nd, m)) for _ in range(3))
@@ -456,7 +549,7 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState, U: FloatArra
         out = V @ plan.M3[g]
         state.x[idx] = out[:, :N_STATES]
         src[idx] = out[:, N_STATES:N_STATES + n_iso * m].reshape(-1, n_iso, m)
-        y[idx] = out[:, N_STATES + n_iso * m:].reshape(-1, n_out, plan.n_samples_out)
+        y[idx] = out[:, N_STATES + n_iso * m:].reshape(out.shape[0], n_out, plan.n_samples_out)
     if n_iso:
         if nb is not None:
             w = nb.cascades(src, gm.sos_padded, state.z, state.sum_sq)

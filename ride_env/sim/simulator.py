@@ -60,6 +60,7 @@ from numpy.typing import ArrayLike, NDArray
 from ride_env import iso2631
 from ride_env.metrics import A_WX, A_WZ, RIDE_OUTPUTS, TRAILER_A_WZ, iso_metrics
 from ride_env.model import N_AXLES, N_DOF, VehicleModel
+from ride_env.sim import engine
 from ride_env.sim.dampers import SemiActiveDamper
 from ride_env.sim.discretize import (
     N_STATES,
@@ -73,6 +74,7 @@ from ride_env.sim.engine import (
     BlockPlan,
     BlockResult,
     EngineState,
+    GridRoad,
     GroupMatrices,
     advance,
     build_plan,
@@ -374,14 +376,16 @@ class Simulator:
         self._block = self.chunk_steps or DEFAULT_BLOCK_STEPS
         self.clip_count = np.zeros((n, len(self.dampers)), dtype=np.int64)
 
-    def plan(self, m: int, per_sample: bool = True) -> BlockPlan:
+    def plan(self, m: int, per_sample: bool = True, outputs: bool = True) -> BlockPlan:
         """The engine's plan of ``m``-step blocks recording this simulator's model outputs
-        at every sample (``per_sample``) or at the block's last sample (cached)."""
-        key = (int(m), bool(per_sample))
+        at every sample (``per_sample``) or at the block's last sample, or none of them
+        (``outputs=False``) (cached)."""
+        key = (int(m), bool(per_sample), bool(outputs))
         if key not in self._plans:
             if not 1 <= key[0] <= MAX_BLOCK_STEPS:
                 raise ValueError(f"a block has 1 to {MAX_BLOCK_STEPS} steps, got {m!r}")
-            self._plans[key] = build_plan(self._gm, key[0], self._rec_rows, key[1])
+            self._plans[key] = build_plan(self._gm, key[0], self._rec_rows if outputs else (),
+                                          key[1])
         return self._plans[key]
 
     # ------------------------------------------------------------------ reset
@@ -655,7 +659,8 @@ class Simulator:
         return self._run(n_steps, None, record=True)
 
     def advance(self, command: ArrayLike | None = None, n_steps: int = 1, *,
-                per_sample: bool = True, validated: bool = False) -> BlockResult:
+                per_sample: bool = True, validated: bool = False,
+                outputs: bool = True) -> BlockResult:
         """Advance ``n_steps`` (<= 64) physics steps as one engine block: the lean path of
         environment steps (no :class:`TimeResponse`, no copies of the running sums).
 
@@ -668,6 +673,8 @@ class Simulator:
             validated: the caller guarantees ``command`` is a float array (n_batch,
                 n_dampers) inside every damper's range (the environments clip it), and
                 the checks are skipped.
+            outputs: False: no model outputs (:attr:`BlockResult.y` has no rows; the
+                weighted signals, strokes, rates and coefficients are there as always).
 
         Returns:
             The block's :class:`~ride_env.sim.engine.BlockResult`; ``y`` rows are
@@ -679,7 +686,7 @@ class Simulator:
             self._state.cmd[...] = command
         else:
             self._commands(command, n_steps, per_step_ok=False)
-        return self._block_step(self.plan(n_steps, per_sample), None)
+        return self._block_step(self.plan(n_steps, per_sample, outputs), None)
 
     @property
     def model_output_names(self) -> tuple[str, ...]:
@@ -688,7 +695,16 @@ class Simulator:
 
     def _block_step(self, plan: BlockPlan, cmd: FloatArray | None) -> BlockResult:
         st = self._state
-        U = self._reader.heights(st.k, plan.m + 2).reshape(self._n_batch, -1)
+        rd = self._reader
+        road = rd.road
+        if (self.backend == "numba" and not rd.exact and self._n_batch > engine.FUSED_MAX_BATCH
+                and plan.m + 2 <= rd.max_steps and road.periodic.all()):
+            # the compiled chunks read the periodic grid themselves, chunk by chunk
+            grid = GridRoad((road.z_m, road.x_first_m, road.dx_m, road.n_x_member,
+                             road.periodic, road.x_start_m, road.speed_m_s,
+                             road.axle_distance_m, rd.dt_s))
+            return advance(plan, self._gm, st, grid, cmd, self.backend)
+        U = rd.heights(st.k, plan.m + 2).reshape(self._n_batch, -1)
         return advance(plan, self._gm, st, U, cmd, self.backend)
 
     def simulate(self, duration_s: float, command: ArrayLike | None = None, *,
