@@ -174,6 +174,8 @@ def storage(url: str, *, heartbeat_interval_s: int = HEARTBEAT_S, retries: int =
     kwargs: dict[str, Any] = {}
     if parsed.get_backend_name() == "sqlite":
         kwargs = {"connect_args": {"timeout": 60}}
+        if parsed.database and parsed.database != ":memory:":
+            _sqlite_wal(Path(parsed.database))
     last: Exception | None = None
     for _ in range(retries):
         try:
@@ -194,6 +196,26 @@ def storage(url: str, *, heartbeat_interval_s: int = HEARTBEAT_S, retries: int =
             last = exc  # a concurrent worker creating the schema, or a server starting
             time.sleep(0.2 + random.random())
     raise ValueError(f"--storage {url!r}: cannot open the study storage: {last}")
+
+
+def _sqlite_wal(path: Path) -> None:
+    """Put a SQLite study file in write-ahead-log mode (a property of the file, kept): the
+    workers' reads then never wait for another worker's write, only writes queue (SQLite's
+    default rollback journal locks readers out during each write). Local files only: WAL
+    needs shared memory, which network file systems do not give (use PostgreSQL there)."""
+    import sqlite3
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    for _ in range(50):
+        try:
+            con = sqlite3.connect(path, timeout=60)
+            try:
+                con.execute("PRAGMA journal_mode=WAL")
+            finally:
+                con.close()
+            return
+        except sqlite3.OperationalError:  # another worker holds the lock just now
+            time.sleep(0.1 + 0.1 * random.random())
 
 
 def _retry_kwargs(max_retry: int | None) -> dict[str, Any]:

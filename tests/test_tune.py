@@ -470,3 +470,19 @@ def test_documented_example_matches_its_outputs():
            f"−{-100 * re['change_vs_passive']['mean']:.1f} ± "
            f"{100 * re['change_vs_passive']['ci']:.1f} % | {100 * re['exceedance']:.3f} % |")
     assert row in text
+
+
+def test_a_sqlite_study_file_is_in_write_ahead_log_mode(tmp_path):
+    """Readers of a WAL file never wait for a writer: two workers on one SQLite study keep
+    their cores busy (docs/BENCHMARKS.md, 1.9x against 1.7x with the rollback journal)."""
+    import sqlite3
+
+    from ride_env_agents.tune import storage
+
+    db = tmp_path / "sub" / "s.db"
+    storage(f"sqlite:///{db.as_posix()}")
+    con = sqlite3.connect(db)
+    try:
+        assert con.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
+    finally:
+        con.close()
