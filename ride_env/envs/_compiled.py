@@ -22,6 +22,18 @@ OBS_SOURCES = ("state", "output", "stroke", "stroke_rate", "road", "road_rate",
                "filter", "extra", "speed", "prev_action")
 
 
+@numba.njit(cache=True, inline="always")
+def _scaled(v, inv_scale, clip_bound):
+    """One observation entry: scaled, and clipped to ±``clip_bound`` when that is > 0."""
+    v *= inv_scale
+    if clip_bound > 0.0:
+        if v > clip_bound:
+            v = clip_bound
+        elif v < -clip_bound:
+            v = -clip_bound
+    return v
+
+
 @numba.njit(cache=True, error_model="numpy")
 def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src, idx,
                 inv_scale, weights, comfort_scale, inv_limit, penalty_scale, sum_sq, count,
@@ -69,14 +81,7 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
         for q in range(3):
             rms[b, q] = np.sqrt(sum_sq[b, q] / max(count[b], 1))
         for j in range(n_lead):
-            v = x[b, j]
-            v *= inv_scale[j]
-            if clip_bound > 0.0:
-                if v > clip_bound:
-                    v = clip_bound
-                elif v < -clip_bound:
-                    v = -clip_bound
-            obs[b, j] = v
+            obs[b, j] = _scaled(x[b, j], inv_scale[j], clip_bound)
         for j in range(n_lead, src.shape[0]):
             s = src[j]
             i = idx[j]
@@ -102,10 +107,4 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
                 v = speed[b]
             else:
                 v = prev[b, i]
-            v *= inv_scale[j]
-            if clip_bound > 0.0:
-                if v > clip_bound:
-                    v = clip_bound
-                elif v < -clip_bound:
-                    v = -clip_bound
-            obs[b, j] = v
+            obs[b, j] = _scaled(v, inv_scale[j], clip_bound)
