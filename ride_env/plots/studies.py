@@ -4,7 +4,8 @@ Every figure is written as a PNG (atomically) next to a JSON file of the numbers
 shows (same stem; 7 significant digits). Axes carry the key's label and unit (N/m and
 N s/m shown in kN/m and kN s/m), the base ("nominal") point is marked, and the
 constraint regions are hatched: axle loads beyond the legal limits, ride height change
-beyond its limit, fifth-wheel stroke RMS beyond its limit.
+beyond its limit, fifth-wheel stroke RMS beyond its limit, a rollover threshold below its
+minimum, a wheel lifted at rest (a negative static axle load).
 """
 
 from __future__ import annotations
