@@ -47,6 +47,9 @@ def recursion(P1T, E, KV, S, cnom, alpha, beta, inv_dt, cT, cmdT, m):  # pragma:
     Dl = np.empty((m, nd, n))
     Vl = np.empty((m, nd, n))
     Cl = np.empty((m, nd, n))
+    if nd == 4:
+        _recursion4(P1T, E, KV, S, cnom, alpha, beta, inv_dt, cT, cmdT, m, F, H, Dl, Vl, Cl)
+        return F, H, Dl, Vl, Cl
     r = np.empty((nd, n))
     dl = np.empty((nd, n))
     A = np.empty((nd, nd, n))
@@ -125,6 +128,187 @@ def recursion(P1T, E, KV, S, cnom, alpha, beta, inv_dt, cT, cmdT, m):  # pragma:
                 Cl[i, k, b] = cT[k, b]
                 H[i, k, b] = -(cT[k, b] - nk) * Vl[i, k, b]
     return F, H, Dl, Vl, Cl
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _rows4(r, e, f, n):  # pragma: no cover - compiled
+    """``r[k] += e[k, l] f[l]`` for four rows, l = 0 .. 3 in order (each member's four
+    forces loaded once, the four sums kept in registers)."""
+    e00, e01, e02, e03 = e[0, 0], e[0, 1], e[0, 2], e[0, 3]
+    e10, e11, e12, e13 = e[1, 0], e[1, 1], e[1, 2], e[1, 3]
+    e20, e21, e22, e23 = e[2, 0], e[2, 1], e[2, 2], e[2, 3]
+    e30, e31, e32, e33 = e[3, 0], e[3, 1], e[3, 2], e[3, 3]
+    f0, f1, f2, f3 = f[0], f[1], f[2], f[3]
+    r0, r1, r2, r3 = r[0], r[1], r[2], r[3]
+    for b in range(n):
+        x0, x1, x2, x3 = f0[b], f1[b], f2[b], f3[b]
+        r0[b] = (((r0[b] + e00 * x0) + e01 * x1) + e02 * x2) + e03 * x3
+        r1[b] = (((r1[b] + e10 * x0) + e11 * x1) + e12 * x2) + e13 * x3
+        r2[b] = (((r2[b] + e20 * x0) + e21 * x1) + e22 * x2) + e23 * x3
+        r3[b] = (((r3[b] + e30 * x0) + e31 * x1) + e32 * x2) + e33 * x3
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _rows4x2(r, e, f, g, h, n):  # pragma: no cover - compiled
+    """:func:`_rows4` with ``e, f`` then ``g, h`` (the same sums in the same order, each
+    row loaded and stored once for eight forces)."""
+    e00, e01, e02, e03 = e[0, 0], e[0, 1], e[0, 2], e[0, 3]
+    e10, e11, e12, e13 = e[1, 0], e[1, 1], e[1, 2], e[1, 3]
+    e20, e21, e22, e23 = e[2, 0], e[2, 1], e[2, 2], e[2, 3]
+    e30, e31, e32, e33 = e[3, 0], e[3, 1], e[3, 2], e[3, 3]
+    g00, g01, g02, g03 = g[0, 0], g[0, 1], g[0, 2], g[0, 3]
+    g10, g11, g12, g13 = g[1, 0], g[1, 1], g[1, 2], g[1, 3]
+    g20, g21, g22, g23 = g[2, 0], g[2, 1], g[2, 2], g[2, 3]
+    g30, g31, g32, g33 = g[3, 0], g[3, 1], g[3, 2], g[3, 3]
+    f0, f1, f2, f3 = f[0], f[1], f[2], f[3]
+    h0, h1, h2, h3 = h[0], h[1], h[2], h[3]
+    r0, r1, r2, r3 = r[0], r[1], r[2], r[3]
+    for b in range(n):
+        x0, x1, x2, x3 = f0[b], f1[b], f2[b], f3[b]
+        y0, y1, y2, y3 = h0[b], h1[b], h2[b], h3[b]
+        r0[b] = ((((((r0[b] + e00 * x0) + e01 * x1) + e02 * x2) + e03 * x3) + g00 * y0)
+                 + g01 * y1 + g02 * y2 + g03 * y3)
+        r1[b] = ((((((r1[b] + e10 * x0) + e11 * x1) + e12 * x2) + e13 * x3) + g10 * y0)
+                 + g11 * y1 + g12 * y2 + g13 * y3)
+        r2[b] = ((((((r2[b] + e20 * x0) + e21 * x1) + e22 * x2) + e23 * x3) + g20 * y0)
+                 + g21 * y1 + g22 * y2 + g23 * y3)
+        r3[b] = ((((((r3[b] + e30 * x0) + e31 * x1) + e32 * x2) + e33 * x3) + g30 * y0)
+                 + g31 * y1 + g32 * y2 + g33 * y3)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _recursion4(P1T, E, KV, S, cnom, alpha, beta, inv_dt, cT, cmdT, m, F, H, Dl, Vl,
+                Cl):  # pragma: no cover - compiled
+    """:func:`recursion` for four dampers, the four rows of every member register-blocked:
+    each loop over the members updates all four rows at once (one load of each force for
+    four multiply-adds), the force solve one straight-line body per member. The same
+    operations in the same order as the general loops (bit for bit)."""
+    n = cT.shape[1]
+    mc = cmdT.shape[0]
+    r = np.empty((4, n))
+    dl = np.empty((4, n))
+    delta = np.empty((4, n))
+    s00, s01, s02, s03 = S[0, 0], S[0, 1], S[0, 2], S[0, 3]
+    s10, s11, s12, s13 = S[1, 0], S[1, 1], S[1, 2], S[1, 3]
+    s20, s21, s22, s23 = S[2, 0], S[2, 1], S[2, 2], S[2, 3]
+    s30, s31, s32, s33 = S[3, 0], S[3, 1], S[3, 2], S[3, 3]
+    for k in range(4):
+        for b in range(n):
+            delta[k, b] = P1T[k, b]
+    for i in range(m):
+        ci = i if i < mc else mc - 1
+        o = 4 + i * 4
+        for b in range(n):
+            r[0, b] = P1T[o, b]
+            r[1, b] = P1T[o + 1, b]
+            r[2, b] = P1T[o + 2, b]
+            r[3, b] = P1T[o + 3, b]
+        j = 0
+        while j + 1 < i:
+            _rows4x2(r, E[i - j], F[j], E[i - j - 1], F[j + 1], n)
+            j += 2
+        if j < i:
+            _rows4(r, E[i - j], F[j], n)
+        for k in range(4):
+            bk, ak, nk = beta[k], alpha[k], cnom[k]
+            for b in range(n):
+                cc = cmdT[ci, k, b]
+                diff = cT[k, b] - cc
+                c_bar = cc + diff * bk
+                cT[k, b] = cc + diff * ak
+                dl[k, b] = (c_bar - nk) * inv_dt
+        for b in range(n):
+            d0, d1, d2, d3 = dl[0, b], dl[1, b], dl[2, b], dl[3, b]
+            a00 = d0 * s00 + 1.0
+            a01 = d0 * s01
+            a02 = d0 * s02
+            a03 = d0 * s03
+            a10 = d1 * s10
+            a11 = d1 * s11 + 1.0
+            a12 = d1 * s12
+            a13 = d1 * s13
+            a20 = d2 * s20
+            a21 = d2 * s21
+            a22 = d2 * s22 + 1.0
+            a23 = d2 * s23
+            a30 = d3 * s30
+            a31 = d3 * s31
+            a32 = d3 * s32
+            a33 = d3 * s33 + 1.0
+            q0 = -d0 * r[0, b]
+            q1 = -d1 * r[1, b]
+            q2 = -d2 * r[2, b]
+            q3 = -d3 * r[3, b]
+            # p = 0
+            t = a10 / a00
+            a11 -= t * a01
+            a12 -= t * a02
+            a13 -= t * a03
+            q1 -= t * q0
+            t = a20 / a00
+            a21 -= t * a01
+            a22 -= t * a02
+            a23 -= t * a03
+            q2 -= t * q0
+            t = a30 / a00
+            a31 -= t * a01
+            a32 -= t * a02
+            a33 -= t * a03
+            q3 -= t * q0
+            # p = 1
+            t = a21 / a11
+            a22 -= t * a12
+            a23 -= t * a13
+            q2 -= t * q1
+            t = a31 / a11
+            a32 -= t * a12
+            a33 -= t * a13
+            q3 -= t * q1
+            # p = 2
+            t = a32 / a22
+            a33 -= t * a23
+            q3 -= t * q2
+            f3 = q3 / a33
+            f2 = (q2 - a23 * f3) / a22
+            f1 = ((q1 - a12 * f2) - a13 * f3) / a11
+            f0 = (((q0 - a01 * f1) - a02 * f2) - a03 * f3) / a00
+            F[i, 0, b] = f0
+            F[i, 1, b] = f1
+            F[i, 2, b] = f2
+            F[i, 3, b] = f3
+        for b in range(n):
+            f0, f1, f2, f3 = F[i, 0, b], F[i, 1, b], F[i, 2, b], F[i, 3, b]
+            delta[0, b] = delta[0, b] + r[0, b] + ((((0.0 + s00 * f0) + s01 * f1) + s02 * f2)
+                                                   + s03 * f3)
+            delta[1, b] = delta[1, b] + r[1, b] + ((((0.0 + s10 * f0) + s11 * f1) + s12 * f2)
+                                                   + s13 * f3)
+            delta[2, b] = delta[2, b] + r[2, b] + ((((0.0 + s20 * f0) + s21 * f1) + s22 * f2)
+                                                   + s23 * f3)
+            delta[3, b] = delta[3, b] + r[3, b] + ((((0.0 + s30 * f0) + s31 * f1) + s32 * f2)
+                                                   + s33 * f3)
+            Dl[i, 0, b] = delta[0, b]
+            Dl[i, 1, b] = delta[1, b]
+            Dl[i, 2, b] = delta[2, b]
+            Dl[i, 3, b] = delta[3, b]
+        ov = 4 + (m + i) * 4
+        for b in range(n):
+            r[0, b] = P1T[ov, b]
+            r[1, b] = P1T[ov + 1, b]
+            r[2, b] = P1T[ov + 2, b]
+            r[3, b] = P1T[ov + 3, b]
+        j = 0
+        while j + 1 < i + 1:
+            _rows4x2(r, KV[i - j], F[j], KV[i - j - 1], F[j + 1], n)
+            j += 2
+        if j < i + 1:
+            _rows4(r, KV[i - j], F[j], n)
+        for k in range(4):
+            nk = cnom[k]
+            for b in range(n):
+                v = r[k, b]
+                Vl[i, k, b] = v
+                Cl[i, k, b] = cT[k, b]
+                H[i, k, b] = -(cT[k, b] - nk) * v
 
 
 @numba.njit(cache=True, error_model="numpy")
