@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import argparse
+import json
 import math
-from typing import TYPE_CHECKING
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from ride_env.config import VehicleConfig
 
-__all__ = ["add_config_arguments", "check_option", "config_from_args"]
+__all__ = ["add_config_arguments", "check_option", "config_from_args", "emit_report"]
 
 
 def add_config_arguments(p: argparse.ArgumentParser, default: str | None = "nominal",
@@ -52,3 +55,23 @@ def check_option(option: str, value: float | None, *, lo: float | None = None,
         allowed = " and ".join(parts)
         raise ValueError(f"{option} {value!r} is not allowed; must be a finite number"
                          + (f" {allowed}" if allowed else ""))
+
+
+def emit_report(args: argparse.Namespace, report: dict[str, Any], text: str,
+                plot: Callable[[Path], Sequence[Path]], json_name: str) -> None:
+    """The common end of a report command: with ``--plots DIR`` the figures
+    (``plot(DIR)``) and ``DIR/json_name`` (the report, listing the figures' paths), then
+    ``--json``'s one line of JSON or the readable ``text``."""
+    from ride_env._io import atomic_write_json
+
+    if args.plots:
+        out = Path(args.plots)
+        written = plot(out)
+        atomic_write_json(out / json_name, report)
+        report["plots"] = [str(p) for p in written]
+    if args.json:
+        print(json.dumps(report, allow_nan=False))
+    else:
+        print(text)
+        if args.plots:
+            print(f"plots written to {args.plots}")

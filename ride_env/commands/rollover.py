@@ -8,12 +8,16 @@ panels of the thesis's Figure 4.21 with ``--plots DIR``.
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 from typing import Any
 
-from ride_env._io import atomic_write_json, to_jsonable
-from ride_env.commands import add_config_arguments, check_option, config_from_args
+from ride_env._io import to_jsonable
+from ride_env.commands import (
+    add_config_arguments,
+    check_option,
+    config_from_args,
+    emit_report,
+)
 
 
 def register(sub: Any) -> None:
@@ -41,17 +45,11 @@ def run(args: argparse.Namespace) -> int:
     result = rollover_analysis(roll_params(cfg), step_deg=args.step_deg)
     report: dict[str, Any] = to_jsonable(result.to_dict())
     report["config"] = cfg.name
-    if args.plots:
+
+    def plot(out: Path) -> list[Path]:
         from ride_env.plots.rollover import plot_rollover
 
-        out = Path(args.plots)
-        written = plot_rollover(result, out)
-        atomic_write_json(out / "rollover.json", report)
-        report["plots"] = [str(p) for p in written]
-    if args.json:
-        print(json.dumps(report, allow_nan=False))
-    else:
-        print(result.report())
-        if args.plots:
-            print(f"plots written to {args.plots}")
+        return plot_rollover(result, out)
+
+    emit_report(args, report, result.report(), plot, "rollover.json")
     return 0

@@ -9,12 +9,16 @@ plots with ``--plots DIR`` and exits 1 when a check fails (2 on a usage error).
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 from typing import Any
 
-from ride_env._io import atomic_write_json, to_jsonable
-from ride_env.commands import add_config_arguments, check_option, config_from_args
+from ride_env._io import to_jsonable
+from ride_env.commands import (
+    add_config_arguments,
+    check_option,
+    config_from_args,
+    emit_report,
+)
 
 
 def register(sub: Any) -> None:
@@ -64,17 +68,11 @@ def run(args: argparse.Namespace) -> int:
                             confidence=args.confidence, rms_tolerance=args.tolerance,
                             amplitudes=args.amplitudes)
     report = to_jsonable(result.to_dict())
-    if args.plots:
+
+    def plot(out: Path) -> list[Path]:
         from ride_env.plots.spectra import plot_spectral_check
 
-        out = Path(args.plots)
-        written = plot_spectral_check(result, out)
-        atomic_write_json(out / "spectra.json", report)
-        report["plots"] = [str(p) for p in written]
-    if args.json:
-        print(json.dumps(report, allow_nan=False))
-    else:
-        print(result.table())
-        if args.plots:
-            print(f"plots written to {args.plots}")
+        return plot_spectral_check(result, out)
+
+    emit_report(args, report, result.table(), plot, "spectra.json")
     return 0 if result.passed else 1
