@@ -790,29 +790,22 @@ def _load_raw(name_or_path: str | Path, depth: int = 0) -> dict[str, Any]:
     if "base" not in raw:
         if "overrides" in raw:
             raise ConfigError(f"{path}: 'overrides' needs a 'base' configuration")
-        if "rollover" not in raw:
-            nominal = _resolve_path("nominal")
-            if path.resolve() != nominal.resolve():
-                # a vehicle file written before the roll model: keep it loading, with the
-                # nominal vehicle's (estimated) roll parameters, and say so
+        roll = raw.get("rollover")
+        nominal = _resolve_path("nominal")
+        if (roll is None or isinstance(roll, dict)) and path.resolve() != nominal.resolve():
+            # a vehicle file written before the roll model (no section), or before a key
+            # was added to it: the nominal vehicle's value of each missing key, said so
+            ref = _read_yaml(nominal)["rollover"]
+            missing = sorted(set(ref) - set(roll or {}))
+            if missing:
                 import warnings
 
-                warnings.warn(f"{path}: no 'rollover' section; using the nominal vehicle's "
-                              "roll parameters (ride_env.rollover)", stacklevel=3)
-                raw["rollover"] = _read_yaml(nominal)["rollover"]
-        elif isinstance(raw["rollover"], dict):
-            nominal = _resolve_path("nominal")
-            if path.resolve() != nominal.resolve():
-                # a roll section written before a key was added to the roll model: the
-                # nominal vehicle's value of each missing key, said so
-                ref = _read_yaml(nominal)["rollover"]
-                missing = sorted(set(ref) - set(raw["rollover"]))
-                if missing:
-                    import warnings
-
-                    warnings.warn(f"{path}: rollover section without {', '.join(missing)}; "
-                                  "using the nominal vehicle's value", stacklevel=3)
-                    raw["rollover"] = {**raw["rollover"], **{k: ref[k] for k in missing}}
+                what = ("no 'rollover' section; using the nominal vehicle's roll parameters "
+                        "(ride_env.rollover)" if roll is None else
+                        f"rollover section without {', '.join(missing)}; using the nominal "
+                        "vehicle's value")
+                warnings.warn(f"{path}: {what}", stacklevel=3)
+                raw["rollover"] = {**(roll or {}), **{k: ref[k] for k in missing}}
         cm = raw.get("cab_mounts")
         if isinstance(cm, dict) and not {"full_front_k_N_per_m", "full_rear_k_N_per_m"} & set(cm):
             # a vehicle file written before the full cab had its own springs (issue 13):
