@@ -182,6 +182,7 @@ class RideBatch:
         self.model = build_model([self.configs["loaded"], self.configs["unloaded"]])
         self.dt_s = 1.0 / task.physics_hz
         self.n_sub = task.steps_per_action
+        self._episode_steps = task.episode_steps
         dampers = [SemiActiveDamper(d.element, d.c_min_N_s_per_m, d.c_max_N_s_per_m, d.tau_s)
                    for d in task.dampers]
         self.n_act = len(dampers)
@@ -539,7 +540,7 @@ class RideBatch:
         np.maximum(over, 0.0, out=over)
         penalty = np.einsum("bij,bij->b", over, over) * self._penalty_scale
         reward = -comfort - penalty
-        truncated = self.step_count >= t.episode_steps
+        truncated = self.step_count >= self._episode_steps
         y_last = res.y[:, :, -1]
         extra = None
         if self._markov:
@@ -584,7 +585,7 @@ class RideBatch:
         extra = self._preview(self.sim.road, st.k) if self._n_preview else self._no_extra
         noisy = t.sensor_noise > 0 or t.preview_noise_m > 0
         obs = np.empty((n, self.obs_dim))
-        buf = np.empty((6, n))  # comfort, penalty, reward, three RMS values: fresh arrays
+        buf = np.empty((7, n))  # comfort, penalty, reward, four RMS values: fresh arrays
         comfort, penalty, reward = buf[0], buf[1], buf[2]
         rms = buf[3:].T
         over = np.empty(n, dtype=np.bool_)
@@ -601,15 +602,14 @@ class RideBatch:
             np.clip(obs, -OBS_BOUND, OBS_BOUND, out=obs)
         out = obs.astype(np.float32)
         self._last_obs = out.copy()
-        wz, wx, wt = buf[3], buf[4], buf[5]
         info = {
             "reward_comfort": comfort, "reward_stroke": penalty,
-            A_WZ.key: wz, A_WX.key: wx, A_V.key: iso2631.combined(wx, wz), TRAILER_A_WZ.key: wt,
-            "damper_c_N_s_per_m": self.sim.damper_c, "stroke_m": res.stroke[:, :, -1],
+            A_WZ.key: buf[3], A_WX.key: buf[4], A_V.key: buf[6], TRAILER_A_WZ.key: buf[5],
+            "damper_c_N_s_per_m": st.c.copy(), "stroke_m": res.stroke[:, :, -1],
             "stroke_over_limit": over, "action_clipped": clipped,
             "episode_time_s": self.step_count / t.control_hz,
         }
-        return out, reward, self.step_count >= t.episode_steps, info
+        return out, reward, self.step_count >= self._episode_steps, info
 
     @property
     def observations(self) -> NDArray[np.float32]:

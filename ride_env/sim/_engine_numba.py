@@ -537,12 +537,13 @@ def recursion_member(P1, E, KV, S, cnom, alpha, beta, inv_dt, c, cmd, m, F, H, D
 
 @numba.njit(cache=True, error_model="numpy")
 def advance_members(M1, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, cmds, U,
-                    sos, z, sum_sq, m, n_iso, n_out, n_s):  # pragma: no cover
+                    sos, z, sum_sq, m, n_iso, n_out, n_s, k_step, count):  # pragma: no cover
     """A whole block for a small batch, member by member, in one call (the products as
     loops, :func:`recursion_member`, the cascades): the arithmetic of
     :func:`ride_env.sim.engine.advance` without its per-call overhead.
 
-    x (n, 30), c (n, nd), z (n_iso, n_sections, n, 2), sum_sq (n, n_iso) are updated;
+    x (n, 30), c (n, nd), z (n_iso, n_sections, n, 2), sum_sq (n, n_iso) are updated, and
+    the step indices k_step (n,) advanced by m, the sample counts count (n,) too when n_iso > 0;
     cmds (mc, n, nd); U (n, 5 (m + 2)); the plan's M1 (G, n_in, r1), M3 (G, r3, c3), E,
     KV, S and gm.cnom per group. Returns w (n, n_iso, m), y (n, n_out, n_s), and Δ, vel,
     c at the samples (n, nd, m). Only for plans whose solve is diagonally dominant
@@ -611,6 +612,10 @@ def advance_members(M1, E, KV, S, cnom, alpha, beta, inv_dt, M3, group, x, c, cm
         for o_ in range(n_out):
             for i in range(n_s):
                 y[b, o_, i] = out[base + o_ * n_s + i]
+    for b in range(n):
+        k_step[b] += m
+        if n_iso > 0:
+            count[b] += m
     return w, y, Dl, Vl, Cl
 
 

@@ -495,10 +495,7 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState,
             plan.M1, plan.E, plan.KV, plan.S, gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
             plan.M3, state.group, state.x, state.c, np.ascontiguousarray(cmds), U,
             gm.sos_padded, state.z, state.sum_sq, m, n_iso, len(plan.out_rows),
-            plan.n_samples_out)
-        if n_iso:
-            state.count += m
-        state.k += m
+            plan.n_samples_out, state.k, state.count)
         if nd and not held:
             state.cmd[...] = cmd[-1]
         return BlockResult(w=w, y=y, stroke=Dl, stroke_rate=Vl, c=Cl,
