@@ -11,7 +11,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["OBS_SOURCES", "bookkeeping"]
+__all__ = ["OBS_SOURCES", "bookkeeping", "in_unit_box"]
 
 #: Sources of observation entries (code: meaning, index): 0 state x[i]; 1 recorded model
 #: output i at the last sample; 2 damper stroke i; 3 damper stroke rate i (last sample);
@@ -39,10 +39,9 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
                 inv_scale, weights, comfort_scale, inv_limit, penalty_scale, sum_sq, count,
                 clip_bound, obs, comfort, penalty, reward, over, rms):  # pragma: no cover
     """One step's reward terms, observations (scaled; clipped to ±clip_bound unless it is
-    0) and running RMS (m/s², driver Wk, driver Wd, trailer Wk, and the driver's a_v from
-    the first two as :func:`ride_env.iso2631.combined` computes it), written into obs (n,
+    0) and running RMS (m/s², driver Wk, driver Wd, trailer Wk), written into obs (n,
     obs_dim), comfort, penalty, reward (n,) (the negated comfort cost, the negated stroke
-    penalty and their sum, as the reward is), over (n,) bool, rms (n, 4).
+    penalty and their sum, as the reward is), over (n,) bool, rms (n, 3).
 
     w (n, n_iso, m) weighted samples; stroke, stroke_rate (n, nd, m); y (n, n_out, n_s);
     x (n, 30); z (n_iso, n_sections, n, 2); u (n, m + 2, 5); speed (n,); prev (n, nd);
@@ -81,7 +80,6 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
         over[b] = anyover
         for q in range(3):
             rms[b, q] = np.sqrt(sum_sq[b, q] / max(count[b], 1))
-        rms[b, 3] = np.sqrt(rms[b, 1] * rms[b, 1] + rms[b, 0] * rms[b, 0])
         for j in range(n_lead):
             obs[b, j] = _scaled(x[b, j], inv_scale[j], clip_bound)
         for j in range(n_lead, src.shape[0]):
@@ -110,3 +108,15 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
             else:
                 v = prev[b, i]
             obs[b, j] = _scaled(v, inv_scale[j], clip_bound)
+
+
+@numba.njit(cache=True)
+def in_unit_box(a):  # pragma: no cover - compiled
+    """Every entry of a (n, n_act) in [−1, 1] (False for NaN: the caller's checks then
+    name it)."""
+    for b in range(a.shape[0]):
+        for k in range(a.shape[1]):
+            v = a[b, k]
+            if not (-1.0 <= v <= 1.0):
+                return False
+    return True

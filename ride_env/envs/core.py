@@ -252,6 +252,7 @@ class RideBatch:
         self._half_span = 0.5 * (self.c_max - self.c_min)
         self._speed = np.zeros(self.n)
         self._compiled = self._obs_plan() if self.sim.backend == "numba" else None
+        self._in_unit_box = self._compiled[5] if self._compiled is not None else None
         # the sensors' outputs: read by sensor observations, the numpy bookkeeping and
         # last_samples with record_samples; full-state observations compiled do without
         self._needs_outputs = (self._compiled is None or not task.full_state
@@ -288,7 +289,7 @@ class RideBatch:
         weights = np.array(t.reward_weights, dtype=np.float64)
         return (_compiled.bookkeeping, np.array([s_ for s_, _ in src], dtype=np.int64),
                 np.array([i for _, i in src], dtype=np.int64), weights,
-                np.ascontiguousarray(self._inv_limit[0, :, 0]))
+                np.ascontiguousarray(self._inv_limit[0, :, 0]), _compiled.in_unit_box)
 
     @property
     def sample_index(self) -> dict[str, int]:
@@ -334,7 +335,9 @@ class RideBatch:
         a = np.array(action, dtype=np.float64)
         if a.size == self.n * self.n_act:
             a = a.reshape(self.n, self.n_act)
-            if -1.0 <= a.min() and a.max() <= 1.0:  # the common case: finite and in range
+            # the common case: finite and in range
+            if (self._in_unit_box(a) if self._in_unit_box is not None
+                    else -1.0 <= a.min() and a.max() <= 1.0):
                 return a, np.zeros(self.n, dtype=bool)
         if a.size != self.n * self.n_act:
             raise ValueError(f"action must have {self.n_act} entries per environment "
@@ -522,7 +525,8 @@ class RideBatch:
         """
         a, clipped = self.check_action(action)
         c = self.c_min + (a + 1.0) * self._half_span
-        np.clip(c, self.c_min, self.c_max, out=c)  # exactly inside despite rounding
+        # exactly inside despite rounding (np.clip's arithmetic, without its overhead)
+        np.minimum(np.maximum(c, self.c_min, out=c), self.c_max, out=c)
         res = self.sim.advance(c, self.n_sub, per_sample=self.record_samples, validated=True,
                                outputs=self._needs_outputs)
         self._res = res
@@ -578,14 +582,14 @@ class RideBatch:
                        ) -> tuple[NDArray[np.float32], FloatArray, NDArray[np.bool_],
                                   dict[str, Any]]:
         """The bookkeeping of :meth:`step` in one compiled call (the same arithmetic)."""
-        fn, src, idx, weights, inv_limit = self._compiled
+        fn, src, idx, weights, inv_limit, _ = self._compiled
         t = self.task
         n = self.n
         st = self.sim.engine_state
         extra = self._preview(self.sim.road, st.k) if self._n_preview else self._no_extra
         noisy = t.sensor_noise > 0 or t.preview_noise_m > 0
         obs = np.empty((n, self.obs_dim))
-        buf = np.empty((7, n))  # comfort, penalty, reward, four RMS values: fresh arrays
+        buf = np.empty((6, n))  # comfort, penalty, reward, three RMS values: fresh arrays
         comfort, penalty, reward = buf[0], buf[1], buf[2]
         rms = buf[3:].T
         over = np.empty(n, dtype=np.bool_)
@@ -604,7 +608,8 @@ class RideBatch:
         self._last_obs = out.copy()
         info = {
             "reward_comfort": comfort, "reward_stroke": penalty,
-            A_WZ.key: buf[3], A_WX.key: buf[4], A_V.key: buf[6], TRAILER_A_WZ.key: buf[5],
+            A_WZ.key: buf[3], A_WX.key: buf[4], A_V.key: iso2631.combined(buf[4], buf[3]),
+            TRAILER_A_WZ.key: buf[5],
             "damper_c_N_s_per_m": st.c.copy(), "stroke_m": res.stroke[:, :, -1],
             "stroke_over_limit": over, "action_clipped": clipped,
             "episode_time_s": self.step_count / t.control_hz,
