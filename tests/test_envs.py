@@ -169,6 +169,26 @@ def test_pickle_round_trip_continues_identically():
         assert x[1] == y[1]
 
 
+def test_compiled_action_map_is_numpys_bit_for_bit():
+    """The compiled action check and action → coefficient map against numpy's arithmetic
+    (``c_min + (a + 1) half_span`` clipped), on random actions and the range's ends."""
+    from ride_env.envs import _compiled
+
+    rng = np.random.default_rng(3)
+    c_min = np.array([300.0, 1500.0, 2.0e3, 1.0e4])
+    c_max = np.array([3.0e3, 1.2e4, 2.5e4, 9.0e4])
+    half = 0.5 * (c_max - c_min)
+    a = np.vstack([rng.uniform(-1.0, 1.0, (200, 4)), np.full((1, 4), -1.0),
+                   np.full((1, 4), 1.0), np.nextafter(np.ones((1, 4)), 0.0)])
+    ref = np.clip(c_min + (a + 1.0) * half, c_min, c_max)
+    assert np.array_equal(_compiled.coefficients(a, c_min, half, c_max), ref)
+    assert _compiled.in_unit_box(a)
+    for bad in (1.0 + 1e-12, -1.5, np.nan, np.inf):
+        b = a.copy()
+        b[7, 2] = bad
+        assert not _compiled.in_unit_box(b)
+
+
 def test_bad_actions_raise_or_clip_never_nan():
     env = RideEnv("SeatDamper", **SHORT)
     env.reset(seed=0)

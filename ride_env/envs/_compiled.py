@@ -1,5 +1,7 @@
 """The environments' per-step bookkeeping compiled with numba (optional at run time).
 
+:func:`in_unit_box` and :func:`coefficients` check actions and map them to damper
+coefficients (numpy's broadcasting over 4-wide rows costs more than the arithmetic).
 :func:`bookkeeping` is the arithmetic of the numpy path of
 :meth:`ride_env.envs.core.RideBatch.step` (reward, stroke penalty, the observation vector
 from its sources, the running weighted RMS) in one call: for a single environment the
@@ -11,7 +13,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["OBS_SOURCES", "bookkeeping", "in_unit_box"]
+__all__ = ["OBS_SOURCES", "bookkeeping", "coefficients", "in_unit_box"]
 
 #: Sources of observation entries (code: meaning, index): 0 state x[i]; 1 recorded model
 #: output i at the last sample; 2 damper stroke i; 3 damper stroke rate i (last sample);
@@ -120,3 +122,21 @@ def in_unit_box(a):  # pragma: no cover - compiled
             if not (-1.0 <= v <= 1.0):
                 return False
     return True
+
+
+@numba.njit(cache=True)
+def coefficients(a, c_min, half_span, c_max):  # pragma: no cover - compiled
+    """The damper coefficients (N s/m) of actions a (n, n_act) in [−1, 1]:
+    ``c_min + (a + 1) half_span``, then held inside [c_min, c_max] despite rounding (the
+    numpy path's arithmetic and clip, element by element)."""
+    n, na = a.shape
+    c = np.empty((n, na))
+    for b in range(n):
+        for k in range(na):
+            v = c_min[k] + (a[b, k] + 1.0) * half_span[k]
+            if v < c_min[k]:
+                v = c_min[k]
+            if v > c_max[k]:
+                v = c_max[k]
+            c[b, k] = v
+    return c

@@ -252,7 +252,9 @@ class RideBatch:
         self._half_span = 0.5 * (self.c_max - self.c_min)
         self._speed = np.zeros(self.n)
         self._compiled = self._obs_plan() if self.sim.backend == "numba" else None
-        self._in_unit_box = self._compiled[5] if self._compiled is not None else None
+        # the compiled action check and action -> coefficient map (None: numpy)
+        self._in_unit_box, self._to_c = (self._compiled[5] if self._compiled is not None
+                                         else (None, None))
         # the sensors' outputs: read by sensor observations, the numpy bookkeeping and
         # last_samples with record_samples; full-state observations compiled do without
         self._needs_outputs = (self._compiled is None or not task.full_state
@@ -289,7 +291,8 @@ class RideBatch:
         weights = np.array(t.reward_weights, dtype=np.float64)
         return (_compiled.bookkeeping, np.array([s_ for s_, _ in src], dtype=np.int64),
                 np.array([i for _, i in src], dtype=np.int64), weights,
-                np.ascontiguousarray(self._inv_limit[0, :, 0]), _compiled.in_unit_box)
+                np.ascontiguousarray(self._inv_limit[0, :, 0]),
+                (_compiled.in_unit_box, _compiled.coefficients))
 
     @property
     def sample_index(self) -> dict[str, int]:
@@ -524,9 +527,11 @@ class RideBatch:
         strokes, whether the action was clipped).
         """
         a, clipped = self.check_action(action)
-        c = self.c_min + (a + 1.0) * self._half_span
-        # exactly inside despite rounding (np.clip's arithmetic, without its overhead)
-        np.minimum(np.maximum(c, self.c_min, out=c), self.c_max, out=c)
+        if self._to_c is not None:
+            c = self._to_c(a, self.c_min, self._half_span, self.c_max)
+        else:
+            c = self.c_min + (a + 1.0) * self._half_span
+            np.clip(c, self.c_min, self.c_max, out=c)  # exactly inside despite rounding
         res = self.sim.advance(c, self.n_sub, per_sample=self.record_samples, validated=True,
                                outputs=self._needs_outputs)
         self._res = res
