@@ -369,58 +369,82 @@ def _prefetch(typingctx, arr, i, j):  # pragma: no cover - compiled
 ROAD_PREFETCH_AHEAD = 4
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _road_prefetch(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps,
                    dt, bp):  # pragma: no cover - compiled
-    """Prefetch the profile lines member bp will read (approximate positions: a hint)."""
-    t0 = k0[bp] * dt
+    """Prefetch the profile lines member bp will read (approximate positions, a
+    reciprocal for the division: a hint, no effect on any result)."""
     nxp = n_x[bp]
-    span = np.int64(speed[bp] * dt * n_steps / dx[bp]) + 2
+    inv_d = 1.0 / dx[bp]
+    x0 = (x_start[bp] + speed[bp] * (k0[bp] * dt) - x_first[bp]) * inv_d
+    span = np.int64(speed[bp] * dt * n_steps * inv_d) + 2
+    if not (abs(x0) < 1e15 and 0 <= span < nxp):
+        return
+    per = periodic[bp]
     for a in range(axle_dist.shape[1]):
-        s0 = ((x_start[bp] + speed[bp] * t0 - axle_dist[bp, a]) - x_first[bp]) / dx[bp]
-        if not (abs(s0) < 1e15):
-            continue
-        i0 = np.int64(np.floor(s0))
+        i0 = np.int64(np.floor(x0 - axle_dist[bp, a] * inv_d))
+        if per and not (0 <= i0 < nxp):
+            i0 = i0 % nxp  # (rare: the block near a wrap)
         for o in range(0, span + 8, 8):
             ii = i0 + o
-            if periodic[bp]:
-                ii = ii % nxp
+            if per and ii >= nxp:
+                ii -= nxp
             if 0 <= ii < nxp:
                 _prefetch(z, bp, ii)
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _road_member(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps, dt,
-                 b, s, out):  # pragma: no cover - compiled
-    """Member b's heights into out (n_steps, 5) (s: work array (n_steps,)); False when its
-    finite profile does not cover a position."""
+                 b, s, x1, out):  # pragma: no cover - compiled
+    """Member b's heights into out[b] (out (n, n_steps, 5); s (n_steps * 5,), x1
+    (n_steps,) work arrays); False when its finite profile does not cover a position.
+
+    The positions of all axles first (axle by axle: the divisions vectorise), one check
+    that no axle wraps in this block (the positions are monotonic in j: the ends of each
+    axle's run bound it), then the reads.
+    """
     nx = n_x[b]
     fnx = float(nx)
-    inv_nx = 1.0 / fnx
     xs = x_start[b]
     sp = speed[b]
     xf = x_first[b]
     d = dx[b]
     kb = k0[b]
-    for a in range(axle_dist.shape[1]):
+    n_ax = axle_dist.shape[1]
+    for j in range(n_steps):
+        t = (kb + j) * dt
+        x1[j] = xs + sp * t
+    for a in range(n_ax):
         ad = axle_dist[b, a]
+        o = a * n_steps
         for j in range(n_steps):
-            t = (kb + j) * dt
-            x1 = xs + sp * t
-            s[j] = ((x1 - ad) - xf) / d
-        lo = min(s[0], s[n_steps - 1])  # the positions are monotonic in j
+            s[o + j] = ((x1[j] - ad) - xf) / d
+    per = periodic[b]
+    if per:
+        lo = min(s[0], s[n_steps - 1])
         hi = max(s[0], s[n_steps - 1])
-        if periodic[b] and lo >= 0.0 and np.floor(hi) + 1.0 < fnx:
-            # no wrap in this block: the arithmetic below with q = 0 (w = fl, i1 = i + 1)
+        for a in range(1, n_ax):
+            o = a * n_steps
+            lo = min(lo, min(s[o], s[o + n_steps - 1]))
+            hi = max(hi, max(s[o], s[o + n_steps - 1]))
+        if lo >= 0.0 and np.floor(hi) + 1.0 < fnx:
+            # no wrap in this block: the arithmetic below with q = 0 (w = fl, i1 = i + 1);
+            # unsigned indices (all >= 0 here): no negative-index wrap-around in the reads
+            for a in range(n_ax):
+                o = a * n_steps
+                for j in range(n_steps):
+                    sj = s[o + j]
+                    fl = np.floor(sj)
+                    i = np.uint64(np.int64(fl))
+                    z0 = z[b, i]
+                    out[b, j, a] = z0 + (sj - fl) * (z[b, i + np.uint64(1)] - z0)
+            return True
+    inv_nx = 1.0 / fnx
+    for a in range(n_ax):
+        o = a * n_steps
+        if per:
             for j in range(n_steps):
-                sj = s[j]
-                fl = np.floor(sj)
-                i = np.int64(fl)
-                z0 = z[b, i]
-                out[j, a] = z0 + (sj - fl) * (z[b, i + 1] - z0)
-        elif periodic[b]:
-            for j in range(n_steps):
-                sj = s[j]
+                sj = s[o + j]
                 fl = np.floor(sj)
                 frac = sj - fl
                 # fl mod nx without an integer division (exact: integers < 2^53)
@@ -435,10 +459,10 @@ def _road_member(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n
                 if i1 >= nx:
                     i1 = 0
                 z0 = z[b, i]
-                out[j, a] = z0 + frac * (z[b, i1] - z0)
+                out[b, j, a] = z0 + frac * (z[b, i1] - z0)
         else:
             for j in range(n_steps):
-                sj = s[j]
+                sj = s[o + j]
                 if sj < -1e-9 or sj > nx - 1 + 1e-9:
                     return False
                 i = np.int64(np.floor(sj))
@@ -448,7 +472,7 @@ def _road_member(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n
                     i = nx - 2
                 frac = sj - i
                 z0 = z[b, i]
-                out[j, a] = z0 + frac * (z[b, i + 1] - z0)
+                out[b, j, a] = z0 + frac * (z[b, i + 1] - z0)
     return True
 
 
@@ -466,14 +490,15 @@ def road_heights(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n
     caller then raises the numpy path's error).
     """
     n = z.shape[0]
-    s = np.empty(n_steps)
+    s = np.empty(n_steps * axle_dist.shape[1])
+    x1 = np.empty(n_steps)
     pf = ROAD_PREFETCH_AHEAD
     for b in range(n):
         if b + pf < n:
             _road_prefetch(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0,
                            n_steps, dt, b + pf)
         if not _road_member(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0,
-                            n_steps, dt, b, s, out[b]):
+                            n_steps, dt, b, s, x1, out):
             return b
     return -1
 
@@ -681,7 +706,8 @@ def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, orde
     n_ax = U.shape[2]
     nu = n_st * n_ax
     n_in = ns + nu
-    s_road = np.empty(n_st)
+    s_road = np.empty(nu)
+    x_road = np.empty(n_st)
     pf = ROAD_PREFETCH_AHEAD
     rz, rx0, rdx, rnx, rper, rxs, rsp, rad, rdt = road
     r3 = n_in + m * nd
@@ -713,7 +739,7 @@ def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, orde
                         _road_prefetch(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt,
                                        order[s0 + bb + pf])
                     _road_member(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt, b,
-                                 s_road, U[b])
+                                 s_road, x_road, U)
                 for k in range(ns):
                     VT[k, bb] = x[b, k]
                 for j in range(n_st):
