@@ -273,18 +273,24 @@ def test_the_compiled_solve_needs_a_dominant_system(model):
         np.testing.assert_allclose(a.y, b.y, rtol=1e-9, atol=1e-15)
 
 
-@pytest.mark.parametrize("chunk", [3, 64])
-def test_chunks_reading_the_grid_road_themselves(model, chunk, monkeypatch):
+@pytest.mark.parametrize(("chunk", "x_start_m"), [(3, 0.0), (64, 0.0), (64, 18.5)])
+def test_chunks_reading_the_grid_road_themselves(model, chunk, x_start_m, monkeypatch):
     """A batch larger than the small-batch path on periodic grid roads: the compiled chunks
     interpolate the road themselves (:class:`~ride_env.sim.engine.GridRoad`); the same
-    numbers as the numpy backend, whose heights come from :meth:`RoadInput.heights`."""
+    numbers as the numpy backend, whose heights come from :meth:`RoadInput.heights`.
+    Starting at 0 the rear axles read before the grid's start (the wrapping reads);
+    starting at 18.5 m no block wraps (the direct reads)."""
     if resolve_backend("auto") != "numba":
         pytest.skip("numba not installed")
     monkeypatch.setattr(engine, "CHUNK_MEMBERS", chunk)
     n = engine.FUSED_MAX_BATCH + 5
     rng = np.random.default_rng(11)
     road = random_road(model.select([0]), "iso_c", 1.5, DT, rng, n_batch=n,
-                       speed_m_s=rng.uniform(10.0, 28.0, n), exact_delays=False)
+                       speed_m_s=rng.uniform(10.0, 28.0, n), exact_delays=False,
+                       x_start_m=x_start_m)
+    s = road.positions_m(np.zeros(n, np.int64), 42, DT) / road.dx_m[:, None]
+    direct = (s >= 0).all() and (np.floor(s) + 1 < road.n_x_member[:, None]).all()
+    assert direct == (x_start_m > 0)
     groups = rng.integers(0, 2, n)
     outs = ["driver_vertical_acc", "seat_stroke", "road_height3"]
     sims = [Simulator(model, DT, dampers=DAMPERS[4], outputs=outs, backend=b)

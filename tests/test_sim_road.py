@@ -149,3 +149,53 @@ def test_compiled_grid_reading_equals_heights_at_bit_for_bit(model, periodic):
                                  road.axle_distance_m, k0, 12, dt, out) == -1
         want = np.moveaxis(road.heights(k0, 12, dt), 0, 1)
         np.testing.assert_array_equal(out, want)
+
+
+def test_compiled_grid_reading_of_blocks_near_the_wrap_bit_for_bit(model):
+    """Periodic members whose block reads no wrap (the direct reads), wraps on the front
+    axle only (past the period's end), on the rear axles only (before the grid's start)
+    or on every axle, mixed with finite members in one batch: the compiled reading equals
+    :meth:`RoadInput.heights` bit for bit, for block lengths that are not multiples of
+    anything in particular."""
+    from ride_env.sim.engine import compiled_helpers
+
+    kern = compiled_helpers()
+    if kern is None:
+        pytest.skip("numba not installed")
+    dt = 1e-3
+    rng = np.random.default_rng(8)
+    grids = [random_road(model, "iso_c", 3.0, dt, rng, speed_m_s=v, exact_delays=False)
+             for v in (12.0, 21.7, 27.9, 16.3)]
+    d = model.axle_distance_m[0]  # (5,): the rear axle 18 m behind the first
+    period = [float(r.dx_m[0]) * r.z_m.shape[1] for r in grids]
+    # x_start of axle 1 (front) per member, k0 = 0: [direct, front wraps, rear wrap, all],
+    # then the front axle's first position in the last segment (its next point is the
+    # first: a wrap) and in the one before (direct), the rear axle's just before the start
+    dx0, dx1 = float(grids[0].dx_m[0]), float(grids[1].dx_m[0])
+    starts = [0.5 * period[0], period[1] - 0.05, 0.3 * d[-1], -1.0,
+              period[0] - 0.5 * dx0, period[0] - 1.5 * dx0, d[-1] - 0.5 * dx1]
+    members = [RoadInput.from_profile(RoadProfile(r.dx_m[0] * np.arange(r.z_m.shape[1]),
+                                                  r.z_m[0]), float(r.speed_m_s[0]), d,
+                                      x_start_m=x0, periodic=True)
+               for r, x0 in zip(grids + grids[:2] + grids[1:2], starts, strict=True)]
+    # a finite member inside its profile (positions read with the clamp on the last point)
+    r = grids[0]
+    members.append(RoadInput.from_profile(RoadProfile(r.dx_m[0] * np.arange(r.z_m.shape[1]),
+                                                      r.z_m[0]), 13.0, d, x_start_m=25.0))
+    road = RoadInput.stack(members + members[::-1])  # more members than the prefetch ahead
+    n = road.n_batch
+    k0 = np.zeros(n, np.int64)
+    for n_steps in (1, 7, 12, 23):
+        pos = road.positions_m(k0, n_steps, dt)
+        s = (pos - road.x_first_m[:, None]) / road.dx_m[:, None]
+        wraps = (s < 0) | (np.floor(s) + 1 >= road.n_x_member[:, None])  # (n_steps, n, 5)
+        per_axle = wraps.any(axis=0)[:4]
+        if n_steps >= 7:  # the four periodic cases are there
+            assert not per_axle[0].any() and per_axle[3].all()
+            assert per_axle[1, 0] and not per_axle[1, 1:].any()
+            assert per_axle[2, -1] and not per_axle[2, 0]
+        out = np.empty((n, n_steps, 5))
+        assert kern.road_heights(road.z_m, road.x_first_m, road.dx_m, road.n_x_member,
+                                 road.periodic, road.x_start_m, road.speed_m_s,
+                                 road.axle_distance_m, k0, n_steps, dt, out) == -1
+        np.testing.assert_array_equal(out, np.moveaxis(road.heights(k0, n_steps, dt), 0, 1))

@@ -370,17 +370,8 @@ ROAD_PREFETCH_AHEAD = 4
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _road_prefetch(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps,
-                   dt, bp):  # pragma: no cover - compiled
-    """Prefetch the profile lines member bp will read (approximate positions, a
-    reciprocal for the division: a hint, no effect on any result)."""
-    nxp = n_x[bp]
-    inv_d = 1.0 / dx[bp]
-    x0 = (x_start[bp] + speed[bp] * (k0[bp] * dt) - x_first[bp]) * inv_d
-    span = np.int64(speed[bp] * dt * n_steps * inv_d) + 2
-    if not (abs(x0) < 1e15 and 0 <= span < nxp):
-        return
-    per = periodic[bp]
+def _prefetch_lines(z, axle_dist, bp, x0, inv_d, span, nxp, per):  # pragma: no cover
+    """The prefetches of :func:`_road_prefetch` (few arguments: a cheap call)."""
     for a in range(axle_dist.shape[1]):
         i0 = np.int64(np.floor(x0 - axle_dist[bp, a] * inv_d))
         if per and not (0 <= i0 < nxp):
@@ -391,6 +382,20 @@ def _road_prefetch(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0,
                 ii -= nxp
             if 0 <= ii < nxp:
                 _prefetch(z, bp, ii)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _road_prefetch(z, x_first, dx, n_x, periodic, x_start, speed, axle_dist, k0, n_steps,
+                   dt, bp):  # pragma: no cover - compiled
+    """Prefetch the profile lines member bp will read (approximate positions, a
+    reciprocal for the division: a hint, no effect on any result). Straight-line code
+    inlined (its array references pair up and cancel), the loops in a call."""
+    nxp = n_x[bp]
+    inv_d = 1.0 / dx[bp]
+    x0 = (x_start[bp] + speed[bp] * (k0[bp] * dt) - x_first[bp]) * inv_d
+    span = np.int64(speed[bp] * dt * n_steps * inv_d) + 2
+    if abs(x0) < 1e15 and 0 <= span < nxp:
+        _prefetch_lines(z, axle_dist, bp, x0, inv_d, span, nxp, periodic[bp])
 
 
 @numba.njit(cache=True, error_model="numpy")
