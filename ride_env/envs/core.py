@@ -266,8 +266,10 @@ class RideBatch:
                       np.array(task.reward_weights, dtype=np.float64)[None, :, None])
 
     def _obs_plan(self) -> Any:
-        """The compiled bookkeeping and its observation plan (source, index per entry; see
-        :data:`ride_env.envs._compiled.OBS_SOURCES`), or None without numba."""
+        """``(bookkeeping, src, idx, weights, inv_limit, (in_unit_box, coefficients))``:
+        the compiled bookkeeping, its observation plan (source, index per entry; see
+        :data:`ride_env.envs._compiled.OBS_SOURCES`), the reward weights, the inverse
+        stroke limits and the compiled action check and map; None without numba."""
         try:
             from ride_env.envs import _compiled
         except ImportError:  # pragma: no cover - numba is a dependency
