@@ -11,7 +11,13 @@ Prints:
    shapes, ``x (N, 30) @ Φᵀ`` ten times per env step (100 Hz control over 1 kHz physics),
    measured in alternating windows — target ≥ 0.25 (issue 11; the goal beyond it is 0.5).
 
-Usage: ``python scripts/bench_env.py [--seconds 3] [--json] [--backend auto] [--clock wall]``
+Usage: ``python scripts/bench_env.py [--seconds 3] [--json] [--backend auto] [--clock wall]
+[--threads 1]``
+
+``--threads N`` runs the batched envs' engine on N numba threads (the bare product stays
+as numpy runs it: OpenBLAS does not thread a product this small, so the ratio then
+compares N cores against one; the issue's target is the one-thread ratio). Use the wall
+clock for it (CPU time adds every thread's time).
 
 ``--clock cpu`` times both sides by the process's CPU time instead of the wall clock: on a
 machine shared with other jobs the windows then leave out the time the process waits for
@@ -64,11 +70,11 @@ def single_env_rate(env_id: str, seconds: float, **kwargs: object) -> float:
     return rate(step, seconds)
 
 
-def batched_rates(task: str, n: int, seconds: float, backend: str = "auto"
-                  ) -> tuple[float, float]:
+def batched_rates(task: str, n: int, seconds: float, backend: str = "auto",
+                  threads: int = 1) -> tuple[float, float]:
     """(env-steps/s of the SB3 VecEnv, env-steps/s of the bare product), best of three
     alternating windows each."""
-    venv = RideSB3VecEnv(n, task, seed=0, full_state=True, backend=backend)
+    venv = RideSB3VecEnv(n, task, seed=0, full_state=True, backend=backend, threads=threads)
     venv.reset()
     loads = {s["trailer_load"] for s in venv.reset_infos}
     assert loads == {"loaded", "unloaded"}, loads  # both loads in the batch
@@ -104,10 +110,13 @@ def main() -> int:
     ap.add_argument("--clock", default="wall", choices=("wall", "cpu"),
                     help="time the windows by the wall clock (default) or the process's "
                          "CPU time")
+    ap.add_argument("--threads", type=int, default=1,
+                    help="numba threads of the batched envs' engine (default 1)")
     args = ap.parse_args()
     global CLOCK
     CLOCK = time.process_time if args.clock == "cpu" else time.perf_counter
-    res: dict[str, object] = {"single": {}, "batched": {}, "clock": args.clock}
+    res: dict[str, object] = {"single": {}, "batched": {}, "clock": args.clock,
+                              "threads": args.threads}
     carts = []
     for env_id in ([] if args.batched_only else ENV_IDS):
         for full in (False, True):
@@ -125,7 +134,7 @@ def main() -> int:
     res["cartpole_steps_per_s"] = max(carts, default=0.0)
     for task in ([] if args.single_only else ("SeatDamper", "AllDampers")):
         for n in (256, 1024):
-            env_r, bare_r = batched_rates(task, n, args.seconds, args.backend)
+            env_r, bare_r = batched_rates(task, n, args.seconds, args.backend, args.threads)
             res["batched"][f"{task} {n}"] = {  # type: ignore[index]
                 "env_steps_per_s": env_r, "bare_product_steps_per_s": bare_r,
                 "ratio": env_r / bare_r}
@@ -148,9 +157,10 @@ def main() -> int:
         print(f"{env_id:46s} {d['steps_per_s']:12,.0f} steps/s  {d['ratio_to_cartpole']:.3f} of "
               f"CartPole-v1's {d['cartpole_steps_per_s']:,.0f} (target >= 0.15)")
     for key, d in res["batched"].items():  # type: ignore[union-attr]
-        print(f"SB3 VecEnv {key:>16s} envs, full state {d['env_steps_per_s']:10,.0f} "
+        thr = f", {args.threads} threads" if args.threads > 1 else ""
+        print(f"SB3 VecEnv {key:>16s} envs, full state{thr} {d['env_steps_per_s']:10,.0f} "
               f"env-steps/s  {d['ratio']:.3f} of the bare product x @ Φᵀ ×10 "
-              f"({d['bare_product_steps_per_s']:,.0f}; target >= 0.25)")
+              f"({d['bare_product_steps_per_s']:,.0f}; target >= 0.25 on one thread)")
     if "render_ms_per_frame" in res:
         print(f"render (AllDampers-v1, rgb_array): {res['render_ms_per_frame']:.1f} ms per frame "
               "(target <= 50)")

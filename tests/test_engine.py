@@ -307,3 +307,36 @@ def test_chunks_reading_the_grid_road_themselves(model, chunk, x_start_m, monkey
             np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.abs(b).max())
     np.testing.assert_allclose(sims[0].state, sims[1].state, rtol=0,
                                atol=1e-9 * np.abs(sims[1].state).max())
+
+
+def test_threads_give_the_same_numbers_bit_for_bit(model, monkeypatch):
+    """The chunks spread over two numba threads (``threads=2``): the same numbers, bit for
+    bit, as on the calling thread, for mixed groups on a grid road (several chunks per
+    group, so both threads have work); and the checks of the option."""
+    if resolve_backend("auto") != "numba":
+        pytest.skip("numba not installed")
+    import numba
+
+    monkeypatch.setattr(engine, "CHUNK_MEMBERS", 5)
+    n = engine.FUSED_MAX_BATCH + 9
+    rng = np.random.default_rng(5)
+    road = random_road(model.select([0]), "iso_c", 1.5, DT, rng, n_batch=n,
+                       speed_m_s=rng.uniform(10.0, 28.0, n), exact_delays=False)
+    groups = rng.integers(0, 2, n)
+    n_thr = min(2, int(numba.config.NUMBA_NUM_THREADS))
+    sims = [Simulator(model, DT, dampers=DAMPERS[4], backend="numba", threads=t)
+            for t in (1, n_thr)]
+    for s in sims:
+        s.reset(road, config_index=groups)
+    for _ in range(4):
+        c = rng.uniform(sims[0].c_min_N_s_per_m, sims[0].c_max_N_s_per_m, size=(n, 4))
+        got, want = (s.advance(c, 10) for s in sims[::-1])
+        for key in ("w", "y", "stroke", "stroke_rate", "c", "u"):
+            np.testing.assert_array_equal(getattr(got, key), getattr(want, key), err_msg=key)
+    np.testing.assert_array_equal(sims[0].state, sims[1].state)
+    for bad, msg in ((0, "threads must be >= 1"), (1.5, "whole number"), (True, "whole number"),
+                     (10_000, "allowed: 1 to")):
+        with pytest.raises(ValueError, match=msg):
+            Simulator(model, DT, backend="numba", threads=bad)
+    with pytest.raises(ValueError, match="needs the numba backend"):
+        Simulator(model, DT, backend="numpy", threads=2)

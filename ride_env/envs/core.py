@@ -168,10 +168,12 @@ class RideBatch:
             of a step in :attr:`last_samples` (evaluation); False (default, training):
             the sensors' outputs only at the step's last sample, the cheaper engine path.
         backend: the simulator's engine backend (``"auto"``, ``"numpy"``, ``"numba"``).
+        threads: numba threads the engine spreads a batch of more than 16 environments
+            over (:class:`~ride_env.sim.Simulator`'s ``threads``; the same numbers).
     """
 
     def __init__(self, task: RideTask, n: int = 1, *, record_samples: bool = False,
-                 backend: str = "auto") -> None:
+                 backend: str = "auto", threads: int = 1) -> None:
         if int(n) < 1:
             raise ValueError(f"the number of environments must be >= 1, got {n!r}")
         self.task = task
@@ -217,13 +219,13 @@ class RideBatch:
         self._road_last = np.zeros((self.n, N_AXLES))
         self.sim = Simulator(self.model, self.dt_s, dampers=dampers,
                              outputs=["driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
-                                      *model_outputs], backend=backend)
+                                      *model_outputs], backend=backend, threads=threads)
         self._res: BlockResult | None = None
         self._samples: FloatArray | None = None
         self._warm_outputs = [*self._sensor_names, *strokes, *rates, *self._axle_names]
         # the passive warm-up in long blocks (its outputs are read once, at its end)
         self.warm = Simulator(self.model, self.dt_s, outputs=self._warm_outputs,
-                              chunk_steps=64, backend=backend)
+                              chunk_steps=64, backend=backend, threads=threads)
         # passive coefficients of the controlled elements, per trailer load
         self.c_passive = np.stack([np.array([self.model.elements[d.element].c_N_s_per_m[i]
                                              for d in task.dampers]) for i in range(2)])

@@ -236,7 +236,8 @@ class RideVectorEnv(VectorEnv):
                "step, their last observation and info in ``info['final_obs']`` and "
                "``info['final_info']``, as Gymnasium's ``SyncVectorEnv``) and ``DISABLED`` "
                "(reset ended members with ``reset(options={'reset_mask': mask})``) are "
-               "also available.\n" + _MANUAL)
+               "also available. ``threads=N`` spreads the simulation of a batch of more "
+               "than 16 envs over N numba threads (the same numbers).\n" + _MANUAL)
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": [],
                                           "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -246,7 +247,7 @@ class RideVectorEnv(VectorEnv):
     autoreset_mode: AutoresetMode = AutoresetMode.NEXT_STEP
 
     def __init__(self, num_envs: int = 1, task: str | RideTask = "SeatDamper",
-                 render_mode: str | None = None, *, backend: str = "auto",
+                 render_mode: str | None = None, *, backend: str = "auto", threads: int = 1,
                  max_episode_steps: int | None = None,
                  autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
                  **kwargs: Any) -> None:
@@ -275,7 +276,7 @@ class RideVectorEnv(VectorEnv):
         self.autoreset_mode = mode
         self.metadata = {**self.metadata, "autoreset_mode": mode}
         self.num_envs = int(num_envs)
-        self.core = RideBatch(self.task, self.num_envs, backend=backend)
+        self.core = RideBatch(self.task, self.num_envs, backend=backend, threads=threads)
         n = self.core.n_act
         self.single_action_space = spaces.Box(-1.0, 1.0, (n,), np.float32)
         self.single_observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND,

@@ -150,19 +150,22 @@ class RideSB3VecEnv(VecEnv):
         seed: seed of member 0 (member i: seed + i) for the first reset; None: random.
         backend: the simulation engine's backend (``"auto"``, ``"numpy"``, ``"numba"``; see
             :mod:`ride_env.sim.engine`).
+        threads: numba threads the engine spreads the batch over (numba backend; the same
+            numbers for any count; 1, the default: the calling thread only). See
+            :class:`~ride_env.sim.Simulator` for what it means for processes that fork.
         render_mode: ``"rgb_array"``: :meth:`get_images` (and SB3's ``render()``,
             ``VecVideoRecorder``) gives each member's side view; None: no frames.
         **kwargs: task fields to change (see :class:`~ride_env.envs.RideEnv`).
     """
 
     def __init__(self, num_envs: int = 1, task: str | RideTask = "SeatDamper",
-                 seed: int | None = None, *, backend: str = "auto",
+                 seed: int | None = None, *, backend: str = "auto", threads: int = 1,
                  render_mode: str | None = None, **kwargs: Any) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode {render_mode!r} is not allowed; allowed: "
                              "'rgb_array' or None")
         self.task = make_task(task, **kwargs)
-        self.core = RideBatch(self.task, int(num_envs), backend=backend)
+        self.core = RideBatch(self.task, int(num_envs), backend=backend, threads=threads)
         obs_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (self.core.obs_dim,), np.float32)
         act_space = spaces.Box(-1.0, 1.0, (self.core.n_act,), np.float32)
         self.render_mode = render_mode  # read by VecEnv.__init__ through get_attr

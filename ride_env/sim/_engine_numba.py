@@ -7,6 +7,8 @@
 * :func:`cascades`: the ISO weighting cascades, sosfilt's arithmetic;
 * :func:`advance_members`: a whole block of a small batch in one call (single envs),
   with :func:`recursion_member`, the recursion's scalar form for one member;
+* ``advance_chunks``: a whole block of a larger batch in chunks of members, and
+  ``advance_chunks_threaded``, the same with the chunks spread over numba's threads;
 * :func:`road_heights`: the road under every axle, :meth:`RoadInput.heights_at`'s
   arithmetic. ``cache=True`` keeps the compiled code next to
 this module, so only the first use on a machine pays the compile.
@@ -25,8 +27,8 @@ from numba.extending import intrinsic
 #: LLVM's prefetch intrinsic (opaque pointers from LLVM 15 on)
 _PREFETCH_NAME = "llvm.prefetch.p0" if _llvm.llvm_version_info[0] >= 15 else "llvm.prefetch.p0i8"
 
-__all__ = ["advance_members", "cascades", "recursion", "recursion_member", "road_heights",
-           "road_window"]
+__all__ = ["advance_chunks", "advance_chunks_threaded", "advance_members", "cascades",
+           "recursion", "recursion_member", "road_heights", "road_window"]
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -685,10 +687,9 @@ def _section_rows(y, z0, z1, b0, b1, b2, a1, a2, n):  # pragma: no cover - compi
         y[b] = out
 
 
-@numba.njit(cache=True, error_model="numpy")
-def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, order, starts,
-                   x, c, cmds, U, sos, z, sum_sq, m, n_iso, n_out, n_s, chunk,
-                   fused, road, k0):  # pragma: no cover - compiled
+def _advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, order, starts,
+                    x, c, cmds, U, sos, z, sum_sq, m, n_iso, n_out, n_s, chunk,
+                    fused, road, k0):  # pragma: no cover - compiled
     """A whole block of a batch in one call, the members of each configuration group in
     chunks of at most ``chunk`` (members last inside a chunk, so the recursion and the
     cascades run across members and a chunk's data stays in cache between the stages).
@@ -716,8 +717,6 @@ def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, orde
     n_ax = U.shape[2]
     nu = n_st * n_ax
     n_in = ns + nu
-    s_road = np.empty(nu)
-    x_road = np.empty(n_st)
     pf = ROAD_PREFETCH_AHEAD
     rz, rx0, rdx, rnx, rper, rxs, rsp, rad, rdt = road
     r3 = n_in + m * nd
@@ -729,108 +728,143 @@ def advance_chunks(M1T, E, KV, S, cnom, alpha, beta, inv_dt, M3T, ofw, ofy, orde
     Dl = np.empty((n, nd, m))
     Vl = np.empty((n, nd, m))
     Cl = np.empty((n, nd, m))
-    vbuf = np.empty(r3 * chunk)
-    obuf = np.empty(c3 * chunk)
-    cbuf = np.empty(nd * chunk)
-    mbuf = np.empty(mc * nd * chunk)
-    zc = np.empty((n_sec, 2, chunk))
-    yv = np.empty(chunk)
-    acc = np.empty(chunk)
     base = ns + n_iso * m
-    for g in range(starts.shape[0] - 1):
-        for s0 in range(starts[g], starts[g + 1], chunk):
-            nc = min(chunk, starts[g + 1] - s0)
-            mem = order[s0:s0 + nc]
-            VT = vbuf[:r3 * nc].reshape(r3, nc)
+    # the chunks: (group, first position in order) each, independent of one another
+    n_ch = 0
+    for gg in range(starts.shape[0] - 1):
+        n_ch += (starts[gg + 1] - starts[gg] + chunk - 1) // chunk
+    ch_g = np.empty(n_ch, np.int64)
+    ch_s = np.empty(n_ch, np.int64)
+    k_ch = 0
+    for gg in range(starts.shape[0] - 1):
+        for ss in range(starts[gg], starts[gg + 1], chunk):
+            ch_g[k_ch] = gg
+            ch_s[k_ch] = ss
+            k_ch += 1
+    for i_ch in numba.prange(n_ch):
+        g = ch_g[i_ch]
+        s0 = ch_s[i_ch]
+        # the chunk's own work buffers (one allocation: a thread id would keep numba from
+        # caching the compiled code)
+        work = np.empty((r3 + c3 + nd + mc * nd + 2 * n_sec + 2) * chunk + nu + n_st)
+        o_ = 0
+        vbuf = work[o_:o_ + r3 * chunk]
+        o_ += r3 * chunk
+        obuf = work[o_:o_ + c3 * chunk]
+        o_ += c3 * chunk
+        cbuf = work[o_:o_ + nd * chunk]
+        o_ += nd * chunk
+        mbuf = work[o_:o_ + mc * nd * chunk]
+        o_ += mc * nd * chunk
+        zc = work[o_:o_ + 2 * n_sec * chunk].reshape(n_sec, 2, chunk)
+        o_ += 2 * n_sec * chunk
+        yv = work[o_:o_ + chunk]
+        o_ += chunk
+        acc = work[o_:o_ + chunk]
+        o_ += chunk
+        s_road = work[o_:o_ + nu]
+        o_ += nu
+        x_road = work[o_:o_ + n_st]
+        nc = min(chunk, starts[g + 1] - s0)
+        mem = order[s0:s0 + nc]
+        VT = vbuf[:r3 * nc].reshape(r3, nc)
+        for bb in range(nc):
+            b = mem[bb]
+            if fused:
+                if s0 + bb + pf < n:
+                    _road_prefetch(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt,
+                                   order[s0 + bb + pf])
+                _road_member(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt, b,
+                             s_road, x_road, U)
+            for k in range(ns):
+                VT[k, bb] = x[b, k]
+            for j in range(n_st):
+                for a in range(n_ax):
+                    VT[ns + j * n_ax + a, bb] = U[b, j, a]
+        if nd > 0:
+            P1T = np.dot(M1T[g], vbuf[:n_in * nc].reshape(n_in, nc))
+            cT = cbuf[:nd * nc].reshape(nd, nc)
+            cmdT = mbuf[:mc * nd * nc].reshape(mc, nd, nc)
             for bb in range(nc):
                 b = mem[bb]
-                if fused:
-                    if s0 + bb + pf < n:
-                        _road_prefetch(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt,
-                                       order[s0 + bb + pf])
-                    _road_member(rz, rx0, rdx, rnx, rper, rxs, rsp, rad, k0, n_st, rdt, b,
-                                 s_road, x_road, U)
-                for k in range(ns):
-                    VT[k, bb] = x[b, k]
-                for j in range(n_st):
-                    for a in range(n_ax):
-                        VT[ns + j * n_ax + a, bb] = U[b, j, a]
-            if nd > 0:
-                P1T = np.dot(M1T[g], vbuf[:n_in * nc].reshape(n_in, nc))
-                cT = cbuf[:nd * nc].reshape(nd, nc)
-                cmdT = mbuf[:mc * nd * nc].reshape(mc, nd, nc)
-                for bb in range(nc):
-                    b = mem[bb]
-                    for k in range(nd):
-                        cT[k, bb] = c[b, k]
-                        for i in range(mc):
-                            cmdT[i, k, bb] = cmds[i, b, k]
-                F, H, D3, V3, C3 = recursion(P1T, E[g], KV[g], S[g], cnom[g], alpha, beta,
-                                             inv_dt, cT, cmdT, m)
-                for i in range(m):
-                    for k in range(nd):
-                        row = n_in + i * nd + k
+                for k in range(nd):
+                    cT[k, bb] = c[b, k]
+                    for i in range(mc):
+                        cmdT[i, k, bb] = cmds[i, b, k]
+            F, H, D3, V3, C3 = recursion(P1T, E[g], KV[g], S[g], cnom[g], alpha, beta,
+                                         inv_dt, cT, cmdT, m)
+            for i in range(m):
+                for k in range(nd):
+                    row = n_in + i * nd + k
+                    for bb in range(nc):
+                        VT[row, bb] = F[i, k, bb]
+            for bb in range(nc):
+                b = mem[bb]
+                for k in range(nd):
+                    c[b, k] = cT[k, bb]
+                    for i in range(m):
+                        Dl[b, k, i] = D3[i, k, bb]
+                        Vl[b, k, i] = V3[i, k, bb]
+                        Cl[b, k, i] = C3[i, k, bb]
+        OT = obuf[:c3 * nc].reshape(c3, nc)
+        np.dot(M3T[g], VT, OT)
+        if nd > 0:
+            # the sample forces: Of h_i on the outputs of sample i only
+            for i in range(m):
+                for k in range(nd):
+                    for q in range(n_iso):
+                        e = ofw[g, q, k]
+                        row = ns + q * m + i
                         for bb in range(nc):
-                            VT[row, bb] = F[i, k, bb]
-                for bb in range(nc):
-                    b = mem[bb]
-                    for k in range(nd):
-                        c[b, k] = cT[k, bb]
-                        for i in range(m):
-                            Dl[b, k, i] = D3[i, k, bb]
-                            Vl[b, k, i] = V3[i, k, bb]
-                            Cl[b, k, i] = C3[i, k, bb]
-            OT = obuf[:c3 * nc].reshape(c3, nc)
-            np.dot(M3T[g], VT, OT)
-            if nd > 0:
-                # the sample forces: Of h_i on the outputs of sample i only
-                for i in range(m):
-                    for k in range(nd):
-                        for q in range(n_iso):
-                            e = ofw[g, q, k]
-                            row = ns + q * m + i
+                            OT[row, bb] += e * H[i, k, bb]
+                    if n_s == m or i == m - 1:
+                        col = i if n_s == m else 0
+                        for o in range(n_out):
+                            e = ofy[g, o, k]
+                            row = base + o * n_s + col
                             for bb in range(nc):
                                 OT[row, bb] += e * H[i, k, bb]
-                        if n_s == m or i == m - 1:
-                            col = i if n_s == m else 0
-                            for o in range(n_out):
-                                e = ofy[g, o, k]
-                                row = base + o * n_s + col
-                                for bb in range(nc):
-                                    OT[row, bb] += e * H[i, k, bb]
+        for bb in range(nc):
+            b = mem[bb]
+            for k in range(ns):
+                x[b, k] = OT[k, bb]
+            for o in range(n_out):
+                for i in range(n_s):
+                    y[b, o, i] = OT[base + o * n_s + i, bb]
+        # the cascades across the chunk's members (each member's own arithmetic)
+        for q in range(n_iso):
+            # the padding sections (identity, zero state) are skipped: no effect
+            n_sec_q = n_sec
+            while n_sec_q > 0 and _is_identity(sos[q, n_sec_q - 1]):
+                n_sec_q -= 1
+            for k in range(n_sec):
+                for bb in range(nc):
+                    zc[k, 0, bb] = z[q, k, mem[bb], 0]
+                    zc[k, 1, bb] = z[q, k, mem[bb], 1]
+            for bb in range(nc):
+                acc[bb] = 0.0
+            for i in range(m):
+                row = ns + q * m + i
+                for bb in range(nc):
+                    yv[bb] = OT[row, bb]
+                for k in range(n_sec_q):
+                    _section_rows(yv, zc[k, 0], zc[k, 1], sos[q, k, 0], sos[q, k, 1],
+                                  sos[q, k, 2], sos[q, k, 4], sos[q, k, 5], nc)
+                for bb in range(nc):
+                    w[mem[bb], q, i] = yv[bb]
+                    acc[bb] += yv[bb] * yv[bb]
             for bb in range(nc):
                 b = mem[bb]
-                for k in range(ns):
-                    x[b, k] = OT[k, bb]
-                for o in range(n_out):
-                    for i in range(n_s):
-                        y[b, o, i] = OT[base + o * n_s + i, bb]
-            # the cascades across the chunk's members (each member's own arithmetic)
-            for q in range(n_iso):
-                # the padding sections (identity, zero state) are skipped: no effect
-                n_sec_q = n_sec
-                while n_sec_q > 0 and _is_identity(sos[q, n_sec_q - 1]):
-                    n_sec_q -= 1
+                sum_sq[b, q] += acc[bb]
                 for k in range(n_sec):
-                    for bb in range(nc):
-                        zc[k, 0, bb] = z[q, k, mem[bb], 0]
-                        zc[k, 1, bb] = z[q, k, mem[bb], 1]
-                for bb in range(nc):
-                    acc[bb] = 0.0
-                for i in range(m):
-                    row = ns + q * m + i
-                    for bb in range(nc):
-                        yv[bb] = OT[row, bb]
-                    for k in range(n_sec_q):
-                        _section_rows(yv, zc[k, 0], zc[k, 1], sos[q, k, 0], sos[q, k, 1],
-                                      sos[q, k, 2], sos[q, k, 4], sos[q, k, 5], nc)
-                    for bb in range(nc):
-                        w[mem[bb], q, i] = yv[bb]
-                        acc[bb] += yv[bb] * yv[bb]
-                for bb in range(nc):
-                    b = mem[bb]
-                    sum_sq[b, q] += acc[bb]
-                    for k in range(n_sec):
-                        z[q, k, b, 0] = zc[k, 0, bb]
-                        z[q, k, b, 1] = zc[k, 1, bb]
+                    z[q, k, b, 0] = zc[k, 0, bb]
+                    z[q, k, b, 1] = zc[k, 1, bb]
     return w, y, Dl, Vl, Cl
+
+
+#: :func:`_advance_chunks` compiled serially (``numba.prange`` is ``range`` here)
+advance_chunks = numba.njit(cache=True, error_model="numpy")(_advance_chunks)
+#: :func:`_advance_chunks` with its chunks spread over numba's threads (``parallel=True``;
+#: every chunk's arithmetic is the serial one, so the results are the same bit for bit)
+advance_chunks_threaded = numba.njit(cache=True, error_model="numpy",
+                                     parallel=True)(_advance_chunks)

@@ -60,7 +60,7 @@ from scipy import signal
 from ride_env.model import N_AXLES
 
 __all__ = ["BACKENDS", "BlockPlan", "BlockResult", "EngineState", "GridRoad", "GroupMatrices",
-           "advance", "build_plan", "compiled_helpers", "resolve_backend"]
+           "advance", "build_plan", "compiled_helpers", "resolve_backend", "resolve_threads"]
 
 FloatArray = NDArray[np.float64]
 N_STATES = 30
@@ -91,6 +91,37 @@ def compiled_helpers() -> Any:
         except ImportError:  # pragma: no cover - numba not installed
             _numba_module = False
     return _numba_module or None
+
+
+def resolve_threads(threads: int, backend: str) -> int:
+    """``threads`` checked: a whole number from 1 to the numba threads available
+    (``numba.config.NUMBA_NUM_THREADS``, the cores unless the ``NUMBA_NUM_THREADS``
+    environment variable says otherwise), more than 1 only with the numba backend."""
+    if isinstance(threads, bool) or not isinstance(threads, int | np.integer):
+        raise ValueError(f"threads must be a whole number >= 1, got {threads!r}")
+    threads = int(threads)
+    if threads < 1:
+        raise ValueError(f"threads must be >= 1, got {threads}")
+    if threads == 1:
+        return 1
+    if backend != "numba":
+        raise ValueError(f"threads={threads} needs the numba backend (got backend "
+                         f"{backend!r}); the numpy backend runs on the calling thread")
+    import numba
+
+    n_max = int(numba.config.NUMBA_NUM_THREADS)
+    if threads > n_max:
+        raise ValueError(f"threads={threads} is more than the {n_max} numba threads of this "
+                         f"machine (NUMBA_NUM_THREADS); allowed: 1 to {n_max}")
+    return threads
+
+
+def numba_threads(threads: int) -> None:
+    """Let numba's parallel kernels called from this thread use ``threads`` threads."""
+    import numba
+
+    if numba.get_num_threads() != threads:
+        numba.set_num_threads(threads)
 
 
 def resolve_backend(backend: str) -> str:
@@ -468,7 +499,7 @@ def _recursion_numpy(P1T: FloatArray, E: FloatArray, KV: FloatArray, S: FloatArr
 
 def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState,
             U: FloatArray | GridRoad, cmd: FloatArray | None,
-            backend: str = "numpy") -> BlockResult:
+            backend: str = "numpy", threads: int = 1) -> BlockResult:
     """Advance every member of ``state`` by one block of ``plan.m`` steps, in place.
 
     Args:
@@ -478,6 +509,9 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState,
             or a :class:`GridRoad` to read them from (numba backend only).
         cmd: (m, n, nd) per-step commands (N s/m), or None to hold ``state.cmd``.
         backend: ``"numpy"`` or ``"numba"`` (see :func:`resolve_backend`).
+        threads: numba threads over which the chunks of a batch larger than
+            :data:`FUSED_MAX_BATCH` are spread (numba backend; 1: the calling thread only).
+            The results do not depend on it (each chunk's arithmetic is the same).
     """
     m, nd = plan.m, gm.n_dampers
     n = state.x.shape[0]
@@ -505,7 +539,10 @@ def advance(plan: BlockPlan, gm: GroupMatrices, state: EngineState,
         order, starts = state.group_order()
         fused = isinstance(U, GridRoad)
         U3 = np.empty((n, m + 2, N_AXLES)) if fused else U.reshape(n, m + 2, N_AXLES)
-        w, y, Dl, Vl, Cl = nb.advance_chunks(
+        if threads > 1:
+            numba_threads(threads)
+        kernel = nb.advance_chunks_threaded if threads > 1 else nb.advance_chunks
+        w, y, Dl, Vl, Cl = kernel(
             plan.M1T, plan.E, plan.KV, plan.S, gm.cnom, gm.alpha, gm.beta, 1.0 / gm.dt_s,
             plan.M3T, plan.ofw, plan.ofy, order, starts, state.x, state.c,
             np.ascontiguousarray(cmds), U3, gm.sos_padded, state.z, state.sum_sq, m, n_iso,

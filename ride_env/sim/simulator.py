@@ -79,6 +79,7 @@ from ride_env.sim.engine import (
     advance,
     build_plan,
     resolve_backend,
+    resolve_threads,
 )
 from ride_env.sim.road_input import RoadInput, RoadReader
 
@@ -185,6 +186,11 @@ class Simulator:
         backend: ``"auto"`` (numba when importable), ``"numpy"`` or ``"numba"``: how the
             engine's force recursion runs (:mod:`ride_env.sim.engine`); the results agree
             to round-off.
+        threads: numba threads over which a batch of more than 16 trajectories is
+            advanced (its chunks of members spread over them; numba backend only). The
+            results are the same bit for bit for any number; 1 (default): the calling
+            thread only. More than one thread uses numba's threading layer (OpenMP here):
+            in a process that forks after it has run, the child must not use it.
 
     Call :meth:`reset` with a :class:`RoadInput` before :meth:`step` or :meth:`simulate`.
     """
@@ -193,8 +199,10 @@ class Simulator:
                  dampers: Sequence[SemiActiveDamper] = (),
                  outputs: Sequence[str] = DEFAULT_OUTPUTS, iso_filters: bool = True,
                  command_out_of_range: Literal["raise", "clip"] = "raise",
-                 chunk_steps: int | None = None, backend: Backend = "auto") -> None:
+                 chunk_steps: int | None = None, backend: Backend = "auto",
+                 threads: int = 1) -> None:
         self.backend = resolve_backend(backend)
+        self.threads = resolve_threads(threads, self.backend)
         dt = float(dt_s)
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f"dt_s must be finite and > 0 s, got {dt_s!r}")
@@ -703,9 +711,9 @@ class Simulator:
             grid = GridRoad((road.z_m, road.x_first_m, road.dx_m, road.n_x_member,
                              road.periodic, road.x_start_m, road.speed_m_s,
                              road.axle_distance_m, rd.dt_s))
-            return advance(plan, self._gm, st, grid, cmd, self.backend)
+            return advance(plan, self._gm, st, grid, cmd, self.backend, self.threads)
         U = rd.heights(st.k, plan.m + 2).reshape(self._n_batch, -1)
-        return advance(plan, self._gm, st, U, cmd, self.backend)
+        return advance(plan, self._gm, st, U, cmd, self.backend, self.threads)
 
     def simulate(self, duration_s: float, command: ArrayLike | None = None, *,
                  warmup_s: float = 0.0, record: bool = True) -> TimeResponse:
