@@ -619,7 +619,7 @@ class RideBatch:
             "reward_comfort": comfort, "reward_stroke": penalty,
             A_WZ.key: buf[3], A_WX.key: buf[4], A_V.key: iso2631.combined(buf[4], buf[3]),
             TRAILER_A_WZ.key: buf[5],
-            "damper_c_N_s_per_m": st.c.copy(), "stroke_m": res.stroke[:, :, -1],
+            "damper_c_N_s_per_m": self.sim.damper_c, "stroke_m": res.stroke[:, :, -1],
             "stroke_over_limit": over, "action_clipped": clipped,
             "episode_time_s": self.step_count / t.control_hz,
         }
