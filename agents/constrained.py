@@ -22,15 +22,17 @@ update,
 the violation taken relative to the target d so that η (``lambda_lr``) is scale-free.
 PPO updates λ after every rollout; SAC and TD3 every ``update_freq_steps`` timesteps.
 
-The cost uses the same samples and the same comparison (|Δ| > Δ_max) as the benchmark's
-:func:`ride_env_agents.evaluation.rollout`, so the training signal is the rule itself. The cost of
+The cost is the environments' own ``info["cost"]`` (:attr:`RideBatch.last_cost`, the
+same samples and the same comparison |Δ| > Δ_max as the benchmark's
+:func:`ride_env_agents.evaluation.rollout`), so the training signal is the rule itself;
+:func:`stroke_cost` recomputes it from recorded samples. The cost of
 the whole episode is the mean of the per-step costs (every step has the same number of
 samples), so E[c_t] is the expected exceedance fraction.
 
 :class:`StrokeConstraint` holds λ, its update and history (saved in training checkpoints);
-:func:`StrokeCostVecEnv` is the SB3 ``VecEnvWrapper`` that computes ``info["stroke_cost"]``
-from the raw physics (:attr:`ride_env.envs.core.RideBatch.last_samples`) and shapes the
-reward. It goes *inside* ``VecNormalize``: the reward normaliser sees the shaped reward,
+:func:`StrokeCostVecEnv` is the SB3 ``VecEnvWrapper`` that copies the cost into
+``info["stroke_cost"]`` and shapes the reward. It goes *inside* ``VecNormalize``: the
+reward normaliser sees the shaped reward,
 and the cost never sees a normalised quantity. :func:`lagrange_callback` updates λ.
 """
 
@@ -175,10 +177,6 @@ def _vec_env_wrapper() -> type:
             super().__init__(venv)
             self.constraint = constraint
             self.core = _core_of(venv) if core is None else core
-            idx = self.core.sample_index
-            elements = [d.element for d in self.core.task.dampers]
-            self.stroke_rows = np.array([idx[f"{e}_stroke"] for e in elements])
-            self.stroke_limit_m = np.array([d.stroke_limit_m for d in self.core.task.dampers])
 
         def reset(self) -> Any:
             return self.venv.reset()
@@ -188,10 +186,10 @@ def _vec_env_wrapper() -> type:
 
         def step_wait(self) -> tuple[Any, ...]:
             obs, rew, done, infos = self.venv.step_wait()
-            y = self.core.last_samples  # this step's samples (a reset does not touch them)
-            if y is None:
+            per_damper = self.core.last_cost  # this step's (a reset does not touch it)
+            if per_damper is None:
                 raise RuntimeError("the env has not been stepped")
-            cost = stroke_cost(y, self.stroke_rows, self.stroke_limit_m)
+            cost = per_damper.max(axis=1)  # the env's info["cost"]
             self.constraint.observe(cost)
             shaped = (np.asarray(rew, dtype=np.float64)
                       - self.constraint.penalty_per_cost * cost).astype(np.float32)

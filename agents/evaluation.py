@@ -61,7 +61,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ride_env.envs.core import RideBatch
+from ride_env.envs.core import STROKE_COST_LIMIT, RideBatch
 from ride_env.envs.tasks import RideTask, make_task
 from ride_env.metrics import (
     EPISODE_METRICS,
@@ -85,6 +85,7 @@ __all__ = [
     "cell_scenarios",
     "cell_task",
     "damper_metrics",
+    "normalised_score",
     "paired_change",
     "rollout",
     "summarize",
@@ -108,10 +109,9 @@ DAMPER_METRICS: dict[str, tuple[str, str]] = {
 
 #: A controller is "within the stroke limits" on a set of episodes when the mean fraction
 #: of physics samples beyond the usable stroke is at most this (0.5 % of the time), for
-#: every damper. The nominal passive seat already exceeds its ±50 mm in about 0.1 % of
-#: the held-out samples (poor roads at high speed), so a zero tolerance would rule out
-#: the passive vehicle itself.
-STROKE_EXCEEDANCE_LIMIT = 0.005
+#: every damper: the environments' :data:`ride_env.envs.core.STROKE_COST_LIMIT`, the
+#: budget of their ``info["cost"]``.
+STROKE_EXCEEDANCE_LIMIT = STROKE_COST_LIMIT
 
 #: Information levels of the benchmark's cells.
 INFORMATION = ("full_state", "sensors")
@@ -398,6 +398,34 @@ def paired_change(values: ArrayLike, reference: ArrayLike, confidence: float = 0
         raise ValueError("paired_change needs a positive reference in every episode")
     r = a / b - 1.0
     return {"mean": float(r.mean()), "ci": _t_half_width(r, confidence), "n": int(r.size)}
+
+
+def normalised_score(values: ArrayLike, passive: ArrayLike, oracle: ArrayLike,
+                     confidence: float = 0.95) -> dict[str, Any] | None:
+    """The normalised score of a controller on a set of episodes: 0 = the passive vehicle,
+    100 = the clairvoyant oracle on the same episodes (lower metric is better).
+
+    Per episode ``100 (p_i − x_i) / (p_i − o_i)``; returns ``mean`` (of the episodes'
+    scores), ``ci`` (its Student-t half-width), ``n``, ``of_means`` (the score of the
+    means, ``100 (p̄ − x̄) / (p̄ − ō)``: the benchmark's headroom share in points) and
+    ``per_episode``. None when the oracle is not below passive in every episode (the
+    score is undefined there). Reported beside the physical metric, never instead of it.
+    """
+    x = np.asarray(values, dtype=float).reshape(-1)
+    p = np.asarray(passive, dtype=float).reshape(-1)
+    o = np.asarray(oracle, dtype=float).reshape(-1)
+    if not (x.shape == p.shape == o.shape) or x.size == 0:
+        raise ValueError(f"normalised_score needs three equal-length, non-empty series, got "
+                         f"{x.shape}, {p.shape} and {o.shape}")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(p)) and np.all(np.isfinite(o))):
+        raise ValueError("normalised_score needs finite values")
+    gap = p - o
+    if np.any(gap <= 0.0):
+        return None
+    per = 100.0 * (p - x) / gap
+    return {"mean": float(per.mean()), "ci": _t_half_width(per, confidence), "n": int(per.size),
+            "of_means": float(100.0 * (p.mean() - x.mean()) / gap.mean()),
+            "per_episode": per.tolist()}
 
 
 def within_stroke_limits(metrics: Mapping[str, ArrayLike], elements: Sequence[str],

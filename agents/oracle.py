@@ -93,6 +93,7 @@ __all__ = [
     "OracleProblem",
     "ReplayController",
     "cache_key",
+    "ceiling_reference",
     "compute_oracle",
     "default_cache_dir",
     "find_oracle",
@@ -103,6 +104,7 @@ __all__ = [
     "rekey_oracle",
     "replay_spec",
     "save_oracle",
+    "validation_cache_dir",
     "vehicle_fields",
     "verify_replay",
 ]
@@ -871,6 +873,12 @@ def default_cache_dir() -> Path:
     return Path(__file__).resolve().parent / "oracle"
 
 
+def validation_cache_dir() -> Path:
+    """``agents/oracle/validation``: the ceilings of the validation episodes
+    (``scripts/compute_oracle.py --split validation``), the reference of training curves."""
+    return default_cache_dir() / "validation"
+
+
 #: Significant digits of every float in a cache key: far below any physical tolerance and far
 #: above round-off, so the same vehicle gives the same key on every platform and version.
 _KEY_DIGITS = 12
@@ -1115,6 +1123,39 @@ def oracle_spec(task_name: RideTask | str, scenarios: Scenarios,
         return None
     actions, npz = found
     return replay_spec(actions, ORACLE_LABEL, ORACLE_KIND, {"cache": str(npz)})
+
+
+def ceiling_reference(task: RideTask | str, scenarios: Scenarios,
+                      cache_dir: str | Path | None = None) -> dict[str, Any] | None:
+    """The references of the normalised score on these episodes: ``{"passive": (n,),
+    "oracle": (n,), "cache": path}``, the task's target metric per episode of the passive
+    vehicle and of the clairvoyant ceiling, or None when no ceiling is cached for exactly
+    this task's physics and these scenarios.
+
+    The cached actions are replayed (one :func:`rollout` of the episodes) and checked
+    against the metrics stored with them (:func:`verify_replay`); a mismatch (the model
+    changed since the ceiling was computed) is an error, not a silent reference. The
+    passive values are those stored by :func:`compute_oracle` on the same episodes."""
+    task = _as_task(task)
+    scen = _scenario_list(scenarios)
+    found = find_oracle(task, scen, cache_dir)
+    if found is None:
+        return None
+    actions, npz = found
+    r = rollout(task, replay_spec(actions), scen)
+    oracle = np.asarray(r.metrics[task.target_metric], dtype=float)
+    why = verify_replay(npz, oracle)
+    if why is not None:
+        raise ValueError(f"the ceiling cached in {npz} does not replay: {why}")
+    try:
+        info = json.loads(npz.with_suffix(".json").read_text(encoding="utf-8"))
+        passive = np.asarray(info["replay"]["passive"], dtype=float)
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"{npz.with_suffix('.json')} stores no passive replay: {exc}") from None
+    if passive.shape != oracle.shape or not np.all(np.isfinite(passive)):
+        raise ValueError(f"{npz.with_suffix('.json')}: its passive replay has "
+                         f"{passive.size} values for {oracle.size} episodes")
+    return {"passive": passive, "oracle": oracle, "cache": str(npz)}
 
 
 # ---------------------------------------------------------------------- the whole procedure

@@ -1,5 +1,9 @@
 """Compute the clairvoyant oracle ceiling of tasks on the held-out episodes (agents/oracle.py).
 
+``--split validation`` computes it on the validation episodes instead
+(``validation_scenarios``, into ``agents/oracle/validation/``): the reference of the
+normalised score of training curves, which are measured there (issue 23).
+
 For each task: record the init controllers (tuned parameters of
 ``configs/baselines/tuned.yaml``) on ``evaluation_scenarios(episodes, task)``, start each
 episode from the best of them (by the oracle's objective), optimise the damper commands
@@ -24,7 +28,7 @@ import time
 
 import numpy as np
 
-from ride_env.envs import evaluation_scenarios
+from ride_env.envs import evaluation_scenarios, validation_scenarios
 from ride_env.envs.tasks import TASKS, make_task
 from ride_env_agents.evaluation import STROKE_EXCEEDANCE_LIMIT
 from ride_env_agents.oracle import (
@@ -51,12 +55,21 @@ def main(argv: list[str] | None = None) -> int:
                          f"(passive, {', '.join(FAMILIES)}); the best per episode is used")
     ap.add_argument("--margin", type=float, default=0.9)
     ap.add_argument("--penalty", type=float, default=100.0)
-    ap.add_argument("--out", default=str(default_cache_dir()))
+    ap.add_argument("--split", choices=("held_out", "validation"), default="held_out",
+                    help="the episodes: the benchmark's held-out set 1 (default) or the "
+                         "validation episodes (training curves)")
+    ap.add_argument("--out", default=None,
+                    help="cache folder (default agents/oracle, agents/oracle/validation "
+                         "with --split validation)")
     ap.add_argument("--force", action="store_true", help="recompute even if cached")
     ap.add_argument("--rekey", action="store_true",
                     help="compute nothing: give each task's existing cache file the current "
                          "key if replaying its actions reproduces its stored metrics")
     args = ap.parse_args(argv)
+    if args.out is None:
+        args.out = str(default_cache_dir() / ("validation" if args.split == "validation"
+                                              else ""))
+    episodes_of = validation_scenarios if args.split == "validation" else evaluation_scenarios
     init = [f.strip() for f in args.init.split(",") if f.strip()]
     bad = [f for f in init if f not in ("passive", *FAMILIES)]
     if bad:
@@ -70,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
             task = make_task(name) if args.episode_s is None else make_task(
                 name, episode_s=args.episode_s)
             try:
-                print(rekey_oracle(task, evaluation_scenarios(args.episodes, task), args.out))
+                print(rekey_oracle(task, episodes_of(args.episodes, task), args.out))
             except ValueError as exc:
                 print(f"error: {exc}", file=sys.stderr)
                 status = 1
@@ -78,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     for name in args.tasks:
         task = make_task(name) if args.episode_s is None else make_task(
             name, episode_s=args.episode_s)
-        scen = evaluation_scenarios(args.episodes, task)
+        scen = episodes_of(args.episodes, task)
         if not args.force and load_oracle(task, scen, args.out) is not None:
             print(f"{name}: cached in {args.out} (key matches); --force recomputes")
             continue
@@ -116,6 +129,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{rep.evaluations} evaluations, {rep.message}); wall clock {wall:.0f} s")
         meta = {
             "command": command,
+            "split": args.split,
             "target_metric": m,
             "episode_s": task.episode_s,
             "init_families": init,

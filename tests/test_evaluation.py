@@ -22,6 +22,7 @@ from ride_env.road import bump
 from ride_env_agents import SkyhookOnOff
 from ride_env_agents.evaluation import (
     ControllerSpec,
+    normalised_score,
     paired_change,
     rollout,
     summarize,
@@ -99,6 +100,28 @@ def test_summaries_and_paired_changes():
         summarize({"m": x}, confidence=1.5)
     assert within_stroke_limits({"seat_exceedance": [0.0, 0.004]}, ["seat"])
     assert not within_stroke_limits({"seat_exceedance": [0.0, 0.02]}, ["seat"])
+
+
+def test_normalised_score_closed_form():
+    p = np.array([0.40, 0.60, 0.50])
+    o = np.array([0.20, 0.30, 0.25])
+    assert normalised_score(p, p, o)["mean"] == 0.0
+    assert normalised_score(o, p, o)["mean"] == pytest.approx(100.0)
+    # a controller a quarter, half and three quarters of the way from passive to the oracle
+    x = p - np.array([0.25, 0.5, 0.75]) * (p - o)
+    s = normalised_score(x, p, o)
+    np.testing.assert_allclose(s["per_episode"], [25.0, 50.0, 75.0])
+    lo, hi = stats.t.interval(0.95, 2, loc=50.0, scale=stats.sem([25.0, 50.0, 75.0]))
+    assert s["mean"] == pytest.approx(50.0) and s["ci"] == pytest.approx((hi - lo) / 2)
+    assert s["of_means"] == pytest.approx(100 * (p.mean() - x.mean()) / (p.mean() - o.mean()))
+    # worse than passive scores below zero
+    assert normalised_score(p * 1.1, p, o)["mean"] < 0
+    # an episode where the oracle is not below passive: undefined
+    assert normalised_score(x, p, np.array([0.2, 0.6, 0.25])) is None
+    with pytest.raises(ValueError, match="equal-length"):
+        normalised_score([1.0], p, o)
+    with pytest.raises(ValueError, match="finite"):
+        normalised_score([np.nan, 1.0, 1.0], p, o)
 
 
 def test_scenario_sets_are_disjoint():

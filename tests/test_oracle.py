@@ -286,3 +286,26 @@ def test_verify_replay_refuses_changed_physics(seat_replay, tmp_path):
     del meta["replay"]
     (tmp_path / "SeatDamper.json").write_text(json.dumps(meta))
     assert "stores no replay" in (verify_replay(copy, metric) or "")
+
+
+def test_compute_oracle_script_validation_split(tmp_path):
+    """``compute_oracle.py --split validation`` caches the ceiling of the validation
+    episodes, found for them and not for the held-out ones."""
+    import importlib.util
+    from pathlib import Path
+
+    from ride_env.envs import evaluation_scenarios, validation_scenarios
+    from ride_env_agents.oracle import find_oracle
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "compute_oracle.py"
+    spec = importlib.util.spec_from_file_location("compute_oracle_script", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.main(["--tasks", "SeatDamper", "--split", "validation", "--episodes", "2",
+                     "--episode-s", "0.3", "--maxiter", "2", "--init", "passive",
+                     "--out", str(tmp_path)]) == 0
+    task = make_task("SeatDamper", episode_s=0.3)
+    assert find_oracle(task, validation_scenarios(2, task), tmp_path) is not None
+    assert find_oracle(task, evaluation_scenarios(2, task), tmp_path) is None
+    meta = json.loads((tmp_path / "SeatDamper.json").read_text())
+    assert meta["split"] == "validation"

@@ -426,3 +426,50 @@ def test_the_checked_arguments_are_sb3s_own(algo):
     translated = {"action_noise_std": "action_noise"} if algo == "td3" else {}
     assert {translated.get(k, k) for k in HYPERPARAMS[algo]} <= own
     assert set(POLICY_KWARGS[algo]) <= set(inspect.signature(policy.__init__).parameters)
+
+
+def test_validation_curves_report_the_normalised_score(tmp_path, monkeypatch):
+    """With a ceiling cached for the validation episodes (``compute_oracle.py --split
+    validation``), every validation record carries the normalised score; its references
+    are the passive vehicle and the ceiling's replay on exactly those episodes."""
+    import ride_env_agents.oracle as O
+    from ride_env.envs import validation_scenarios
+    from ride_env_agents.evaluation import normalised_score, rollout
+    from ride_env_agents.tuning import make_spec
+
+    cfg = tiny("ppo", timesteps=512)
+    task = cfg.make_task()
+    scen = validation_scenarios(cfg.eval.episodes, task)
+    # any fixed command sequence serves as the cached ceiling: the LQR's own actions
+    acts, _ = O.record_actions(task, make_spec("clipped_lqr", {"rho": 3.16, "q_stroke": 0.1}),
+                               scen)
+    tgt = task.target_metric
+    oracle = rollout(task, O.replay_spec(acts), scen).metrics[tgt]
+    passive = rollout(task, make_spec("passive"), scen).metrics[tgt]
+    assert np.all(oracle < passive)
+    O.save_oracle(task, scen, acts, {"replay": {"oracle": oracle.tolist(),
+                                                "passive": passive.tolist()}},
+                  cache_dir=tmp_path / "ceil")
+    ref = O.ceiling_reference(task, scen, tmp_path / "ceil")
+    np.testing.assert_allclose(ref["passive"], passive, rtol=1e-12)
+    np.testing.assert_allclose(ref["oracle"], oracle, rtol=1e-12)
+    assert O.ceiling_reference(task, validation_scenarios(2, task), tmp_path / "ceil") is None
+
+    monkeypatch.setattr(O, "validation_cache_dir", lambda: tmp_path / "ceil")
+    out = T.train(cfg, tmp_path / "run", progress=False)
+    ev = json.loads((out / "evaluations.json").read_text())
+    assert ev["score_reference"].endswith("SeatDamper.npz")
+    score = ev["metrics"]["score"][-1]
+    assert isinstance(score, float)
+    model, vn, rcfg = load_run(out)
+    again = evaluate_on_validation(model, vn, rcfg.make_task(), rcfg.eval.episodes,
+                                   reference=ref)
+    assert again["score"] == pytest.approx(ev["best"]["score"], rel=1e-9)
+    # the score of a policy is the benchmark's: passive 0, the ceiling 100
+    assert normalised_score(passive, ref["passive"], ref["oracle"])["mean"] == 0.0
+    # a changed model is refused, not silently scored
+    O.save_oracle(task, scen, acts, {"replay": {"oracle": (oracle * 1.01).tolist(),
+                                                "passive": passive.tolist()}},
+                  cache_dir=tmp_path / "bad")
+    with pytest.raises(ValueError, match="does not replay"):
+        O.ceiling_reference(task, scen, tmp_path / "bad")

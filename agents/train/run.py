@@ -116,16 +116,28 @@ class _Run:
         self.last_ckpt = -1
         self.bar: Any = None
         self.constraint: StrokeConstraint | None = None
+        self._reference: dict[str, Any] | bool | None = False  # False: not looked up yet
         if cfg.constraint is not None:
             from ride_env_agents.constrained import StrokeConstraint
 
             self.constraint = StrokeConstraint(cfg.constraint)
 
     # ---------------------------------------------------------------- validation
+    def reference(self) -> dict[str, Any] | None:
+        """The validation episodes' ceiling (``agents/oracle/validation``), looked up once;
+        None when none is cached for exactly these episodes and this task's physics."""
+        if self._reference is False:
+            from ride_env_agents.oracle import ceiling_reference, validation_cache_dir
+
+            self._reference = ceiling_reference(
+                self.task, validation_scenarios(self.cfg.eval.episodes, self.task),
+                validation_cache_dir())
+        return self._reference  # type: ignore[return-value]
+
     def evaluate(self, model: Any, steps: int) -> dict[str, Any]:
         vecnorm = model.get_vec_normalize_env()
         m = evaluate_on_validation(model, vecnorm, self.task, self.cfg.eval.episodes,
-                                   residual=self.cfg.residual)
+                                   residual=self.cfg.residual, reference=self.reference())
         rec = {"steps": int(steps), "wall_clock_s": self.wall_clock_s(), **m}
         if self.constraint is not None:
             rec["constraint_lambda"] = self.constraint.value
@@ -137,8 +149,9 @@ class _Run:
             self._save_best(model, vecnorm, rec)
         logger = getattr(model, "_logger", None)  # set by learn()
         if logger is not None:
-            for k in (*METRICS, "return", "target", "exceedance"):
-                logger.record(f"eval/{k}", m[k])
+            for k in (*METRICS, "return", "target", "exceedance", "score"):
+                if k in m:
+                    logger.record(f"eval/{k}", m[k])
             logger.record("eval/best_target", self.best["target"])
             logger.dump(steps)
         self.write_evaluations()
@@ -174,7 +187,9 @@ class _Run:
             "steps": [e["steps"] for e in ev],
             "wall_clock_s": [e["wall_clock_s"] for e in ev],
             "metrics": {k: [e.get(k) for e in ev] for k in (*METRICS, "return",
-                                                             "exceedance")},
+                                                             "exceedance", "score")},
+            "score_reference": (None if not self._reference
+                                else self._reference["cache"]),  # type: ignore[index]
             "best": self.best,
             **({"constraint": self.constraint_record()} if self.constraint else {}),
         })

@@ -68,7 +68,8 @@ def _sb3_kwargs(cfg: TrainConfig, n_act: int) -> tuple[dict[str, Any], dict[str,
 
 
 def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideTask,
-                           episodes: int, residual: Mapping[str, Any] | None = None
+                           episodes: int, residual: Mapping[str, Any] | None = None,
+                           reference: Mapping[str, Any] | None = None
                            ) -> dict[str, float]:
     """Mean ISO 2631-1 metrics (m/s²) and return of ``episodes`` validation episodes.
 
@@ -80,7 +81,9 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     Returns
     ``{metric: mean}`` for :data:`METRICS` and ``return`` (mean undiscounted episode return,
     unnormalised), ``target`` (the mean of ``task.target_metric``) and ``exceedance`` (the
-    largest mean fraction of physics samples a damper spends beyond its usable stroke).
+    largest mean fraction of physics samples a damper spends beyond its usable stroke);
+    with ``reference`` (:func:`ride_env_agents.oracle.ceiling_reference` of these episodes)
+    also ``score``, the mean normalised score (0 passive, 100 the clairvoyant ceiling).
     """
     from ride_env_agents.evaluation import ControllerSpec, rollout
     from ride_env_agents.policies import ModelPolicy
@@ -100,6 +103,13 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     out["exceedance"] = max(float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements)
     out["return"] = float(np.mean(r.metrics[REWARD.key]) * task.episode_steps)
     out["target"] = out[task.target_metric]
+    if reference is not None:
+        from ride_env_agents.evaluation import normalised_score
+
+        sc = normalised_score(r.metrics[task.target_metric], reference["passive"],
+                              reference["oracle"])
+        if sc is not None:
+            out["score"] = sc["mean"]
     return out
 
 

@@ -11,7 +11,7 @@
   (:func:`training_scenarios`, :func:`validation_scenarios`, :func:`evaluation_scenarios`).
 """
 
-from ride_env.envs.core import RideBatch, observation_table
+from ride_env.envs.core import STROKE_COST_LIMIT, RideBatch, observation_table
 from ride_env.envs.gym_env import RideEnv, RideVectorEnv
 from ride_env.envs.scenarios import (
     EVAL_SEED_BASE,
@@ -29,6 +29,7 @@ __all__ = [
     "DEFAULT_DAMPERS",
     "EVAL_SEED_BASE",
     "HELD_OUT_SET_STRIDE",
+    "STROKE_COST_LIMIT",
     "TASKS",
     "TRAINING_SEED_BASE",
     "VALIDATION_SEED_BASE",

@@ -39,11 +39,13 @@ def _scaled(v, inv_scale, clip_bound):
 @numba.njit(cache=True, error_model="numpy")
 def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src, idx,
                 inv_scale, weights, comfort_scale, inv_limit, penalty_scale, sum_sq, count,
-                clip_bound, obs, comfort, penalty, reward, over, rms):  # pragma: no cover
+                clip_bound, obs, comfort, penalty, reward, over, rms, usable,
+                cost):  # pragma: no cover
     """One step's reward terms, observations (scaled; clipped to ±clip_bound unless it is
     0) and running RMS (m/s², driver Wk, driver Wd, trailer Wk), written into obs (n,
     obs_dim), comfort, penalty, reward (n,) (the negated comfort cost, the negated stroke
-    penalty and their sum, as the reward is), over (n,) bool, rms (n, 3).
+    penalty and their sum, as the reward is), over (n,) bool, rms (n, 3), cost (n, nd)
+    (each damper's fraction of the m samples with |stroke| above ``usable`` (nd,), m).
 
     w (n, n_iso, m) weighted samples; stroke, stroke_rate (n, nd, m); y (n, n_out, n_s);
     x (n, 30); z (n_iso, n_sections, n, 2); u (n, m + 2, 5); speed (n,); prev (n, nd);
@@ -70,11 +72,17 @@ def bookkeeping(w, stroke, stroke_rate, y, x, z, u, dt, speed, prev, extra, src,
         pen = 0.0
         anyover = False
         for k in range(nd):
+            lim = usable[k]
+            n_beyond = 0
             for i in range(m):
-                e = abs(stroke[b, k, i]) * inv_limit[k] - 1.0
+                v = abs(stroke[b, k, i])
+                if v > lim:
+                    n_beyond += 1
+                e = v * inv_limit[k] - 1.0
                 if e > 0.0:
                     pen += e * e
                     anyover = True
+            cost[b, k] = n_beyond / m
         cost_s = pen * penalty_scale
         comfort[b] = -cost_c
         penalty[b] = -cost_s

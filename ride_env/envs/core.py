@@ -59,6 +59,7 @@ __all__ = [
     "EVAL_SEED_BASE",
     "HELD_OUT_SET_STRIDE",
     "RESET_OPTIONS",
+    "STROKE_COST_LIMIT",
     "VALIDATION_SEED_BASE",
     "ObservationSpec",
     "RideBatch",
@@ -76,6 +77,15 @@ FloatArray = NDArray[np.float64]
 MAX_ENVS = 65_536
 MAX_BATCH_BYTES = 16e9
 BYTES_PER_MEMBER_STEP = 64
+
+#: The stroke rule: every damper beyond its usable stroke in at most this fraction of the
+#: physics samples of an episode (0.5 % of the time). ``info["cost"]`` is the step's
+#: fraction for the worst damper, so an episode keeps the rule for every damper when each
+#: entry of ``info["cost_per_damper"]`` averages at most this; the mean of ``info["cost"]``
+#: bounds the worst damper's from above. The nominal passive seat already exceeds its
+#: ±50 mm in about 0.1 % of the held-out samples, so a zero budget would rule out the
+#: passive vehicle itself.
+STROKE_COST_LIMIT = 0.005
 
 
 def batch_bytes(task: RideTask, n: int) -> float:
@@ -289,6 +299,7 @@ class RideBatch:
                              outputs=["driver_vertical_acc_wk", "driver_longitudinal_acc_wd",
                                       *model_outputs], backend=backend, threads=threads)
         self._res: BlockResult | None = None
+        self._last_cost: FloatArray | None = None
         self._samples: FloatArray | None = None
         self._warm_outputs = [*self._sensor_names, *strokes, *rates, *self._axle_names]
         # the passive warm-up in long blocks (its outputs are read once, at its end)
@@ -331,6 +342,9 @@ class RideBatch:
         self._penalty_scale = task.stroke_penalty_weight / self.n_sub
         # the penalty starts at stroke_penalty_start × the usable stroke
         self._inv_limit = (1.0 / (self.stroke_limit * task.stroke_penalty_start))[None, :, None]
+        # the stroke rule's cost (Safety-Gymnasium's info["cost"]): the fraction of the
+        # step's physics samples beyond the usable stroke (not the penalty start)
+        self._usable = self.stroke_limit[None, :, None]
         self._half_span = 0.5 * (self.c_max - self.c_min)
         self._speed = np.zeros(self.n)
         self._compiled = self._obs_plan() if self.sim.backend == "numba" else None
@@ -386,6 +400,13 @@ class RideBatch:
         compression; force × stroke rate is the dissipated power), the road heights of
         version-1 full-state observations and, with ``record_samples``, the sensors."""
         return dict(self._out)
+
+    @property
+    def last_cost(self) -> FloatArray | None:
+        """(n, n_act) the latest step's ``info["cost_per_damper"]``: each damper's fraction
+        of the step's physics samples beyond its usable stroke (None before the first
+        step; a reset does not touch it)."""
+        return self._last_cost
 
     @property
     def last_samples(self) -> FloatArray | None:
@@ -686,9 +707,13 @@ class RideBatch:
             obs = self._delayed(obs)
         self._last_obs = obs.copy()
         iso = self.sim.weighted_rms()
+        cost_d = self._stroke_cost(strokes)
+        self._last_cost = cost_d
         info = {
             "reward_comfort": -comfort,
             "reward_stroke": -penalty,
+            "cost": cost_d.max(axis=1),
+            "cost_per_damper": cost_d,
             **{m.key: iso[m.sim_key] for m in ISO_METRICS},
             "damper_c_N_s_per_m": self.sim.damper_c,
             "stroke_m": strokes[:, :, -1],
@@ -715,10 +740,13 @@ class RideBatch:
         comfort, penalty, reward = buf[0], buf[1], buf[2]
         rms = buf[3:].T
         over = np.empty(n, dtype=np.bool_)
+        cost_d = np.empty((n, self.n_act))
         fn(res.w, res.stroke, res.stroke_rate, res.y, st.x, st.z, res.u, self.dt_s,
            self._speed, a, extra, src, idx, self._inv_scale, weights, self._comfort_scale,
            inv_limit, self._penalty_scale, st.sum_sq, st.count,
-           0.0 if noisy else OBS_BOUND, obs, comfort, penalty, reward, over, rms)
+           0.0 if noisy else OBS_BOUND, obs, comfort, penalty, reward, over, rms,
+           self.stroke_limit, cost_d)
+        self._last_cost = cost_d
         if noisy:
             noise = np.zeros_like(obs)
             for i, rng in enumerate(rngs):
@@ -732,6 +760,7 @@ class RideBatch:
         self._last_obs = out.copy()
         info = {
             "reward_comfort": comfort, "reward_stroke": penalty,
+            "cost": cost_d.max(axis=1), "cost_per_damper": cost_d,
             A_WZ.key: buf[3], A_WX.key: buf[4], A_V.key: iso2631.combined(buf[4], buf[3]),
             TRAILER_A_WZ.key: buf[5],
             "damper_c_N_s_per_m": self.sim.damper_c, "stroke_m": res.stroke[:, :, -1],
@@ -739,6 +768,15 @@ class RideBatch:
             "episode_time_s": self.step_count / t.control_hz,
         }
         return out, reward, self.step_count >= self._episode_steps, info
+
+    def _stroke_cost(self, strokes: FloatArray) -> FloatArray:
+        """(n, n_act) the fraction of the step's physics samples with the damper's stroke
+        beyond its usable stroke (``strokes``: (n, n_act, n_sub), m; the compiled path
+        counts the same in its bookkeeping). The episode mean of
+        a damper's entry is its ``_exceedance`` of :func:`ride_env_agents.evaluation.rollout`,
+        so the stroke rule reads: every damper's mean cost at most
+        :data:`STROKE_COST_LIMIT`."""
+        return (np.abs(strokes) > self._usable).mean(axis=2)
 
     def _delayed(self, obs: NDArray[np.float32]) -> NDArray[np.float32]:
         """The observations with the sensor entries of the previous control step (the new

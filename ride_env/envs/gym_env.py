@@ -143,6 +143,19 @@ _MANUAL = """
     step) and ``action_clipped``, and the
     episode's ``road``, ``speed_m_s`` and ``trailer_load``.
 
+    ## Cost (the stroke rule as a constraint)
+
+    The benchmark's stroke rule (every damper beyond its usable stroke Δ_max in at most
+    0.5 % of an episode's physics samples) is a constraint, and ``info`` carries it as a
+    cost signal in Safety-Gymnasium's convention: ``info["cost"]`` is, for the damper worst
+    off in the step, the fraction of the step's physics samples with |Δ| > Δ_max (0 … 1;
+    measured against the usable stroke, whatever ``stroke_penalty_start`` is), and
+    ``info["cost_per_damper"]`` the fraction of each damper. An episode keeps the rule when
+    every damper's mean ``cost_per_damper`` is at most ``ride_env.envs.STROKE_COST_LIMIT``
+    (0.005); the mean of ``info["cost"]`` bounds the worst damper's from above, so a
+    constrained learner that keeps E[mean cost] ≤ 0.005 (an episode cost of 10 over the
+    2,000 steps) keeps the rule. The cost is not part of the reward.
+
     ## Starting State
 
     Stationary motion, not rest: each episode is preceded by a passive warm-up of
