@@ -74,6 +74,60 @@ def checks(cfg: Any, t: dict[str, float], surfaces: bool) -> dict[str, bool]:
     return out
 
 
+def _draw(ub: np.ndarray, L: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """One candidate in normalised coordinates: the base plus a correlated Gaussian step,
+    reflected into [0, 1] at both bounds (a triangle wave)."""
+    u = np.abs(ub + L @ rng.standard_normal(len(ub)))  # reflect at 0
+    return 1.0 - np.abs(1.0 - np.mod(u, 2.0))  # and at 1
+
+
+def _cheap_values(cfgs: list[Any], trends: bool) -> list[dict[str, float]]:
+    """The cheap screen's values of each candidate: the points and the trends without the
+    two fifth-wheel surfaces (``trends``), else the point values only."""
+    if trends:
+        return trend_values_batch(cfgs, surfaces=False)
+    m = cn.metric_vector(cfgs)
+    return [dict(zip(cn.TARGETS, map(float, row), strict=True)) for row in m]
+
+
+def _diagnose(args: argparse.Namespace, obj: Any, ub: np.ndarray, L: np.ndarray,
+              rng: np.random.Generator, trends: bool, required: list[str]) -> int:
+    """Which targets reject the draws (the cheap screen: points, trends without the two
+    fifth-wheel surfaces, modes, gross weight): per target the candidates failing it
+    and those failing it alone."""
+    from tqdm import tqdm
+
+    fails = {k: 0 for k in required}
+    alone = {k: 0 for k in required}
+    passed = drawn = 0
+    bar = tqdm(total=args.max_draws, desc="diagnose", file=sys.stderr)
+    while drawn < args.max_draws:
+        us = [_draw(ub, L, rng) for _ in range(min(args.batch, args.max_draws - drawn))]
+        drawn += len(us)
+        cfgs = [obj.cfg_at(u) for u in us]
+        cheap = _cheap_values(cfgs, trends)
+        for c, t in zip(cfgs, cheap, strict=True):
+            bad = [k for k, v in checks(c, t, False).items() if k in required and not v]
+            for k in bad:
+                fails[k] += 1
+            if len(bad) == 1:
+                alone[bad[0]] += 1
+            passed += not bad
+        bar.update(len(us))
+    bar.close()
+    rows = sorted(required, key=lambda k: -fails[k])
+    out = {"kind": args.kind, "scale": args.scale,
+           "seed": args.seed, "drawn": drawn, "passed_cheap_screen": passed,
+           "targets": {k: {"fail": fails[k], "fail_alone": alone[k]} for k in rows}}
+    atomic_write_text(Path(args.diagnose), json.dumps(out, indent=1))
+    print(f"{drawn} drawn at scale {args.scale}, {passed} pass the cheap screen", file=sys.stderr)
+    print("| target | candidates failing it | failing it alone |\n|---|---:|---:|")
+    for k in rows:
+        if fails[k]:
+            print(f"| {k} | {fails[k]} ({100 * fails[k] / drawn:.0f} %) | {alone[k]} |")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--kind", choices=("nominal", "benchmark"), required=True)
@@ -88,6 +142,10 @@ def main(argv: list[str] | None = None) -> int:
                     help="keep the proposal's Jacobian here (reused when present)")
     ap.add_argument("--scale", type=float, default=1.0,
                     help="scale of the proposal's standard deviations (default 1)")
+    ap.add_argument("--diagnose", default=None, metavar="JSON",
+                    help="accept nothing: draw --max-draws candidates, count per target how "
+                         "many fail it and how many fail it alone (the cheap screen's "
+                         "targets), write the counts to this JSON and print them")
     args = ap.parse_args(argv)
     if args.n < 1 or args.batch < 1 or args.max_draws < args.n or args.scale <= 0:
         ap.error("--n, --batch >= 1, --max-draws >= --n, --scale > 0")
@@ -120,6 +178,8 @@ def main(argv: list[str] | None = None) -> int:
     sd = np.sqrt(np.diag(cov))
     L = np.linalg.cholesky(cov) * args.scale
     rng = np.random.default_rng(args.seed)
+    if args.diagnose:
+        return _diagnose(args, obj, ub, L, rng, trends, required)
     accepted: list[dict[str, float]] = []
     drawn = 0
     screened = 0
@@ -131,16 +191,10 @@ def main(argv: list[str] | None = None) -> int:
            and time.monotonic() - t_start < args.max_seconds):
         us = []
         for _ in range(args.batch):
-            u = np.abs(ub + L @ rng.standard_normal(len(keys)))  # reflect at 0
-            u = 1.0 - np.abs(1.0 - np.mod(u, 2.0))  # and at 1 (a triangle wave)
-            us.append(u)
+            us.append(_draw(ub, L, rng))
         drawn += len(us)
         cfgs = [obj.cfg_at(u) for u in us]
-        if trends:
-            cheap = trend_values_batch(cfgs, surfaces=False)
-        else:
-            m = cn.metric_vector(cfgs)
-            cheap = [dict(zip(cn.TARGETS, map(float, row), strict=True)) for row in m]
+        cheap = _cheap_values(cfgs, trends)
         keep = [i for i, (c, t) in enumerate(zip(cfgs, cheap, strict=True))
                 if all(v for k, v in checks(c, t, False).items() if k in required)]
         screened += len(keep)

@@ -120,3 +120,41 @@ def test_strict_loading(tmp_path):
         load_ensemble(_write(tmp_path, bad))
     with pytest.raises(ConfigError, match="not found"):
         load_ensemble("no_such_ensemble")
+
+
+def test_build_ensemble_diagnose_counts(tmp_path):
+    """``build_ensemble.py --diagnose``: at a vanishing proposal width every candidate is
+    the base, which meets every required target; at the full width the counts add up."""
+    import importlib.util
+    import json
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "build_ensemble.py"
+    sys.path.insert(0, str(path.parent))
+    try:
+        spec = importlib.util.spec_from_file_location("build_ensemble", path)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        jac = tmp_path / "jac.json"
+        out = tmp_path / "tiny.json"
+        assert mod.main(["--kind", "benchmark", "--name", "x", "--diagnose", str(out),
+                         "--max-draws", "6", "--batch", "6", "--scale", "1e-9", "--n", "1",
+                         "--jac-cache", str(jac)]) == 0
+        d = json.loads(out.read_text())
+        assert d["drawn"] == 6 and d["passed_cheap_screen"] == 6
+        assert all(v["fail"] == 0 for v in d["targets"].values())
+        wide = tmp_path / "wide.json"
+        assert mod.main(["--kind", "benchmark", "--name", "x", "--diagnose", str(wide),
+                         "--max-draws", "12", "--batch", "12", "--scale", "3", "--n", "1",
+                         "--jac-cache", str(jac)]) == 0
+        d = json.loads(wide.read_text())
+        n_fail = sum(v["fail"] for v in d["targets"].values())
+        assert n_fail > 0 and d["passed_cheap_screen"] < 12
+        for v in d["targets"].values():
+            assert 0 <= v["fail_alone"] <= v["fail"] <= 12
+        # a candidate failing something fails at least one target: fails >= rejected
+        assert n_fail >= 12 - d["passed_cheap_screen"]
+        assert not (tmp_path / "x.yaml").exists()  # nothing accepted, nothing written
+    finally:
+        sys.path.remove(str(path.parent))
