@@ -68,11 +68,13 @@ from ride_env._io import atomic_write_bytes
 from ride_env.envs.tasks import RideTask, make_task
 
 __all__ = [
+    "ADDRESS_SCHEMES",
     "FORMAT_VERSION",
     "INFORMATION",
     "Chunk",
     "OracleSettings",
     "TeacherReport",
+    "check_address",
     "chunk_key",
     "compute_chunk",
     "local_cluster",
@@ -358,6 +360,29 @@ def local_cluster(n_workers: int, **kwargs: Any) -> Any:
                             "env": worker_environment()}
     opts.update(kwargs)
     return LocalCluster(**opts)
+
+
+#: Schemes of a Dask scheduler address (``distributed``'s comm backends).
+ADDRESS_SCHEMES = ("tcp", "tls", "inproc", "ws", "wss", "ucx")
+
+
+def check_address(address: str, what: str = "--address") -> str:
+    """``address`` if it is a Dask scheduler address (``scheme://host:port``, a scheme of
+    :data:`ADDRESS_SCHEMES`, port 1–65535) and ``distributed`` is installed; else a
+    ValueError naming ``what``, the value and what is allowed. Nothing is contacted."""
+    from ride_env._io import short_repr
+
+    scheme, sep, rest = str(address).partition("://")
+    host, _, port = rest.rpartition(":")
+    ok = (sep and scheme in ADDRESS_SCHEMES and host and port.isdigit()
+          and 1 <= int(port) <= 65535) or (scheme == "inproc" and sep and rest)
+    if not ok:
+        raise ValueError(f"{what} {short_repr(address)} is not a Dask scheduler address; "
+                         f"allowed: scheme://host:port with scheme one of "
+                         f"{', '.join(ADDRESS_SCHEMES)} (e.g. tcp://10.0.0.5:8786)")
+    if not _have_distributed():
+        raise ValueError(f"{what} needs Dask distributed: pip install 'ride_env[cluster]'")
+    return str(address)
 
 
 def _have_distributed() -> bool:

@@ -292,3 +292,35 @@ def test_sensors_information_stores_the_observations(reference, tmp_path):
     dim = RideBatch(make_task(_task(), full_state=False, observation_version=1), 1).obs_dim
     assert obs.shape == (1, _task().episode_steps, dim) and obs.dtype == np.float32
     assert np.all(np.isfinite(obs)) and np.ptp(obs[0], axis=0).max() > 0.0
+
+
+def test_benchmark_on_the_cluster_gives_the_local_numbers(client, tmp_path):
+    """``benchmark(address=...)`` evaluates the tasks on the real two-worker cluster: the
+    same rows and numbers as the local process pool (both run one BLAS thread per process;
+    this process may run several, and semi-active switching laws amplify BLAS round-off)."""
+    from ride_env_agents.benchmark import benchmark
+
+    kw = dict(episodes=2, policies={}, imitation={}, plots=False, progress=False,
+              task_changes={"episode_s": 0.5, "warmup_s": 0.5})
+    tasks = ["SeatDamper", "CabDampers"]
+    local = benchmark(tasks, out_dir=tmp_path / "local", jobs=2, **kw)
+    remote = benchmark(tasks, out_dir=tmp_path / "dask", address=client.scheduler.address,
+                       **kw)
+    assert remote["meta"]["engine"].startswith("dask ")
+    assert local["meta"]["engine"] == "processes"
+    for a, b in zip(local["tasks"], remote["tasks"], strict=True):
+        assert a["task"] == b["task"]
+        assert [r["label"] for r in a["rows"]] == [r["label"] for r in b["rows"]]
+        for ra, rb in zip(a["rows"], b["rows"], strict=True):
+            for k, v in ra["per_episode"].items():
+                np.testing.assert_array_equal(v, rb["per_episode"][k], err_msg=k)
+
+
+@pytest.mark.parametrize("bad", ["localhost:8786", "tcp://host", "tcp://host:0",
+                                 "http://host:8786", "tcp://:8786"])
+def test_bad_addresses_are_refused_before_anything_runs(bad):
+    from ride_env_agents.teacher import check_address
+
+    with pytest.raises(ValueError, match="not a Dask scheduler address"):
+        check_address(bad)
+    assert check_address("tcp://10.0.0.5:8786") == "tcp://10.0.0.5:8786"

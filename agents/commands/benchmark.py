@@ -40,6 +40,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="tasks evaluated in parallel processes (default: the CPUs available; "
                         "the numbers do not depend on it)")
+    p.add_argument("--address", default=None, metavar="ADDR",
+                   help="evaluate the tasks on the Dask cluster whose scheduler is at ADDR "
+                        "(tcp://host:port; the engine of ride-env oracle-data: its workers "
+                        "need ride_env and must see OUT) instead of local processes")
     p.add_argument("--information", nargs="+", default=["full_state"],
                    choices=["full_state", "sensors"], metavar="LEVEL",
                    help="what the controllers read: full_state (default; the model state) "
@@ -86,6 +90,10 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--episode-s must be > 0 s, got {args.episode_s}")
     check_option("--episodes", args.episodes, lo=2, hi=MAX_EPISODES)
     check_option("--jobs", args.jobs, lo=1, hi=1024)
+    if args.address is not None:
+        from ride_env_agents.teacher import check_address
+
+        check_address(args.address)
     check_option("--held-out-set", args.held_out_set, lo=1, hi=MAX_HELD_OUT_SET)
     check_option("--episode-s", args.episode_s, lo=0.0, lo_open=True, hi=MAX_EPISODE_S)
     check_output_dir("--out", args.out)
@@ -117,7 +125,8 @@ def run(args: argparse.Namespace) -> int:
     kw = dict(episodes=args.episodes, tuned_path=args.tuned, policies=policies,
               plots=not args.no_plots, fresh=args.fresh, task_changes=changes,
               held_out_set=args.held_out_set, command=cmd or "ride-env benchmark",
-              progress=not args.no_progress, imitation=imitation, jobs=args.jobs)
+              progress=not args.no_progress, imitation=imitation, jobs=args.jobs,
+              address=args.address)
     try:
         if len(infos) * len(vehs) > 1:
             from ride_env_agents.benchmark import benchmark_cells, cells_report

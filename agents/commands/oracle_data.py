@@ -94,6 +94,10 @@ def run(args: argparse.Namespace) -> int:
                                       precondition=not args.no_precondition)
         if args.workers < 0:
             raise ValueError(f"--workers must be >= 0, got {args.workers}")
+        if args.address is not None:
+            from ride_env_agents.teacher import check_address
+
+            check_address(args.address)
         rep = run_teacher(task, args.episodes, args.out, chunk=args.chunk,
                           seed_base=args.seed_base, settings=settings,
                           information=args.information, workers=args.workers,
