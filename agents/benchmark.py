@@ -23,7 +23,10 @@ Per task (:func:`run_task`):
   is a reference, not a controller (nothing is tuned on it); it is read from the cache in
   the repository (``scripts/compute_oracle.py``) and shown only when that cache holds
   exactly these episodes. Every row reports the **share of the headroom** it captures,
-  (passive − x)/(passive − oracle) of the target metric's means.
+  (passive − x)/(passive − oracle) of the target metric's means, and its **normalised
+  score** (:func:`ride_env_agents.evaluation.normalised_score`: 0 = passive, 100 = the
+  oracle, per episode, with the episodes' mean and interval; row ``score``), beside the
+  physical metric, never instead of it. Cells without a ceiling (the fleet's) have none.
 
 **Cells** (issue 21): the benchmark runs in one cell of information × vehicles
 (:func:`ride_env_agents.evaluation.cell_task`): ``information`` ``full_state`` (clean
@@ -72,6 +75,7 @@ from ride_env_agents.evaluation import (
     ControllerSpec,
     cell_scenarios,
     cell_task,
+    normalised_score,
     paired_change,
     rollout,
     summarize,
@@ -80,14 +84,16 @@ from ride_env_agents.evaluation import (
 )
 from ride_env_agents.policies import (
     IMITATION_LABEL,
+    SENSOR_LABEL,
     imitation_policies,
     policy_spec,
+    sensor_policies,
     shipped_policies,
 )
 from ride_env_agents.tuning import controller_specs, load_tuned, make_spec
 
 __all__ = ["BUMP", "TABLE_METRICS", "benchmark", "benchmark_cells", "cell_specs",
-           "cells_report", "markdown_report", "run_task"]
+           "cells_report", "markdown_report", "run_task", "student_specs"]
 
 #: The bump of the time traces: 1 s after the episode start at 20 m/s, 1 m long, 30 mm.
 BUMP = {"delay_s": 1.0, "speed_m_s": 20.0, "length_m": 1.0, "height_m": 0.03,
@@ -186,6 +192,11 @@ def _evaluate(task: RideTask, spec: ControllerSpec, scen: list, cache: Path | No
     return res
 
 
+def _score(score: Mapping[str, Any] | None) -> str:
+    """The normalised score's table cell: the episodes' mean ± its interval (points)."""
+    return "–" if score is None else f"{score['mean']:.0f} ± {score['ci']:.0f}"
+
+
 def _oracle_mismatch(spec: ControllerSpec, row: Mapping[str, Any], target: str) -> str | None:
     """Why a cache hit of the oracle is not trusted (its replay differs from the metrics
     stored with it: :func:`ride_env_agents.oracle.verify_replay`), or None."""
@@ -222,6 +233,18 @@ def _specs(task: str, tuned: Mapping[str, Any], policies: Mapping[str, Path],
     return specs
 
 
+def student_specs(task: str, information: str,
+                  students: Mapping[str, Path] | None = None) -> list[ControllerSpec]:
+    """The sensor student of ``task`` (``students``, default the shipped
+    ``agents/policies/sensors``) as a row of a ``sensors`` cell; none in a full-state cell
+    (it was trained under the datasheet noise: the full-state cells keep the full-state
+    clones)."""
+    students = sensor_policies() if students is None else students
+    if information != "sensors" or task not in students:
+        return []
+    return [policy_spec(students[task], label=SENSOR_LABEL)]
+
+
 def cell_specs(specs: Sequence[ControllerSpec], information: str = "full_state",
                vehicles: str = "nominal") -> tuple[list[ControllerSpec], list[str]]:
     """The specs of one cell and the notes on those left out: on sensors, every spec that
@@ -253,7 +276,8 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
              imitation: Mapping[str, Path] | None = None,
              progress: Callable[[str], None] | None = None,
              information: str = "full_state", vehicles: str = "nominal",
-             extra_specs: Sequence[ControllerSpec] = ()) -> dict[str, Any]:
+             extra_specs: Sequence[ControllerSpec] = (),
+             sensor_students: Mapping[str, Path] | None = None) -> dict[str, Any]:
     """Evaluate every controller of one task in one cell (module docstring); a JSON-ready
     dict.
 
@@ -261,7 +285,10 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
     ``agents/policies_imitation``) map tasks to policy directories. The verdict is about the
     imitation policy where there is one (it was chosen over the PPO residual on the
     validation roads), else the PPO policy. ``extra_specs``: further controllers (after
-    the task's own; e.g. new families under test).
+    the task's own; e.g. new families under test). ``sensor_students`` (default: the
+    shipped ``agents/policies/sensors``) run in the sensors cells only (they were trained
+    under the datasheet noise); there the verdict is about them (every full-state policy
+    is left out).
     """
     task = cell_task(make_task(task_name, **dict(task_changes or {})), information, vehicles)
     tuned = load_tuned() if tuned is None else tuned
@@ -269,8 +296,9 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
     imitation = imitation_policies() if imitation is None else imitation
     scen = cell_scenarios(episodes, task, held_out_set=held_out_set)
     rows: list[dict[str, Any]] = []
-    specs, notes = cell_specs([*_specs(task_name, tuned, policies, imitation), *extra_specs],
-                              information, vehicles)
+    student = student_specs(task_name, information, sensor_students)
+    specs, notes = cell_specs([*_specs(task_name, tuned, policies, imitation), *student,
+                               *extra_specs], information, vehicles)
     from ride_env_agents.oracle import oracle_spec
 
     oracle = oracle_spec(task, scen, oracle_dir)
@@ -314,11 +342,15 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
     p_mean = passive["summary"][target]["mean"]
     for row in rows:
         row["headroom_share"] = None
+        row["score"] = None
         if oracle_row is not None and row["vehicle_task"] is None:
             gap = p_mean - oracle_row["summary"][target]["mean"]
             row["headroom_share"] = ((p_mean - row["summary"][target]["mean"]) / gap
                                      if gap > 0 else None)
-    learned = next((r for r in rows if r["label"] == IMITATION_LABEL),
+            row["score"] = normalised_score(row["per_episode"][target],
+                                            passive["per_episode"][target],
+                                            oracle_row["per_episode"][target])
+    learned = next((r for r in rows if r["label"] in (IMITATION_LABEL, SENSOR_LABEL)),
                    next((r for r in rows if r["kind"] == "learned"), None))
     verdict = None
     if learned is not None and best is not None:
@@ -403,7 +435,7 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
             if res.get("notes"):
                 lines.append("")
         lines += [f"| controller | {lab} ({metric(tgt).unit}) | vs passive | "
-                  "vs best classical | headroom | " + " | ".join(_HEADS)
+                  "vs best classical | score | " + " | ".join(_HEADS)
                   + " | power (W) | within limits |",
                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for row in res["rows"]:
@@ -411,8 +443,7 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
             cells = [row["label"] + (" (best classical)" if row["label"] ==
                                      res["best_classical"] else ""),
                      _fmt(s[tgt]), _pct(row["vs_passive"]), _pct(row["vs_best_classical"]),
-                     ("–" if row.get("headroom_share") is None
-                      else f"{100 * row['headroom_share']:.0f} %"),
+                     _score(row.get("score")),
                      *(f"{s[k]['mean']:.3f}" for k in TABLE_METRICS[:5]),
                      f"{s[STROKE_PEAK_RATIO.key]['mean']:.2f}",
                      f"{100 * s[EXCEEDANCE.key]['mean']:.2f}", f"{row['power_W']:.0f}",
@@ -524,14 +555,17 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
               held_out_set: int = 1, command: str = "", progress: bool = True,
               imitation: Mapping[str, Path] | None = None, jobs: int | None = None,
               information: str = "full_state", vehicles: str = "nominal",
-              extra_specs: Mapping[str, Sequence[ControllerSpec]] | None = None
-              ) -> dict[str, Any]:
+              extra_specs: Mapping[str, Sequence[ControllerSpec]] | None = None,
+              address: str | None = None) -> dict[str, Any]:
     """Run the benchmark in one cell (``information`` × ``vehicles``, module docstring)
     and write ``benchmark.json``, ``benchmark.md`` and the plots.
 
     ``jobs``: tasks evaluated in parallel processes (default: the CPUs this process may
-    use; 1: in this process). The numbers do not depend on it. ``extra_specs``: task ->
-    further controllers (in this process only: specs hold functions).
+    use; 1: in this process). The numbers do not depend on it. ``address``: evaluate the
+    tasks on the Dask cluster whose scheduler is at ``address`` instead (the engine of
+    ``ride-env oracle-data``; its workers need ride_env installed and must see
+    ``out_dir``, where the rollout cache lives); ``jobs`` is then ignored. ``extra_specs``:
+    task -> further controllers (in this process only: specs hold functions).
     """
     cell_specs([], information, vehicles)  # checks the cell
     from tqdm import tqdm
@@ -559,10 +593,28 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
           "held_out_set": held_out_set, "imitation": imitation,
           "information": information, "vehicles": vehicles}
     if extra_specs:
+        if address is not None:
+            raise ValueError("extra_specs run in this process only: not with an address")
         n_jobs = 1
     t0 = time.perf_counter()
     bar = tqdm(total=len(tasks), desc="benchmark", unit="task", disable=not progress)
-    if n_jobs == 1:
+    engine = "processes" if n_jobs > 1 else "in-process"
+    if address is not None:
+        from distributed import Client, as_completed
+
+        engine = f"dask {address}"
+        with Client(address) as client:
+            futures = {client.submit(run_task, name, **kw, pure=False): i
+                       for i, name in enumerate(tasks)}
+            done_d: dict[int, dict[str, Any]] = {}
+            for fut in as_completed(list(futures)):
+                i = futures[fut]
+                done_d[i] = fut.result()
+                bar.set_postfix_str(f"{tasks[i]} done")
+                bar.update(1)
+        results = [done_d[i] for i in range(len(tasks))]
+        n_jobs = len(tasks)
+    elif n_jobs == 1:
         results = []
         for name in tasks:
             results.append(run_task(name, **kw,
@@ -590,6 +642,7 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
             "held_out_set": int(held_out_set),
             "cell": {"information": information, "vehicles": vehicles},
             "wall_clock_s": round(time.perf_counter() - t0, 1), "jobs": n_jobs,
+            "engine": engine,
             "tuned_parameters": str(tuned_path or "configs/baselines/tuned.yaml"),
             "policies": {k: str(v) for k, v in policies.items()},
             "imitation_policies": {k: str(v) for k, v in imitation.items()}}

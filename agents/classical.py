@@ -531,13 +531,20 @@ _SENSOR_ACC: dict[str, tuple[str, bool]] = {
 
 
 def end_stop_override(c: FloatArray, stroke_m: FloatArray, rate_m_s: FloatArray,
-                      limit_m: FloatArray, fraction: float, c_max: FloatArray) -> FloatArray:
+                      limit_m: FloatArray, fraction: float, c_max: FloatArray,
+                      horizon_s: float = 0.0) -> FloatArray:
     """End-stop control of production semi-active suspensions: where a damper's measured
     stroke is beyond ``fraction`` of its usable stroke and still moving outwards
-    (Δ·Δ̇ > 0), command c_max; elsewhere ``c`` unchanged. ``fraction`` <= 0 or >= 1: off."""
+    (Δ·Δ̇ > 0), command c_max; elsewhere ``c`` unchanged. ``fraction`` <= 0 or >= 1: off.
+
+    ``horizon_s`` > 0 (s) makes it predictive: the stroke ``horizon_s`` ahead at the
+    present rate, |Δ + horizon_s·Δ̇|, is compared with the threshold instead (a stopping
+    distance: with c_max alone a mass m moving at Δ̇ stops within m|Δ̇|/c_max, so
+    horizon_s ≈ m/c_max brakes a fast approach early and leaves a slow one alone)."""
     if not 0.0 < fraction < 1.0:
         return c
-    out = (np.abs(stroke_m) > fraction * limit_m) & (stroke_m * rate_m_s > 0.0)
+    ahead = stroke_m + horizon_s * rate_m_s if horizon_s > 0 else stroke_m
+    out = (np.abs(ahead) > fraction * limit_m) & (stroke_m * rate_m_s > 0.0)
     return np.where(out, c_max, c)
 
 

@@ -69,12 +69,26 @@ def _make_force_policy() -> type:
             self.register_buffer("base_b", th.zeros(n_act))
             self.register_buffer("alpha", th.tensor(1.0))  # or one per damper
             self.register_buffer("residual_scale", th.tensor(0.0))
+            #: 1: in residual mode the command is c_b + alpha·f_net/Δ̇ (the base's
+            #: coefficient c_b exactly, plus the network's force over the guarded rate),
+            #: so that alpha = 0 is the base law exactly even where |Δ̇| < rate_eps (noisy
+            #: measured rates cross zero often); 0 (files saved before it existed): the
+            #: total force over the guarded rate, as those policies were evaluated. The
+            #: two agree wherever |Δ̇| >= rate_eps.
+            self.register_buffer("base_exact", th.tensor(1.0))
             self._obs: Any = None
+
+        def _save_to_state_dict(self, destination: Any, prefix: str, keep_vars: bool) -> None:
+            super()._save_to_state_dict(destination, prefix, keep_vars)
+            if float(self.base_exact) == 0.0:  # an older policy: its files stay the same
+                destination.pop(prefix + "base_exact", None)
 
         def _load_from_state_dict(self, state_dict: Any, prefix: str, *args: Any,
                                   **kwargs: Any) -> None:
             # alpha is a scalar or one per damper (the share of the network's force
             # chosen per damper): take the stored shape
+            if prefix + "alpha" in state_dict and prefix + "base_exact" not in state_dict:
+                state_dict[prefix + "base_exact"] = th.tensor(0.0)  # an older file
             a = state_dict.get(prefix + "alpha")
             if a is not None and tuple(a.shape) != tuple(self.alpha.shape):
                 if tuple(a.shape) not in ((), (int(self.action_space.shape[0]),)):
@@ -95,11 +109,16 @@ def _make_force_policy() -> type:
             """Stroke rate Δ̇ (m/s) per damper from normalised observations."""
             return obs @ self.rate_w.T + self.rate_b
 
-        def command(self, force: Any, rate: Any) -> Any:
-            """Actions in [−1, 1] of desired forces (units of force_scale) at Δ̇ (m/s)."""
-            d = th.where(rate.abs() < self.rate_eps,
-                         th.where(rate < 0, -self.rate_eps, self.rate_eps), rate)
-            c = force * self.force_scale / d
+        def _guarded(self, rate: Any) -> Any:
+            return th.where(rate.abs() < self.rate_eps,
+                            th.where(rate < 0, -self.rate_eps, self.rate_eps), rate)
+
+        def command(self, force: Any, rate: Any, c_base: Any = None) -> Any:
+            """Actions in [−1, 1] of desired forces (units of force_scale) at Δ̇ (m/s);
+            with ``c_base``, of the coefficient c_base plus ``force`` over Δ̇."""
+            c = force * self.force_scale / self._guarded(rate)
+            if c_base is not None:
+                c = c_base + c
             a = 2.0 * (c - self.c_min) / (self.c_max - self.c_min) - 1.0
             return a.clamp(-1.0, 1.0)
 
@@ -122,8 +141,13 @@ def _make_force_policy() -> type:
             obs = self._obs
             rate = self.rate(obs)
             a_b, f_b = self.base_force(obs, rate)
-            f = f_b + self.alpha * self.action_net(latent_pi)
-            mean = self.guard(self.command(f, rate), obs, rate)
+            f_net = self.alpha * self.action_net(latent_pi)
+            if float(self.residual_scale) > 0.0 and float(self.base_exact) > 0.0:
+                c_b = self.c_min + 0.5 * (a_b + 1.0) * (self.c_max - self.c_min)
+                a = self.command(f_net, rate, c_b)
+            else:
+                a = self.command(f_b + f_net, rate)
+            mean = self.guard(a, obs, rate)
             if float(self.residual_scale) > 0.0:
                 mean = (mean - a_b) / self.residual_scale
             return self.action_dist.proba_distribution(mean, self.log_std)

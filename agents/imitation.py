@@ -194,14 +194,30 @@ def record_observations(task: RideTask | str, actions: ArrayLike, scenarios: Sce
 
 def rate_map(task: RideTask | str, stroke: bool = False) -> FloatArray:
     """(n_act, obs_dim) matrix G with Δ̇ = G·o (m/s): each damper's stroke rate from the
-    version-1 full-state observation ``o`` (its velocity entries, un-scaled; the damper
-    geometry averaged over the trailer loads, which the observation does not report);
-    ``stroke``: the map of the stroke Δ (m) from the displacement entries instead."""
+    task's version-1 observation ``o``, un-scaled; ``stroke``: the map of the stroke Δ (m)
+    instead.
+
+    Full state (``task.full_state``): from the velocity (displacement) entries, the damper
+    geometry averaged over the trailer loads, which the observation does not report.
+    Sensors (``full_state=False``): the measured ``<element>_stroke_rate``
+    (``<element>_stroke``) entry itself times its scale (noise included: what the truck's
+    controller divides by, as the LQGs do)."""
     from ride_env.model import N_DOF
     from ride_env_agents.iso_lqr import ClippedISOLQR
 
     task = make_task(task) if isinstance(task, str) else task
-    core = RideBatch(make_task(task, full_state=True, observation_version=1), 1)
+    if not task.full_state:
+        if task.observation_version < 1:
+            raise ValueError(f"rate_map reads the version-1 observation; task {task.name!r} "
+                             f"has observation_version={task.observation_version}")
+        core = RideBatch(make_task(task, vehicles=()), 1)
+        names = [r.name for r in core.obs_table]
+        G = np.zeros((core.n_act, core.obs_dim))
+        for j, d in enumerate(task.dampers):
+            i = names.index(f"{d.element}_stroke" if stroke else f"{d.element}_stroke_rate")
+            G[j, i] = core.obs_table[i].scale
+        return G
+    core = RideBatch(make_task(task, full_state=True, observation_version=1, vehicles=()), 1)
     law = ClippedISOLQR(core)
     g = law._g.mean(axis=0)  # (m, 15)
     G = np.zeros((core.n_act, core.obs_dim))

@@ -75,6 +75,27 @@ in :class:`~ride_env_agents.iso_lqr.ClippedISOLQR` with the measured stroke rate
 adaptive variant schedules the stroke weight on the road severity estimated from r̂
 (axle 1), as the full-state law does from the measured road rate.
 
+The fleet options (issue 21, part 3; every default keeps the law as it was)
+--------------------------------------------------------------------------
+* ``rate_source="estimate"``: the stroke rate of c = c_nom − v Δ̇/Δ̇² and of the known
+  damper force is the filter's (C_Δ̇ x̂) instead of the stroke-rate sensor's (0.023 m/s
+  noise, large against a seat's stroke rate); tested against the simulator's true rate.
+* ``usage_gain`` / ``usage_power`` / ``usage_tau_s``: the stroke weight is also scheduled
+  on the **measured stroke usage** ū² (the running mean over ``usage_tau_s`` of the largest
+  (Δ_j/Δmax_j)²): factor (1 + usage_gain (ū²)^usage_power). A power of 3 leaves the mild
+  episodes alone and stiffens the law only where the stroke runs out (the fleet's harsh
+  vehicles on rough roads at speed, where the rule is decided).
+* ``design_vehicle="fleet_train_mean"``: gain and filter designed on the training fleet's
+  centre (every drawn parameter at its mean over ``fleet_train``, :func:`fleet_centre`)
+  instead of the nominal vehicle, which is not central in the fleet (passive a_wz 0.38
+  against the fleet's 0.62 m/s²). What a manufacturer knows from its own vehicles; the
+  held-out vehicles are never read.
+* ``end_stop_horizon_s``: a predictive end-stop
+  (:func:`ride_env_agents.classical.end_stop_override`).
+
+:class:`FleetLQGISO` (family ``fleet_lqg_iso``) is the adaptive LQG with the first three
+on by default.
+
 Designs are cached per process (the same vehicle, task and parameters design once).
 """
 
@@ -103,7 +124,8 @@ from ride_env_agents.iso_lqr import (
     set_iso_weights,
 )
 
-__all__ = ["LQGISO", "AdaptiveLQGISO", "SensorModel", "kalman_gain", "sensor_model"]
+__all__ = ["DESIGN_VEHICLES", "LQGISO", "RATE_SOURCES", "AdaptiveLQGISO", "FleetLQGISO",
+           "SensorModel", "design_core", "fleet_centre", "kalman_gain", "sensor_model"]
 
 FloatArray = NDArray[np.float64]
 
@@ -331,6 +353,45 @@ def _sensor_rows(core: RideBatch) -> tuple[list[int], list[str]]:
     return idx, outs
 
 
+#: Where the law takes the stroke rate Δ̇ of c = c_nom − v Δ̇/Δ̇² (and of the known damper
+#: force): ``measured`` (the stroke-rate sensor, 0.023 m/s noise) or ``estimate`` (the
+#: filter's, C_Δ̇ x̂: the predicted rate in the innovation's feedthrough, the corrected one
+#: for the command and the next prediction).
+RATE_SOURCES = ("measured", "estimate")
+
+#: The vehicles the law can be designed on: ``nominal`` (the design core it is given: the
+#: benchmark's nominal vehicle) or ``fleet_train_mean`` (every fleet parameter at its mean
+#: over the **training** fleet ``fleet_train`` of the task's vehicle: the fleet's centre,
+#: which a manufacturer knows from its own vehicles; never a held-out vehicle).
+DESIGN_VEHICLES = ("nominal", "fleet_train_mean")
+
+
+def fleet_centre(task: Any, fleet: str = "fleet_train") -> tuple[tuple[str, float], ...]:
+    """The mean of every drawn parameter over a named fleet of the task's vehicle (its
+    config and overrides), as override pairs (the config files' units)."""
+    from ride_env.fleet import named_fleet
+
+    f = named_fleet(fleet, task.config, task.overrides)
+    keys = sorted(dict(f.vehicles[0]))
+    return tuple((k, float(np.mean([dict(v)[k] for v in f.vehicles]))) for k in keys)
+
+
+def design_core(core: RideBatch, design_vehicle: str) -> RideBatch:
+    """A core of the same task on the design vehicle (:data:`DESIGN_VEHICLES`), never
+    reset or stepped; cached per process."""
+    from ride_env.envs.tasks import make_task
+
+    if design_vehicle == "nominal":
+        return core
+    if design_vehicle != "fleet_train_mean":
+        raise ValueError(f"design_vehicle must be one of {', '.join(DESIGN_VEHICLES)}, got "
+                         f"{design_vehicle!r}")
+    task = make_task(core.task, vehicles=())
+    centre = fleet_centre(task)
+    t = make_task(task, overrides=tuple(task.overrides) + centre)
+    return _design_cached(("design_core", t), lambda: RideBatch(t, 1))
+
+
 _CACHE: dict[Any, Any] = {}
 _CACHE_MAX = 32
 
@@ -368,6 +429,14 @@ class LQGISO(ClassicalController):
             and moving outwards (0: off).
         design_speed_m_s: the speed of the filter's road model (m/s; None: the middle of
             the task's speed range).
+        rate_source: the stroke rate of the command, ``measured`` or ``estimate``
+            (:data:`RATE_SOURCES`).
+        usage_gain, usage_power, usage_tau_s: the stroke-usage schedule of the stroke
+            weight (gain >= 0, 0: off; power >= 1; time constant (s) > 0; module docstring).
+        design_vehicle: ``nominal`` (the core's) or ``fleet_train_mean``
+            (:data:`DESIGN_VEHICLES`).
+        end_stop_horizon_s: prediction horizon of the end-stop control (s, >= 0; 0: the
+            measured stroke itself).
     """
 
     name: ClassVar[str] = "lqg_iso"
@@ -380,7 +449,9 @@ class LQGISO(ClassicalController):
                  q_stroke_gain: float = 0.0, severity_tau_s: float = 2.0,
                  road: str = "iso_b", rate_pole_hz: float = 5.0, noise_floor: float = 0.005,
                  model_noise_m_s: float = 3e-3, design_speed_m_s: float | None = None,
-                 end_stop: float = 0.0) -> None:
+                 end_stop: float = 0.0, rate_source: str = "measured",
+                 usage_gain: float = 0.0, usage_tau_s: float = 2.0, usage_power: float = 1.0,
+                 design_vehicle: str = "nominal", end_stop_horizon_s: float = 0.0) -> None:
         task = core.task
         if task.observation_version < 1 or task.full_state:
             raise ValueError(f"{type(self).__name__} reads the version-1 sensor observation: "
@@ -389,6 +460,21 @@ class LQGISO(ClassicalController):
                              f"observation_version={task.observation_version})")
         super().__init__(core)
         set_iso_weights(self, rho, w_x, q_stroke, road_pole_hz, q_stroke_gain, severity_tau_s)
+        self.usage_gain, self.usage_tau_s = float(usage_gain), float(usage_tau_s)
+        if not (np.isfinite(self.usage_gain) and self.usage_gain >= 0):
+            raise ValueError(f"usage_gain must be finite and >= 0 (0: off), got {usage_gain!r}")
+        if not (np.isfinite(self.usage_tau_s) and self.usage_tau_s > 0):
+            raise ValueError(f"usage_tau_s must be finite and > 0 s, got {usage_tau_s!r}")
+        self.usage_power = float(usage_power)
+        if not (np.isfinite(self.usage_power) and self.usage_power >= 1):
+            raise ValueError(f"usage_power must be finite and >= 1, got {usage_power!r}")
+        if self.usage_gain > 0 and self._factors is None:  # scheduled on the usage alone
+            self._factors = np.geomspace(1.0, 1e3, self._Q_GRID)
+            self.adaptive = True
+        if design_vehicle not in DESIGN_VEHICLES:
+            raise ValueError(f"design_vehicle must be one of {', '.join(DESIGN_VEHICLES)}, "
+                             f"got {design_vehicle!r}")
+        self.design_vehicle = str(design_vehicle)
         self.road, self.rate_pole_hz = str(road), float(rate_pole_hz)
         self.noise_floor = float(noise_floor)
         self.model_noise_m_s = float(model_noise_m_s)
@@ -406,15 +492,27 @@ class LQGISO(ClassicalController):
         names = [r.name for r in core.obs_table]
         self._i_rate = np.array([names.index(f"{e}_stroke_rate") for e in self.elements])
         self._rate_scale = scales[self._i_rate]
+        if rate_source not in RATE_SOURCES:
+            raise ValueError(f"rate_source must be one of {', '.join(RATE_SOURCES)}, got "
+                             f"{rate_source!r}")
+        self.rate_source = str(rate_source)
+        # the stroke-rate entries' rows among the filter's measurements
+        self._j_rate = np.array([self._obs_idx.index(int(i)) for i in self._i_rate])
         self._i_stroke = np.array([names.index(f"{e}_stroke") for e in self.elements])
         self._stroke_scale = scales[self._i_stroke]
         self._limit = limit
         self.end_stop = float(end_stop)
+        self.end_stop_horizon_s = float(end_stop_horizon_s)
+        if not (np.isfinite(self.end_stop_horizon_s) and self.end_stop_horizon_s >= 0):
+            raise ValueError(f"end_stop_horizon_s must be finite and >= 0 s, got "
+                             f"{end_stop_horizon_s!r}")
         if not (np.isfinite(self.end_stop) and 0.0 <= self.end_stop < 1.0):
             raise ValueError(f"end_stop must be in [0, 1) (0: off), got {end_stop!r}")
         noise = np.asarray(getattr(core, "_noise_scale", np.zeros(len(scales))), dtype=float)
         sigma = np.maximum(noise[self._obs_idx], self.noise_floor) * self._scale
-        model = core.model
+        design = core if self.design_vehicle == "nominal" else design_core(
+            core, self.design_vehicle)
+        model = design.model
         mkey = (_model_key(model), self.elements, tuple(outs), core.dt_s, task.steps_per_action)
 
         def build_gain() -> FloatArray:
@@ -450,8 +548,10 @@ class LQGISO(ClassicalController):
         self._Ke = np.einsum("b...aj,bje->b...ae", self.gain, smap)
         self._smap = smap
         self._ci: NDArray[np.intp] | None = None
-        self.c_nom = np.asarray(core.c_passive, dtype=float)
+        self.c_nom = np.asarray(design.c_passive, dtype=float)
         self._decay = float(np.exp(-1.0 / (self.control_hz * self.severity_tau_s)))
+        self._usage_decay = float(np.exp(-1.0 / (self.control_hz * self.usage_tau_s)))
+        self._use: FloatArray | None = None
         self._A = np.stack([sm.A for sm in self.models])
         self._B = np.stack([sm.B for sm in self.models])
         self._C = np.stack([sm.C for sm in self.models])
@@ -467,11 +567,13 @@ class LQGISO(ClassicalController):
         if mask is None or self._xhat is None:
             self._xhat = None
             self._var = None
+            self._use = None
             return
         m = np.asarray(mask, dtype=bool).reshape(-1)
-        assert self._fresh is not None and self._var is not None
+        assert self._fresh is not None and self._var is not None and self._use is not None
         self._fresh[m] = True
         self._var[m] = np.nan
+        self._use[m] = np.nan
 
     def _ensure(self, n: int) -> None:
         if self._xhat is None or self._xhat.shape[0] != n:
@@ -480,6 +582,7 @@ class LQGISO(ClassicalController):
             self._rate_prev = np.zeros((n, self.n_act))
             self._fresh = np.ones(n, dtype=bool)
             self._var = np.full(n, np.nan)
+            self._use = np.full(n, np.nan)
 
     def estimate(self, obs: ArrayLike, config_index: ArrayLike | None = None
                  ) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:
@@ -503,15 +606,26 @@ class LQGISO(ClassicalController):
         xp = (np.einsum("nij,nj->ni", self._A[ci], self._xhat)
               + np.einsum("nij,nj->ni", self._B[ci], v_prev))
         xp[fresh] = 0.0
-        # the extra force at the sample: last command, measured stroke rate
-        v_now = -(self._c_prev - c_nom) * rate
+        c_rate = self._C[ci][:, self._j_rate]  # (n, n_act, n_e): the stroke rates' maps
+        if self.rate_source == "estimate":  # the predicted stroke rate at the sample
+            rate_now = np.einsum("naj,nj->na", c_rate, xp)
+            rate_now[fresh] = rate[fresh]
+        else:
+            rate_now = rate
+        # the extra force at the sample: last command, the (measured or predicted) rate
+        v_now = -(self._c_prev - c_nom) * rate_now
         v_now[fresh] = 0.0
         innov = y - np.einsum("nij,nj->ni", self._C[ci], xp) - np.einsum(
             "nij,nj->ni", self._D[ci], v_now)
         self._xhat = xp + np.einsum("nij,nj->ni", self._M[ci], innov)
+        if self.rate_source == "estimate":  # the filtered stroke rate (m/s)
+            rate = np.einsum("naj,nj->na", c_rate, self._xhat)
         self._ci = ci
         self._fresh = np.zeros(n, dtype=bool)
         self._rate_prev = rate
+        #: the stroke rates (n, n_act) (m/s) of the last update: the sensor's or the
+        #: filter's (``rate_source``)
+        self.last_stroke_rate = rate
         return self._xhat, rate, ci
 
     def vehicle_state(self) -> FloatArray:
@@ -525,24 +639,35 @@ class LQGISO(ClassicalController):
         S = self._smap[ci][:, :N_STATES]
         return np.einsum("nje,ne->nj", S, self._xhat)
 
-    def _gain_index(self, xhat: FloatArray) -> NDArray[np.intp]:
-        assert self._factors is not None and self._var is not None
+    def _gain_index(self, xhat: FloatArray, stroke_m: FloatArray) -> NDArray[np.intp]:
+        """Per member, the gain of the scheduled stroke-weight factor: (1 + q_stroke_gain ·
+        (σ_u̇ / 0.1 m/s)²) · (1 + usage_gain · (ū²)^usage_power), σ_u̇² the running mean of
+        the estimated road rate² under axle 1, ū² that of the largest measured
+        (Δ_j / Δmax_j)² (over ``usage_tau_s``); nearest on the log grid of factors."""
+        assert self._factors is not None and self._var is not None and self._use is not None
         r2 = xhat[:, self._i_r1] ** 2
         fresh = np.isnan(self._var)
         self._var = np.where(fresh, r2, self._decay * self._var + (1.0 - self._decay) * r2)
         f = 1.0 + self.q_stroke_gain * self._var / _SEVERITY_REF_M_S**2
+        if self.usage_gain > 0:
+            u2 = np.max((stroke_m / self._limit) ** 2, axis=1)
+            a = self._usage_decay
+            self._use = np.where(np.isnan(self._use), u2, a * self._use + (1.0 - a) * u2)
+            f = f * (1.0 + self.usage_gain * self._use ** self.usage_power)
         step = np.log(self._factors[1] / self._factors[0])
         k = np.rint(np.log(f / self._factors[0]) / step)
         return np.clip(k, 0, self._factors.size - 1).astype(np.intp)
 
     def coefficients(self, obs: ArrayLike, config_index: ArrayLike | None = None) -> FloatArray:
         xhat, rate, ci = self.estimate(obs, config_index)
-        K = self._Ke[ci] if not self.adaptive else self._Ke[ci, self._gain_index(xhat)]
+        o = self._check_obs(obs)
+        stroke = o[:, self._i_stroke] * self._stroke_scale
+        K = (self._Ke[ci] if not self.adaptive
+             else self._Ke[ci, self._gain_index(xhat, stroke)])
         v = -np.einsum("naj,nj->na", K, xhat)
         c = self.c_nom[ci] - v * rate / np.maximum(rate * rate, _EPS_V * _EPS_V)
-        o = self._check_obs(obs)
-        c = end_stop_override(c, o[:, self._i_stroke] * self._stroke_scale, rate, self._limit,
-                              self.end_stop, self.c_max)
+        c = end_stop_override(c, stroke, rate, self._limit, self.end_stop, self.c_max,
+                              self.end_stop_horizon_s)
         assert self._c_prev is not None
         self._c_prev = np.clip(c, self.c_min, self.c_max)
         return c
@@ -555,6 +680,15 @@ class LQGISO(ClassicalController):
                              "model_noise_m_s": self.model_noise_m_s,
                              "end_stop": self.end_stop,
                              "design_speed_m_s": self.design_speed_m_s}
+        if self.rate_source != "measured":
+            p["rate_source"] = self.rate_source
+        if self.usage_gain > 0:
+            p.update(usage_gain=self.usage_gain, usage_tau_s=self.usage_tau_s,
+                     usage_power=self.usage_power)
+        if self.design_vehicle != "nominal":
+            p["design_vehicle"] = self.design_vehicle
+        if self.end_stop_horizon_s > 0:
+            p["end_stop_horizon_s"] = self.end_stop_horizon_s
         if self.adaptive:
             p.update(q_stroke_gain=self.q_stroke_gain, severity_tau_s=self.severity_tau_s)
         return p
@@ -571,7 +705,9 @@ class AdaptiveLQGISO(LQGISO):
                  q_stroke_gain: float = 0.3, severity_tau_s: float = 2.0,
                  road: str = "iso_b", rate_pole_hz: float = 5.0, noise_floor: float = 0.005,
                  model_noise_m_s: float = 3e-3, design_speed_m_s: float | None = None,
-                 end_stop: float = 0.0) -> None:
+                 end_stop: float = 0.0, rate_source: str = "measured",
+                 usage_gain: float = 0.0, usage_tau_s: float = 2.0, usage_power: float = 1.0,
+                 design_vehicle: str = "nominal", end_stop_horizon_s: float = 0.0) -> None:
         if not (np.isfinite(q_stroke_gain) and q_stroke_gain > 0):
             raise ValueError(f"q_stroke_gain must be finite and > 0 for the adaptive law "
                              f"(0 is lqg_iso), got {q_stroke_gain!r}")
@@ -579,5 +715,35 @@ class AdaptiveLQGISO(LQGISO):
                          q_stroke_gain=q_stroke_gain, severity_tau_s=severity_tau_s, road=road,
                          rate_pole_hz=rate_pole_hz, noise_floor=noise_floor,
                          model_noise_m_s=model_noise_m_s, design_speed_m_s=design_speed_m_s,
-                         end_stop=end_stop)
+                         end_stop=end_stop, rate_source=rate_source, usage_gain=usage_gain,
+                         usage_tau_s=usage_tau_s, usage_power=usage_power,
+                         design_vehicle=design_vehicle, end_stop_horizon_s=end_stop_horizon_s)
 
+
+
+class FleetLQGISO(AdaptiveLQGISO):
+    """:class:`AdaptiveLQGISO` built for the fleet (issue 21, part 3; the family
+    ``fleet_lqg_iso``): designed on the training fleet's centre
+    (``design_vehicle="fleet_train_mean"``), the filter's stroke rate in the command
+    (``rate_source="estimate"``) and the stroke weight scheduled on the measured stroke
+    usage as well as on the road severity (``usage_gain`` > 0). Only the defaults differ;
+    ``adaptive_lqg_iso`` keeps its own (nominal design, measured rate, no usage schedule)."""
+
+    name: ClassVar[str] = "fleet_lqg_iso"
+
+    def __init__(self, core: RideBatch, rho: float = 0.001, w_x: float = 1.0,
+                 q_stroke: ArrayLike = 0.05, road_pole_hz: float = 0.02,
+                 q_stroke_gain: float = 0.3, severity_tau_s: float = 2.0,
+                 road: str = "iso_b", rate_pole_hz: float = 5.0, noise_floor: float = 0.005,
+                 model_noise_m_s: float = 3e-3, design_speed_m_s: float | None = None,
+                 end_stop: float = 0.0, rate_source: str = "estimate",
+                 usage_gain: float = 1500.0, usage_tau_s: float = 2.0, usage_power: float = 3.0,
+                 design_vehicle: str = "fleet_train_mean", end_stop_horizon_s: float = 0.0
+                 ) -> None:
+        super().__init__(core, rho=rho, w_x=w_x, q_stroke=q_stroke, road_pole_hz=road_pole_hz,
+                         q_stroke_gain=q_stroke_gain, severity_tau_s=severity_tau_s, road=road,
+                         rate_pole_hz=rate_pole_hz, noise_floor=noise_floor,
+                         model_noise_m_s=model_noise_m_s, design_speed_m_s=design_speed_m_s,
+                         end_stop=end_stop, rate_source=rate_source, usage_gain=usage_gain,
+                         usage_tau_s=usage_tau_s, usage_power=usage_power,
+                         design_vehicle=design_vehicle, end_stop_horizon_s=end_stop_horizon_s)

@@ -83,6 +83,7 @@ __all__ = [
     "policy_spec",
     "read_safetensors_header",
     "save_policy_files",
+    "sensor_policies",
     "shipped_policies",
     "shipped_policy_dir",
 ]
@@ -93,6 +94,12 @@ SHIPPED_DIR = Path(__file__).resolve().parent / "policies"
 IMITATION_DIR = Path(__file__).resolve().parent / "policies_imitation"
 #: Benchmark label of the imitation policies.
 IMITATION_LABEL = "learned (oracle imitation)"
+#: Students of the oracle on the truck's sensors, trained on the training fleet under the
+#: datasheet noise (issue 21; ``scripts/train_imitation.py --information sensors``): they
+#: read the version-1 sensor observation and run in the benchmark's sensors cells.
+SENSOR_DIR = SHIPPED_DIR / "sensors"
+#: Benchmark label of the sensor students.
+SENSOR_LABEL = "learned (sensor student)"
 
 #: ``policy.json``'s ``format``.
 FORMAT = "ride_env.policy/1"
@@ -789,6 +796,11 @@ def shipped_policies() -> dict[str, Path]:
 def imitation_policies() -> dict[str, Path]:
     """Task -> directory of every shipped oracle-imitation policy."""
     return policy_dirs(IMITATION_DIR)
+
+
+def sensor_policies() -> dict[str, Path]:
+    """Task -> directory of every shipped sensor student (:data:`SENSOR_DIR`)."""
+    return policy_dirs(SENSOR_DIR)
 
 
 def check_policy_folders(root: str | Path, option: str = "--policies",

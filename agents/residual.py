@@ -32,6 +32,12 @@ frame stack of its past observations, ``õ = [o_t, o_{t−s}, …, o_{t−ks}, (
 is the first observation repeated, as in SB3's ``VecFrameStack``): a memory of any
 base, kept per member and reset with the policy.
 
+With ``estimate: true`` (an LQG base, :data:`ESTIMATE_FAMILIES`, on the version-1 sensor
+observation) the policy also observes the base's Kalman-filter estimate ê (condensed
+vehicle state, road heights and rates, the driver's ISO filter states; each entry divided
+by its typical size), ``õ = [o, (frames,) ê, a_base]``: the filter's memory of the
+sensors, the alternative to a frame stack (issue 21).
+
 :class:`ResidualVecEnv` is the training-time wrapper (an SB3 ``VecEnvWrapper`` around
 :class:`ride_env.envs.sb3.RideSB3VecEnv`); :class:`ResidualAction` is the same arithmetic
 for deployment (used by :class:`ride_env_agents.policies.LearnedPolicy`).
@@ -47,20 +53,25 @@ from numpy.typing import ArrayLike, NDArray
 
 from ride_env.envs.core import RideBatch
 
-__all__ = ["STATEFUL_FAMILIES", "STATELESS_FAMILIES", "ResidualAction", "ResidualVecEnv",
-           "check_residual"]
+__all__ = ["ESTIMATE_FAMILIES", "STATEFUL_FAMILIES", "STATELESS_FAMILIES", "ResidualAction",
+           "ResidualVecEnv", "check_residual"]
 
 #: Base controller families a residual may use (stateless laws).
 STATELESS_FAMILIES = ("passive", "passive_best", "skyhook_on_off", "skyhook_continuous",
                       "groundhook", "hybrid", "clipped_lqr", "clipped_iso_lqr",
                       "preview_iso_lqr")
-#: Base families with an internal state (reset per episode).
-STATEFUL_FAMILIES = ("adaptive_iso_lqr",)
+#: Base families with an internal state (reset per episode): the adaptive ISO LQR's
+#: road-severity estimate, the LQGs' Kalman filter (:mod:`ride_env_agents.lqg`, which read
+#: the version-1 sensor observation; ``fleet_lqg_iso`` also its stroke-usage schedule).
+STATEFUL_FAMILIES = ("adaptive_iso_lqr", "lqg_iso", "adaptive_lqg_iso", "fleet_lqg_iso")
+#: Base families with a Kalman-filter estimate a residual may observe (``estimate: true``).
+ESTIMATE_FAMILIES = ("lqg_iso", "adaptive_lqg_iso", "fleet_lqg_iso")
 
 
 def check_residual(spec: Mapping[str, Any]) -> dict[str, Any]:
     """Validate ``{"family": ..., "params": {...}, "scale": s}``; returns a clean copy."""
-    allowed = {"family", "params", "scale", "severity", "history", "history_stride"}
+    allowed = {"family", "params", "scale", "severity", "history", "history_stride",
+               "estimate"}
     bad = [k for k in spec if k not in allowed]
     if bad:
         raise ValueError(f"residual.{bad[0]} is not allowed; allowed: {', '.join(sorted(allowed))}")
@@ -80,12 +91,20 @@ def check_residual(spec: Mapping[str, Any]) -> dict[str, Any]:
     severity = spec.get("severity", False)
     if not isinstance(severity, bool):
         raise ValueError(f"residual.severity must be true or false, got {severity!r}")
-    if severity and fam not in STATEFUL_FAMILIES:
-        raise ValueError(f"residual.severity=true needs a base with a severity estimate; "
-                         f"allowed families: {', '.join(STATEFUL_FAMILIES)}")
+    if severity and fam != "adaptive_iso_lqr":
+        raise ValueError("residual.severity=true needs a base with a severity estimate; "
+                         "allowed families: adaptive_iso_lqr")
+    estimate = spec.get("estimate", False)
+    if not isinstance(estimate, bool):
+        raise ValueError(f"residual.estimate must be true or false, got {estimate!r}")
+    if estimate and fam not in ESTIMATE_FAMILIES:
+        raise ValueError(f"residual.estimate=true needs a base with a Kalman filter; "
+                         f"allowed families: {', '.join(ESTIMATE_FAMILIES)}")
     out = {"family": fam, "params": dict(params), "scale": float(scale)}
     if severity:  # written only when on, so that older policy files read the same
         out["severity"] = True
+    if estimate:
+        out["estimate"] = True
     for key, lo, hi in (("history", 0, 32), ("history_stride", 1, 100)):
         v = spec.get(key, lo)
         if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
@@ -111,11 +130,16 @@ class ResidualAction:
         self.severity = bool(self.spec.get("severity", False))
         self.history = int(self.spec.get("history", 0))
         self.history_stride = int(self.spec.get("history_stride", 1))
+        self.estimate = bool(self.spec.get("estimate", False))
+        #: entries of the filter's estimate observed (``estimate``), in units of their
+        #: typical size (:attr:`ride_env_agents.lqg.SensorModel.scale`)
+        self.estimate_dim = int(self.base.models[0].n_e) if self.estimate else 0
+        self._estimate: NDArray[np.float32] | None = None
         #: the policy's observation has a state (a stateful base or a frame stack)
         self.stateful = self.spec["family"] in STATEFUL_FAMILIES or self.history > 0
         #: entries the policy observes beyond the env's observation
         self.extra_dim = (self.n_act + (1 if self.severity else 0)
-                          + self.history * core.obs_dim)
+                          + self.history * core.obs_dim + self.estimate_dim)
         self._feature: NDArray[np.float32] | None = None
         #: past observations, newest first (n, history·stride, obs_dim); NaN: none yet
         self._past: NDArray[np.float32] | None = None
@@ -151,11 +175,15 @@ class ResidualAction:
         a = np.asarray(self.base(obs, config_index), dtype=np.float32)
         if self.severity:
             self._feature = np.asarray(self.base.severity_feature(), dtype=np.float32)
+        if self.estimate:
+            self._estimate = (np.asarray(self.base._xhat, dtype=np.float64)
+                              / self.base.models[0].scale).astype(np.float32)
         return a
 
     def augment(self, obs: ArrayLike, a_base: ArrayLike) -> NDArray[np.float32]:
-        """õ = [o, (past frames,) (severity,) a_base] (n, obs_dim + extra_dim) float32;
-        the severity is the one of the last :meth:`base_action` call; with a frame stack
+        """õ = [o, (past frames,) (severity,) (estimate,) a_base] (n, obs_dim + extra_dim)
+        float32; the severity and the filter's estimate are those of the last
+        :meth:`base_action` call; with a frame stack
         ``o`` is pushed onto it (call once per control step, with the whole batch)."""
         parts = [np.asarray(obs, dtype=np.float32)]
         if self.history:
@@ -164,6 +192,10 @@ class ResidualAction:
             if self._feature is None or self._feature.shape[0] != parts[0].shape[0]:
                 raise RuntimeError("augment needs the base_action of the same batch first")
             parts.append(self._feature[:, None])
+        if self.estimate:
+            if self._estimate is None or self._estimate.shape[0] != parts[0].shape[0]:
+                raise RuntimeError("augment needs the base_action of the same batch first")
+            parts.append(self._estimate)
         parts.append(np.asarray(a_base, dtype=np.float32))
         return np.concatenate(parts, axis=1)
 

@@ -46,10 +46,10 @@ from ride_env_agents.evaluation import (
     rollout,
 )
 from ride_env_agents.iso_lqr import AdaptiveISOLQR, ClippedISOLQR, PreviewISOLQR
-from ride_env_agents.lqg import LQGISO, AdaptiveLQGISO
+from ride_env_agents.lqg import LQGISO, AdaptiveLQGISO, FleetLQGISO
 from ride_env_agents.lqr import ClippedLQR
 
-__all__ = ["FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "SENSOR_FAMILIES",
+__all__ = ["FAMILIES", "FLEET_FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "SENSOR_FAMILIES",
            "TUNING_EXCEEDANCE_LIMIT",
            "Candidate", "controller_specs", "default_params", "default_tuned_path",
            "load_tuned", "make_spec", "physics_twin", "tune_controller", "tune_task"]
@@ -57,17 +57,23 @@ __all__ = ["FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "SENSOR_FAMILIES",
 #: Controller families the benchmark evaluates, in table order.
 FAMILIES = ("passive_best", "skyhook_on_off", "skyhook_continuous", "groundhook", "hybrid",
             "add", "mixed_sh_add", "clipped_lqr", "clipped_iso_lqr", "adaptive_iso_lqr",
-            "preview_iso_lqr", "skyhook_sensor", "lqg_iso", "adaptive_lqg_iso")
+            "preview_iso_lqr", "fleet_iso_lqr", "skyhook_sensor", "lqg_iso", "adaptive_lqg_iso",
+            "fleet_lqg_iso")
+#: Families tuned on the training fleet (issue 21): the benchmark runs them only where a
+#: task has a tuned entry (never with defaults tuned for nobody).
+FLEET_FAMILIES = ("fleet_iso_lqr", "skyhook_sensor", "lqg_iso", "adaptive_lqg_iso",
+                  "fleet_lqg_iso")
 #: Families that read the sensor observation (``full_state=False``): the benchmark's
 #: sensors cells run them (issue 21).
-SENSOR_FAMILIES = ("skyhook_sensor", "lqg_iso", "adaptive_lqg_iso")
+SENSOR_FAMILIES = ("skyhook_sensor", "lqg_iso", "adaptive_lqg_iso", "fleet_lqg_iso")
 #: Families that need the road preview sensor (only the preview tasks have them).
 PREVIEW_FAMILIES = ("preview_iso_lqr",)
 
 _CLASS = {**CONTROLLERS, "passive_best": CONTROLLERS["passive"], "clipped_lqr": ClippedLQR,
           "clipped_iso_lqr": ClippedISOLQR, "adaptive_iso_lqr": AdaptiveISOLQR,
           "preview_iso_lqr": PreviewISOLQR, "skyhook_sensor": SkyhookSensor, "lqg_iso": LQGISO,
-          "adaptive_lqg_iso": AdaptiveLQGISO}
+          "adaptive_lqg_iso": AdaptiveLQGISO, "fleet_lqg_iso": FleetLQGISO,
+          "fleet_iso_lqr": AdaptiveISOLQR}
 
 _FULL_STATE = {"passive_best": False}
 
@@ -115,7 +121,11 @@ SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
     "lqg_iso": {**_ISO_SPACE, "model_noise_m_s": ("scalar", [1e-3, 3e-3, 1e-2])},
     "adaptive_lqg_iso": {**_ISO_SPACE, "model_noise_m_s": ("scalar", [1e-3, 3e-3, 1e-2]),
                          "q_stroke_gain": ("scalar", [0.1, 0.2, 0.3, 0.5, 1.0])},
+    "fleet_lqg_iso": {**_ISO_SPACE, "model_noise_m_s": ("scalar", [1e-3, 3e-3, 1e-2]),
+                      "q_stroke_gain": ("scalar", [0.1, 0.2, 0.3, 0.5, 1.0]),
+                      "usage_gain": ("scalar", [5.0, 10.0, 20.0, 40.0])},
 }
+SEARCH_SPACES["fleet_iso_lqr"] = SEARCH_SPACES["adaptive_iso_lqr"]
 
 #: Starting points that differ from the grid's middle: family -> parameter -> value (a
 #: per-damper value is repeated for every damper).
@@ -128,7 +138,10 @@ _START: dict[str, dict[str, float]] = {
     "lqg_iso": {**_ISO_START, "model_noise_m_s": 3e-3},
     "adaptive_lqg_iso": {**_ISO_START, "q_stroke": 0.05, "q_stroke_gain": 0.3,
                          "model_noise_m_s": 3e-3},
+    "fleet_lqg_iso": {**_ISO_START, "q_stroke": 0.05, "q_stroke_gain": 0.3,
+                      "model_noise_m_s": 3e-3, "usage_gain": 20.0},
 }
+_START["fleet_iso_lqr"] = _START["adaptive_iso_lqr"]
 
 #: A coarse joint grid evaluated before the coordinate descent, whose best point is the
 #: descent's start: family -> parameter -> values (per-damper values repeated for every
@@ -349,7 +362,10 @@ def controller_specs(task: str, tuned: Mapping[str, Any] | None = None,
                      families: Sequence[str] = FAMILIES) -> list[ControllerSpec]:
     """Passive (nominal) plus every family with its tuned parameters (defaults when the
     task was not tuned), in table order. A preview task takes the parameters of its
-    :func:`physics_twin` for the families it was not tuned for itself."""
+    :func:`physics_twin` for the families it was not tuned for itself. The families tuned
+    on the training fleet (:data:`FLEET_FAMILIES`) are left out of a task without their
+    tuned entry: their defaults were tuned for no vehicle (the sensor laws ran 45 % worse
+    than passive on CabDampers with them)."""
     tuned = load_tuned() if tuned is None else tuned
     entry = dict(tuned.get(physics_twin(task), {}).get("controllers", {}))
     entry.update(tuned.get(task, {}).get("controllers", {}))
@@ -361,5 +377,7 @@ def controller_specs(task: str, tuned: Mapping[str, Any] | None = None,
             continue  # without tuning there is no "best" constant damping
         if fam in PREVIEW_FAMILIES and not has_preview:
             continue  # these read a preview sensor the task does not have
+        if fam in FLEET_FAMILIES and params is None:
+            continue  # never run with defaults tuned for no vehicle
         specs.append(make_spec(fam, params))
     return specs

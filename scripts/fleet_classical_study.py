@@ -8,6 +8,9 @@ Sub-commands:
   in a state of a moved vehicle.
 * ``stations``: the adaptive ISO LQR designed on the nominal on the corners of the
   fifth-wheel × frame-CG ranges, before and after the condensation.
+* ``loss``: where the sensor laws lose on the training fleet (a ladder from the full-state
+  law to the tuned LQGs: the noise per channel, the filter's stroke rate, the design
+  vehicle, the stroke rule).
 * ``tune``: a small search of one sensor family's parameters on the training fleet
   (``fleet_train``) and validation roads, the sensors with the documented noise, the stroke
   rule with the tuning margin (0.4 %); ``--refine`` searches finer around an earlier best.
@@ -30,8 +33,10 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -49,7 +54,12 @@ from ride_env_agents.evaluation import (
     vehicle_passive_spec,
 )
 from ride_env_agents.iso_lqr import AdaptiveISOLQR, penalty_elements
-from ride_env_agents.tuning import load_tuned, make_spec
+from ride_env_agents.tuning import FLEET_FAMILIES, SENSOR_FAMILIES, load_tuned, make_spec
+
+
+def family_full_state(family: str) -> bool:
+    """Whether a fleet-tuned family reads the full state (else the sensors)."""
+    return family not in SENSOR_FAMILIES
 
 
 def _rows(task_name: str) -> dict[str, tuple[str, ControllerSpec]]:
@@ -70,8 +80,13 @@ def _rows(task_name: str) -> dict[str, tuple[str, ControllerSpec]]:
         "adaptive ISO LQR, full state (condensed)": ("full_state", make_spec(
             "adaptive_iso_lqr", p_iso)),
     }
-    for fam in ("skyhook_sensor", "lqg_iso", "adaptive_lqg_iso"):
+    if "fleet_iso_lqr" in tuned:
+        rows["adaptive ISO LQR, full state (condensed, fleet-tuned)"] = ("full_state", make_spec(
+            "fleet_iso_lqr", tuned["fleet_iso_lqr"]["params"]))
+    for fam in ("skyhook_sensor", "lqg_iso", "adaptive_lqg_iso", "fleet_lqg_iso"):
         params = tuned.get(fam, {}).get("params")
+        if fam == "fleet_lqg_iso" and params is None:
+            continue
         rows[f"{fam}, sensors" + ("" if params else " (defaults)")] = (
             "sensors", make_spec(fam, params))
     return rows
@@ -87,7 +102,8 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
     scen = None
     for label, (info, spec) in rows.items():
         task = cell_task(base, info, args.vehicles, split="held_out")
-        scen = cell_scenarios(args.episodes, task, roads=args.roads) if scen is None else scen
+        scen = (cell_scenarios(args.episodes, task, roads=args.roads, held_out_set=args.set)
+                if scen is None else scen)
         r = rollout(task, spec, scen)
         res[label] = r.metrics
         print(f"{label}: {time.time() - t0:.0f} s", flush=True)
@@ -101,11 +117,12 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
             m[base.target_metric])), "vs_passive": ch["mean"], "ci": ch["ci"],
             "max_exceedance": exc, "within_stroke_rule": bool(exc <= 0.005)}
     out = {"task": args.task, "target_metric": base.target_metric, "vehicles": args.vehicles,
+           "held_out_set": args.set,
            "episodes": args.episodes, "roads": args.roads, "sensors": "datasheet noise "
            "(ride_env_agents.evaluation.SENSORS)", "rows": table,
            "command": f"python scripts/fleet_classical_study.py evaluate --task {args.task} "
                       f"--vehicles {args.vehicles} --episodes {args.episodes} "
-                      f"--roads {args.roads}",
+                      f"--roads {args.roads}" + (f" --set {args.set}" if args.set != 1 else ""),
            "wall_clock_s": round(time.time() - t0, 1)}
     print(f"| {args.task} ({base.target_metric}), {args.vehicles} | information | mean | "
           "vs passive | max exceedance |")
@@ -114,12 +131,9 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
         print(f"| {label} | {r['information']} | {r['mean']:.4f} | {100 * r['vs_passive']:+.1f} "
               f"± {100 * r['ci']:.1f} % | {100 * r['max_exceedance']:.2f} % |")
     if args.out:
-        d = Path(args.out)
-        d.mkdir(parents=True, exist_ok=True)
-        f = d / f"{args.task}_{args.vehicles}_{args.roads}.json"
-        tmp = f.with_suffix(".tmp")
-        tmp.write_text(json.dumps(out, indent=1))
-        tmp.replace(f)
+        _write_json(Path(args.out) / (f"{args.task}_{args.vehicles}_{args.roads}"
+                                      + (f"_set{args.set}" if args.set != 1 else "") + ".json"),
+                    out)
     return out
 
 
@@ -184,6 +198,26 @@ def _grid_candidates(family: str, task_name: str) -> tuple[dict[str, Any], list[
         coords: list[tuple[str, list[Any]]] = [("end_stop", [0.0, 0.5, 0.7, 0.9]),
                                                ("model_noise_m_s", [1e-3, 1e-2])]
         return start, grid, coords
+    if family == "fleet_lqg_iso":
+        # the fleet LQG (issue 21, part 3): from the nominal ISO weights, designed on the
+        # training fleet's centre, the filter's stroke rate, the stroke weight scheduled on
+        # the measured stroke usage (1 + g ū⁶); the two ablations are single coordinates
+        start = {**tuned["adaptive_iso_lqr"]["params"], "model_noise_m_s": 3e-3,
+                 "usage_gain": 1500.0, "usage_power": 3.0}
+        grid = [{**start, "usage_gain": g, "q_stroke_gain": qg}
+                for g in (1000.0, 1500.0, 2500.0) for qg in (0.1, 0.3)]
+        coords = [("rate_source", ["measured"]), ("design_vehicle", ["nominal"]),
+                  ("model_noise_m_s", [1e-2]), ("noise_floor", [0.02]),
+                  ("rate_pole_hz", [2.0, 10.0]), ("usage_tau_s", [1.0, 4.0])]
+        return start, grid, coords
+    if family == "fleet_iso_lqr":
+        # the full-state adaptive ISO LQR's stroke weights on the training fleet
+        start = dict(tuned["adaptive_iso_lqr"]["params"])
+        q0 = np.asarray(start["q_stroke"], float)
+        grid = [{**start, "q_stroke": (q0 * f).tolist(), "q_stroke_gain": g}
+                for f in (1.0, 1.5, 2.0) for g in (0.5, 1.0, 2.0)]
+        return start, grid, [("rho", [start["rho"] * 3, start["rho"] * 10]),
+                             ("q_stroke_gain", [0.7, 1.4])]
     if family == "skyhook_sensor":
         h = tuned["hybrid"]["params"]
         start = {"alpha": h["alpha"], "c_h_N_s_per_m": list(h["c_h_N_s_per_m"]),
@@ -200,7 +234,8 @@ def tune(args: argparse.Namespace) -> dict[str, Any]:
     """A small search of one family on the **training fleet** (``fleet_train``) and
     validation roads, the sensors with the documented noise; feasible when every damper is
     beyond its usable stroke at most 0.4 % of the time over the episodes."""
-    task = cell_task(args.task, "sensors", "fleet", split="train")
+    info = "full_state" if family_full_state(args.family) else "sensors"
+    task = cell_task(args.task, info, "fleet", split="train")
     scen = cell_scenarios(args.episodes, task, roads="validation")
     ref = rollout(task, vehicle_passive_spec(), scen).metrics[task.target_metric]
     els = [d.element for d in task.dampers]
@@ -229,7 +264,10 @@ def tune(args: argparse.Namespace) -> dict[str, Any]:
     if args.refine:  # a finer pass from an earlier search's best (its JSON)
         prev = json.loads(Path(args.refine).read_text())
         start, grid = prev["params"], []
-        if "q_stroke" in start:
+        if "usage_gain" in start:
+            g = float(start["usage_gain"])
+            coords = [("usage_gain", [g * f for f in (0.6, 0.8, 1.25, 1.5)])]
+        elif "q_stroke" in start:
             q = np.asarray(start["q_stroke"], float)
             coords = [("q_stroke", [(q * f).tolist() for f in (0.6, 0.7, 0.8, 0.9)])]
         else:
@@ -247,22 +285,51 @@ def tune(args: argparse.Namespace) -> dict[str, Any]:
             c = score({**best["params"], name: v})
             if c["objective"] < best["objective"] - 1e-9:
                 best = c
+    # the same margin on vehicles and roads the search did not see: the validation fleet on
+    # the next validation roads; the best training candidates in order until one keeps it
+    # (the stroke rule is decided by a few harsh episodes, so one fleet's margin is thin)
+    vtask = cell_task(args.task, info, "fleet", split="validation")
+    vscen = cell_scenarios(args.episodes, vtask, roads="validation", offset=args.episodes)
+    vref = rollout(vtask, vehicle_passive_spec(), vscen).metrics[vtask.target_metric]
+    checks = []
+    ranked = sorted((c for c in cache.values() if c["objective"] < 1.0),
+                    key=lambda c: c["objective"])
+    for cand in ranked[:args.checks]:
+        vm = rollout(vtask, make_spec(args.family, cand["params"]), vscen).metrics
+        check = {"fleet": "fleet_validation", "seeds": [sd for sd, _ in vscen],
+                 "params": cand["params"], "objective": cand["objective"],
+                 "ratio_to_passive": float(np.mean(vm[vtask.target_metric] / vref)),
+                 "exceedance": max(float(np.mean(vm[f"{e}_exceedance"])) for e in els)}
+        checks.append(check)
+        print(f"check on fleet_validation: ratio {check['ratio_to_passive']:.4f}, exceedance "
+              f"{check['exceedance']:.4f} {cand['params']}", flush=True)
+        if check["exceedance"] <= TUNING_LIMIT:
+            best = cand
+            break
+    check = next((c for c in checks if c["params"] == best["params"]), None)
     out = {**best, "exceedance_limit": TUNING_LIMIT, "evaluations": len(cache),
+           "validation_check": check, "validation_checks": checks,
+           "candidates": list(cache.values()),
            "fleet": "fleet_train", "episodes": len(ref), "seeds": [sd for sd, _ in scen],
-           "sensor_noise": "datasheet (ride_env_agents.evaluation.SENSORS)",
+           "sensor_noise": ("none (full state)" if info == "full_state"
+                            else "datasheet (ride_env_agents.evaluation.SENSORS)"),
            "command": f"python scripts/fleet_classical_study.py tune --task {args.task} "
                       f"--family {args.family} --episodes {args.episodes}"
                       + (f" --refine {args.refine}" if args.refine else ""),
            "wall_clock_s": round(time.time() - t0, 1)}
     if args.out:
-        d = Path(args.out)
-        d.mkdir(parents=True, exist_ok=True)
-        f = d / f"tune_{args.task}_{args.family}{'_refined' if args.refine else ''}.json"
-        tmp = f.with_suffix(".tmp")
-        tmp.write_text(json.dumps(out, indent=1))
-        tmp.replace(f)
+        refined = "_refined" if args.refine else ""
+        _write_json(Path(args.out) / f"tune_{args.task}_{args.family}{refined}.json", out)
     return out
 
+
+
+def _write_json(path: Path, obj: object) -> None:
+    """``obj`` as JSON (indent 1) at ``path``, written atomically (folders created)."""
+    from ride_env._io import atomic_write_text
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, json.dumps(obj, indent=1))
 
 def record(args: argparse.Namespace) -> None:
     """Write the fleet searches' best parameters (``tune_<task>_<family>[_refined].json``
@@ -277,7 +344,7 @@ def record(args: argparse.Namespace) -> None:
     src = Path(args.source)
     done = []
     for task in args.tasks:
-        for fam in ("skyhook_sensor", "lqg_iso", "adaptive_lqg_iso"):
+        for fam in args.families:
             cands = [src / f"tune_{task}_{fam}_refined.json", src / f"tune_{task}_{fam}.json"]
             found = [json.loads(c.read_text()) for c in cands if c.exists()]
             if not found:
@@ -289,15 +356,88 @@ def record(args: argparse.Namespace) -> None:
             entry["tuned_on"] = {"vehicles": best["fleet"], "roads": "validation",
                                  "seeds": best["seeds"], "sensor_noise": best["sensor_noise"],
                                  "commands": [r["command"] for r in found]}
+            if best.get("validation_check"):
+                entry["validation_check"] = {k: best["validation_check"][k] for k in (
+                    "fleet", "seeds", "ratio_to_passive", "exceedance")}
             doc["tasks"][task]["controllers"][fam] = entry
             done.append(f"{task}/{fam}")
     gb = doc.get("generated_by", [])
     gb = gb if isinstance(gb, list) else [gb]
     gb.append("python scripts/fleet_classical_study.py tune ... then record (issue 21: the "
-              f"sensor families {', '.join(done)} on training vehicles and validation roads)")
+              f"fleet-tuned families {', '.join(done)} on training vehicles and validation roads)")
     doc["generated_by"] = gb
     atomic_write_text(path, yaml.safe_dump(to_jsonable(doc), sort_keys=False, width=100))
     print("recorded", ", ".join(done))
+
+
+@contextlib.contextmanager
+def _only_channel(channel: str | None) -> Iterator[None]:
+    """The datasheet noise on one sensor channel only (the others' σ set to 0) while the
+    rollouts (their cores and the filter's design) are built; None: every channel."""
+    from ride_env.envs import sensors
+
+    saved = dict(sensors.SENSOR_NOISE)
+    try:
+        if channel is not None:
+            for k, (v, unit) in saved.items():
+                sensors.SENSOR_NOISE[k] = (v if k == channel else 0.0, unit)
+        yield
+    finally:
+        sensors.SENSOR_NOISE.clear()
+        sensors.SENSOR_NOISE.update(saved)
+
+
+def loss(args: argparse.Namespace) -> dict[str, Any]:
+    """Where the sensor laws lose against the full-state law on the **training** fleet and
+    validation roads (never the held-out vehicles): a ladder from the full-state adaptive
+    ISO LQR (nominal weights) to the LQG with the same weights, without and with the sensor
+    noise (all channels, then one channel at a time), with the filter's stroke rate, on the
+    training fleet's centre, and the tuned laws (their stroke rule)."""
+    from ride_env.envs.sensors import SENSOR_NOISE
+
+    tuned = load_tuned()[args.task]["controllers"]
+    iso = dict(tuned["adaptive_iso_lqr"]["params"])
+    lqg = {**iso, "model_noise_m_s": 3e-3}
+    sens = cell_task(args.task, "sensors", "fleet", split="train")
+    clean = cell_task(args.task, "full_state", "fleet", split="train")
+    quiet = make_task(sens, sensor_noise=0.0)
+    scen = cell_scenarios(args.episodes, sens, roads="validation")
+    ladder: list[tuple[str, Any, str, dict[str, Any], str | None]] = [
+        ("adaptive ISO LQR, full state, nominal weights", clean, "adaptive_iso_lqr", iso, None),
+        ("LQG, the same weights, no sensor noise", quiet, "adaptive_lqg_iso", lqg, None),
+        ("+ the datasheet noise", sens, "adaptive_lqg_iso", lqg, None)]
+    ladder += [(f"  noise on {ch} only", sens, "adaptive_lqg_iso", lqg, ch) for ch in SENSOR_NOISE]
+    ladder += [
+        ("+ the filter's stroke rate", sens, "adaptive_lqg_iso",
+         {**lqg, "rate_source": "estimate"}, None),
+        ("+ designed on the training fleet's centre", sens, "adaptive_lqg_iso",
+         {**lqg, "rate_source": "estimate", "design_vehicle": "fleet_train_mean"}, None)]
+    for fam, lab, t in (("adaptive_lqg_iso", "adaptive_lqg_iso (tuned, before)", sens),
+                        ("fleet_lqg_iso", "fleet_lqg_iso (tuned)", sens),
+                        ("fleet_iso_lqr", "adaptive ISO LQR, full state, fleet-tuned", clean)):
+        if fam in tuned:
+            ladder.append((lab, t, fam, tuned[fam]["params"], None))
+    ref = rollout(sens, vehicle_passive_spec(), scen).metrics[sens.target_metric]
+    els = [d.element for d in sens.dampers]
+    rows = {}
+    print(f"| {args.task}, fleet_train, {args.episodes} validation episodes | vs passive | "
+          "max exceedance |\n|---|---|---|")
+    for label, t, fam, p, ch in ladder:
+        with _only_channel(ch):
+            m = rollout(t, make_spec(fam, p), scen).metrics
+        ch_ = paired_change(m[t.target_metric], ref)
+        exc = max(float(np.mean(m[f"{e}_exceedance"])) for e in els)
+        rows[label] = {"family": fam, "params": p, "vs_passive": ch_["mean"], "ci": ch_["ci"],
+                       "max_exceedance": exc}
+        print(f"| {label} | {100 * ch_['mean']:+.1f} ± {100 * ch_['ci']:.1f} % | "
+              f"{100 * exc:.2f} % |", flush=True)
+    out = {"task": args.task, "vehicles": "fleet_train", "roads": "validation",
+           "episodes": args.episodes, "seeds": [sd for sd, _ in scen], "rows": rows,
+           "command": f"python scripts/fleet_classical_study.py loss --task {args.task} "
+                      f"--episodes {args.episodes}"}
+    if args.out:
+        _write_json(Path(args.out) / f"loss_{args.task}.json", out)
+    return out
 
 
 def stations(args: argparse.Namespace) -> None:
@@ -329,6 +469,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
     sub.add_parser("diagnose")
+    lo = sub.add_parser("loss")
+    lo.add_argument("--task", default="SeatDamper")
+    lo.add_argument("--episodes", type=int, default=30)
+    lo.add_argument("--out", default="")
     st = sub.add_parser("stations")
     st.add_argument("--episodes", type=int, default=12)
     ev = sub.add_parser("evaluate")
@@ -336,6 +480,8 @@ def main() -> None:
     ev.add_argument("--vehicles", choices=("nominal", "fleet"), default="fleet")
     ev.add_argument("--episodes", type=int, default=30)
     ev.add_argument("--roads", choices=("validation", "held_out"), default="held_out")
+    ev.add_argument("--set", type=int, default=1, choices=(1, 2),
+                    help="the held-out road set (2: the second held-out set)")
     ev.add_argument("--out", default="")
     tu = sub.add_parser("tune")
     tu.add_argument("--task", default="SeatDamper")
@@ -343,11 +489,15 @@ def main() -> None:
     tu.add_argument("--episodes", type=int, default=30)
     tu.add_argument("--refine", default="",
                     help="a tune JSON: search finer around its best instead")
+    tu.add_argument("--checks", type=int, default=4,
+                    help="training candidates checked on the validation fleet, best first")
     tu.add_argument("--out", default="")
     rc = sub.add_parser("record")
     rc.add_argument("--tasks", nargs="+", default=["SeatDamper", "AllDampers"])
     rc.add_argument("--source", default="docs/benchmark/issue21")
     rc.add_argument("--tuned", default="")
+    rc.add_argument("--families", nargs="+", default=list(FLEET_FAMILIES),
+                    choices=FLEET_FAMILIES)
     args = ap.parse_args()
     if args.cmd == "record":
         record(args)
@@ -355,6 +505,8 @@ def main() -> None:
         stations(args)
     elif args.cmd == "diagnose":
         diagnose(args)
+    elif args.cmd == "loss":
+        loss(args)
     elif args.cmd == "tune":
         tune(args)
     else:

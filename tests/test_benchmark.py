@@ -260,6 +260,14 @@ def test_oracle_row_and_headroom_share(tmp_path):
     assert o["headroom_share"] == pytest.approx(1.0)
     for r in res["rows"]:
         assert r["headroom_share"] == pytest.approx((p - r["summary"][tgt]["mean"]) / gap)
+        # the normalised score: per episode from the rows' own per-episode metrics
+        pe_p = np.asarray(rows["passive"]["per_episode"][tgt])
+        pe_o = np.asarray(o["per_episode"][tgt])
+        want = 100 * (pe_p - np.asarray(r["per_episode"][tgt])) / (pe_p - pe_o)
+        np.testing.assert_allclose(r["score"]["per_episode"], want, rtol=1e-12)
+        assert r["score"]["of_means"] == pytest.approx(100 * r["headroom_share"])
+    assert rows["passive"]["score"]["mean"] == 0.0
+    assert o["score"]["mean"] == pytest.approx(100.0)
     # the oracle is never the best classical controller
     assert res["best_classical"] != o["label"]
     # another episode set: no cached ceiling, no row
@@ -311,3 +319,33 @@ def test_benchmark_out_onto_a_file_is_one_line(tmp_path, cli, capsys):
                 "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert "is a file, not a directory" in err and "Traceback" not in err
+
+
+def test_fleet_families_run_only_where_they_were_tuned():
+    """Issue 21, part 3: the families tuned on the training fleet (the sensor laws, the
+    fleet-tuned ISO LQR) appear only in tasks with their tuned entry, never with defaults
+    tuned for no vehicle (the sensor skyhook with defaults was 44.5 % worse than passive on
+    CabDampers); a task never tuned still gets the other families with their defaults."""
+    from ride_env_agents.benchmark import cell_specs
+    from ride_env_agents.tuning import (
+        FAMILIES,
+        FLEET_FAMILIES,
+        SENSOR_FAMILIES,
+        controller_specs,
+        load_tuned,
+    )
+
+    tuned = load_tuned()
+    for task in ("CabDampers", "FifthWheelDamper", "SeatDamper", "AllDampers"):
+        entry = tuned[task]["controllers"]
+        labels = {s.label for s in controller_specs(task, tuned)}
+        for fam in FLEET_FAMILIES:
+            assert (fam in labels) == (fam in entry), (task, fam)
+        sensors, _ = cell_specs(controller_specs(task, tuned), "sensors", "fleet")
+        assert {s.label for s in sensors} - {"passive", "passive_best"} == (
+            set(SENSOR_FAMILIES) & set(entry))
+    assert not set(SENSOR_FAMILIES) & set(tuned["CabDampers"]["controllers"])
+    # an untuned task (no entry at all): the other families with their defaults, as before
+    labels = [s.label for s in controller_specs("CabDampers", {})]
+    assert set(labels) == ({"passive", *FAMILIES} - {"passive_best", "preview_iso_lqr"}
+                           - set(FLEET_FAMILIES))

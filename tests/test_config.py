@@ -155,8 +155,9 @@ def test_configs_ship_in_the_wheel(built_wheel):
         for py in (root / folder).rglob("*.py"):
             assert f"{pkg}/{py.relative_to(root / folder).as_posix()}" in names, py
     assert not any(n.startswith("agents/") for n in names)
-    for shipped in (root / "agents").glob("policies*/*/*"):
-        assert f"ride_env_agents/{shipped.relative_to(root / 'agents').as_posix()}" in names
+    for shipped in (root / "agents").glob("policies*/**/*"):  # sensors/<Task>/ included
+        if shipped.is_file():
+            assert f"ride_env_agents/{shipped.relative_to(root / 'agents').as_posix()}" in names
     for cached in (root / "agents" / "oracle").iterdir():
         assert f"ride_env_agents/oracle/{cached.name}" in names
     entry = next(n for n in names if n.endswith("entry_points.txt"))

@@ -292,11 +292,14 @@ def test_sensors_fleet_cell_on_the_command_line(tmp_path, small_held_out_fleet):
     res = doc["tasks"][0]
     assert res["information"] == "sensors" and res["fleet"] == "fleet_held_out"
     labels = [r["label"] for r in res["rows"]]
+    from ride_env_agents.policies import SENSOR_LABEL
     from ride_env_agents.tuning import SENSOR_FAMILIES
 
-    # the sensor laws and passive rows only: every other row reads the full state
+    # the sensor laws, the sensor student and passive rows only: every other row reads
+    # the full state; the verdict is about the student
     assert labels[:2] == ["passive", "passive_best"]
-    assert set(labels[2:]) == set(SENSOR_FAMILIES)
+    assert set(labels[2:]) == {*SENSOR_FAMILIES, SENSOR_LABEL}
+    assert res["verdict"] is not None
     assert all(not r["full_state"] for r in res["rows"])
     assert any("adaptive_iso_lqr: left out" in n for n in res["notes"])
     assert [o["vehicle"] for o in res["scenarios"]] == [0, 1, 2]

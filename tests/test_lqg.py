@@ -164,3 +164,100 @@ def test_skyhook_sensor_runs_on_sensors_and_beats_passive():
     assert np.mean(sky / pas) < 0.95
     with pytest.raises(ValueError, match="sensor observation"):
         SkyhookSensor(RideBatch(make_task("SeatDamper", full_state=True), 1))
+
+
+# ---------------------------------------------------------------- issue 21, part 3
+def test_estimated_stroke_rate_beats_the_stroke_rate_sensor():
+    """Under the datasheet noise (stroke rate σ 0.023 m/s) the filter's stroke rate
+    (``rate_source="estimate"``) is closer to the simulator's true seat stroke rate than
+    the sensor reading is, on a vehicle the filter was not designed on (the fifth wheel
+    slid): the reason the fleet law commands from it."""
+    from ride_env.envs.sensors import sigma
+    from ride_env_agents.evaluation import SENSORS
+
+    task = make_task("SeatDamper", observation_version=1, full_state=False, episode_s=6.0,
+                     overrides=(("geometry.b_fw_m", 5.25),), **SENSORS)
+    design = RideBatch(make_task("SeatDamper", observation_version=1, full_state=False,
+                                 **SENSORS), 1)
+    n = 3
+    core = RideBatch(task, n)
+    lqg = LQGISO(design, rho=0.01, q_stroke=0.1, rate_source="estimate")
+    scen = validation_scenarios(n, task, 2)  # iso_c among them
+    rngs = [np.random.default_rng(s) for s, _ in scen]
+    obs = core.reset(list(range(n)), rngs, [o for _, o in scen])
+    lqg.reset()
+    i_true = core.sample_index["seat_stroke_rate"]
+    i_obs = [r.name for r in core.obs_table].index("seat_stroke_rate")
+    scale = core.obs_table[i_obs].scale
+    err_est, err_meas = [], []
+    true = np.zeros(n)
+    for k in range(task.episode_steps):
+        c = lqg(obs, core.load_index)
+        if k > 50:  # after the filter's transient
+            err_est.append(lqg.last_stroke_rate[:, 0] - true)
+            err_meas.append(obs[:, i_obs] * scale - true)
+        obs, *_ = core.step(c, rngs)
+        true = core.last_samples[:, i_true, -1]
+    rms_meas = float(np.sqrt(np.mean(np.square(err_meas))))
+    rms_est = float(np.sqrt(np.mean(np.square(err_est))))
+    assert rms_meas == pytest.approx(sigma("seat_stroke_rate"), rel=0.1)  # the sensor's σ
+    assert rms_est < 0.9 * rms_meas, (rms_est, rms_meas)  # measured: 0.019 against 0.023
+
+
+@pytest.mark.parametrize(("gain", "power"), [(20.0, 1.0), (1500.0, 3.0)])
+def test_usage_schedule_matches_its_closed_form(gain, power):
+    """The stroke-weight factor (1 + q_stroke_gain (σ_u̇/0.1)²)(1 + g (ū²)^p), ū² the
+    exponential running mean of the largest (Δ/Δmax)², computed here by hand from the
+    inputs, picks the nearest gain of the log grid 1 … 1000."""
+    task = make_task("SeatDamper", observation_version=1, full_state=False)
+    core = RideBatch(task, 1)
+    lqg = LQGISO(core, rho=0.01, q_stroke=0.1, usage_gain=gain, usage_tau_s=1.0,
+                 usage_power=power)
+    assert lqg.adaptive and lqg._factors is not None  # scheduled on the usage alone
+    n = 3
+    lqg._ensure(n)
+    lim = task.dampers[0].stroke_limit_m
+    a = np.exp(-1.0 / (task.control_hz * 1.0))
+    rng = np.random.default_rng(1)
+    strokes = rng.uniform(-1.0, 1.0, (40, n, 1)) * lim * np.array([0.05, 0.4, 0.9])[:, None]
+    xhat = np.zeros((n, lqg._A.shape[1]))
+    mean = strokes[0, :, 0] ** 2 / lim**2
+    grid = np.geomspace(1.0, 1e3, 13)
+    for k, s in enumerate(strokes):
+        idx = lqg._gain_index(xhat, s)
+        if k:
+            mean = a * mean + (1 - a) * s[:, 0] ** 2 / lim**2
+        f = 1.0 + gain * mean**power
+        expect = np.abs(np.log(grid)[None, :] - np.log(f)[:, None]).argmin(axis=1)
+        np.testing.assert_array_equal(idx, expect)
+    assert idx[2] > idx[0]  # the member using more of its stroke gets the stiffer gain
+    with pytest.raises(ValueError, match="usage_gain"):
+        LQGISO(core, usage_gain=-1.0)
+    with pytest.raises(ValueError, match="rate_source"):
+        LQGISO(core, rate_source="oracle")
+    with pytest.raises(ValueError, match="design_vehicle"):
+        LQGISO(core, design_vehicle="fleet_held_out")
+
+
+def test_fleet_centre_is_a_training_vehicle_inside_the_fleet():
+    """The design vehicle ``fleet_train_mean``: every drawn parameter at its mean over the
+    training fleet (recomputed here from the fleet), inside the fleet's spread, passing the
+    static checks; the same whatever fleet the task simulates (it never reads it)."""
+    from ride_env.config import load_config
+    from ride_env.fleet import check_vehicle, named_fleet
+    from ride_env_agents.lqg import design_core, fleet_centre
+
+    task = make_task("SeatDamper", observation_version=1, full_state=False)
+    centre = dict(fleet_centre(task))
+    train = named_fleet("fleet_train", task.config, task.overrides)
+    vals = {k: np.array([dict(v)[k] for v in train.vehicles]) for k in centre}
+    for k, v in centre.items():
+        assert v == pytest.approx(vals[k].mean()) and vals[k].min() <= v <= vals[k].max()
+    assert check_vehicle(load_config(task.config), centre) is None
+    core = RideBatch(task, 1)
+    from types import SimpleNamespace
+
+    held = SimpleNamespace(task=make_task(task, vehicles="fleet_held_out"))  # only its task
+    d1, d2 = design_core(core, "fleet_train_mean"), design_core(held, "fleet_train_mean")
+    assert d1 is d2  # cached: one design vehicle, not the simulated one
+    assert not np.allclose(d1.model.M, core.model.M)

@@ -11,6 +11,9 @@ generated_by:
 - 'python scripts/fleet_classical_study.py tune ... then record (issue 21: the sensor families SeatDamper/skyhook_sensor,
   SeatDamper/lqg_iso, SeatDamper/adaptive_lqg_iso, AllDampers/skyhook_sensor, AllDampers/lqg_iso, AllDampers/adaptive_lqg_iso
   on training vehicles and validation roads)'
+- 'python scripts/fleet_classical_study.py tune ... then record (issue 21: the fleet-tuned families SeatDamper/fleet_iso_lqr,
+  SeatDamper/fleet_lqg_iso, AllDampers/fleet_iso_lqr, AllDampers/fleet_lqg_iso on training vehicles and
+  validation roads)'
 date: '2026-12-15'
 method: coordinate descent on validation roads (agents/tuning.py); objective = mean ratio of the task's
   target metric to passive
@@ -299,6 +302,303 @@ tasks:
           commands:
           - python scripts/fleet_classical_study.py tune --task SeatDamper --family adaptive_lqg_iso --episodes
             30
+      fleet_iso_lqr:
+        params:
+          rho: 0.003
+          q_stroke:
+          - 0.05
+          w_x: 1.0
+          road_pole_hz: 0.02
+          q_stroke_gain: 2.0
+        objective: 0.6629084659201802
+        ratio_to_passive: 0.6629084659201802
+        exceedance: 0.0034116666666666666
+        exceedance_limit: 0.004
+        evaluations: 14
+        tuned_on:
+          vehicles: fleet_train
+          roads: validation
+          seeds:
+          - 500000
+          - 500001
+          - 500002
+          - 500003
+          - 500004
+          - 500005
+          - 500006
+          - 500007
+          - 500008
+          - 500009
+          - 500010
+          - 500011
+          - 500012
+          - 500013
+          - 500014
+          - 500015
+          - 500016
+          - 500017
+          - 500018
+          - 500019
+          - 500020
+          - 500021
+          - 500022
+          - 500023
+          - 500024
+          - 500025
+          - 500026
+          - 500027
+          - 500028
+          - 500029
+          - 500030
+          - 500031
+          - 500032
+          - 500033
+          - 500034
+          - 500035
+          - 500036
+          - 500037
+          - 500038
+          - 500039
+          - 500040
+          - 500041
+          - 500042
+          - 500043
+          - 500044
+          - 500045
+          - 500046
+          - 500047
+          - 500048
+          - 500049
+          - 500050
+          - 500051
+          - 500052
+          - 500053
+          - 500054
+          - 500055
+          - 500056
+          - 500057
+          - 500058
+          - 500059
+          sensor_noise: none (full state)
+          commands:
+          - python scripts/fleet_classical_study.py tune --task SeatDamper --family fleet_iso_lqr --episodes
+            60
+        validation_check:
+          fleet: fleet_validation
+          seeds:
+          - 500060
+          - 500061
+          - 500062
+          - 500063
+          - 500064
+          - 500065
+          - 500066
+          - 500067
+          - 500068
+          - 500069
+          - 500070
+          - 500071
+          - 500072
+          - 500073
+          - 500074
+          - 500075
+          - 500076
+          - 500077
+          - 500078
+          - 500079
+          - 500080
+          - 500081
+          - 500082
+          - 500083
+          - 500084
+          - 500085
+          - 500086
+          - 500087
+          - 500088
+          - 500089
+          - 500090
+          - 500091
+          - 500092
+          - 500093
+          - 500094
+          - 500095
+          - 500096
+          - 500097
+          - 500098
+          - 500099
+          - 500100
+          - 500101
+          - 500102
+          - 500103
+          - 500104
+          - 500105
+          - 500106
+          - 500107
+          - 500108
+          - 500109
+          - 500110
+          - 500111
+          - 500112
+          - 500113
+          - 500114
+          - 500115
+          - 500116
+          - 500117
+          - 500118
+          - 500119
+          ratio_to_passive: 0.6622299297346317
+          exceedance: 0.0023175
+      fleet_lqg_iso:
+        params:
+          rho: 0.001
+          q_stroke:
+          - 0.05
+          w_x: 1.0
+          road_pole_hz: 0.02
+          q_stroke_gain: 0.1
+          model_noise_m_s: 0.003
+          usage_gain: 2500.0
+          usage_power: 3.0
+          noise_floor: 0.02
+          rate_pole_hz: 2.0
+        objective: 0.6631613822070939
+        ratio_to_passive: 0.6631613822070939
+        exceedance: 0.0036291666666666673
+        exceedance_limit: 0.004
+        evaluations: 14
+        tuned_on:
+          vehicles: fleet_train
+          roads: validation
+          seeds:
+          - 500000
+          - 500001
+          - 500002
+          - 500003
+          - 500004
+          - 500005
+          - 500006
+          - 500007
+          - 500008
+          - 500009
+          - 500010
+          - 500011
+          - 500012
+          - 500013
+          - 500014
+          - 500015
+          - 500016
+          - 500017
+          - 500018
+          - 500019
+          - 500020
+          - 500021
+          - 500022
+          - 500023
+          - 500024
+          - 500025
+          - 500026
+          - 500027
+          - 500028
+          - 500029
+          - 500030
+          - 500031
+          - 500032
+          - 500033
+          - 500034
+          - 500035
+          - 500036
+          - 500037
+          - 500038
+          - 500039
+          - 500040
+          - 500041
+          - 500042
+          - 500043
+          - 500044
+          - 500045
+          - 500046
+          - 500047
+          - 500048
+          - 500049
+          - 500050
+          - 500051
+          - 500052
+          - 500053
+          - 500054
+          - 500055
+          - 500056
+          - 500057
+          - 500058
+          - 500059
+          sensor_noise: datasheet (ride_env_agents.evaluation.SENSORS)
+          commands:
+          - python scripts/fleet_classical_study.py tune --task SeatDamper --family fleet_lqg_iso --episodes
+            60
+        validation_check:
+          fleet: fleet_validation
+          seeds:
+          - 500060
+          - 500061
+          - 500062
+          - 500063
+          - 500064
+          - 500065
+          - 500066
+          - 500067
+          - 500068
+          - 500069
+          - 500070
+          - 500071
+          - 500072
+          - 500073
+          - 500074
+          - 500075
+          - 500076
+          - 500077
+          - 500078
+          - 500079
+          - 500080
+          - 500081
+          - 500082
+          - 500083
+          - 500084
+          - 500085
+          - 500086
+          - 500087
+          - 500088
+          - 500089
+          - 500090
+          - 500091
+          - 500092
+          - 500093
+          - 500094
+          - 500095
+          - 500096
+          - 500097
+          - 500098
+          - 500099
+          - 500100
+          - 500101
+          - 500102
+          - 500103
+          - 500104
+          - 500105
+          - 500106
+          - 500107
+          - 500108
+          - 500109
+          - 500110
+          - 500111
+          - 500112
+          - 500113
+          - 500114
+          - 500115
+          - 500116
+          - 500117
+          - 500118
+          - 500119
+          ratio_to_passive: 0.6609904598541707
+          exceedance: 0.0037775
     wall_clock_s: 625.4
   CabDampers:
     target_metric: a_v_m_s2
@@ -889,6 +1189,310 @@ tasks:
           commands:
           - python scripts/fleet_classical_study.py tune --task AllDampers --family adaptive_lqg_iso --episodes
             30
+      fleet_iso_lqr:
+        params:
+          rho: 0.0017782794100389228
+          q_stroke:
+          - 0.1
+          - 0.05
+          - 0.1
+          - 0.0
+          w_x: 2.0
+          road_pole_hz: 0.1
+          q_stroke_gain: 1.4
+        objective: 0.6420847140533461
+        ratio_to_passive: 0.6420847140533461
+        exceedance: 0.0024783333333333333
+        exceedance_limit: 0.004
+        evaluations: 13
+        tuned_on:
+          vehicles: fleet_train
+          roads: validation
+          seeds:
+          - 500000
+          - 500001
+          - 500002
+          - 500003
+          - 500004
+          - 500005
+          - 500006
+          - 500007
+          - 500008
+          - 500009
+          - 500010
+          - 500011
+          - 500012
+          - 500013
+          - 500014
+          - 500015
+          - 500016
+          - 500017
+          - 500018
+          - 500019
+          - 500020
+          - 500021
+          - 500022
+          - 500023
+          - 500024
+          - 500025
+          - 500026
+          - 500027
+          - 500028
+          - 500029
+          - 500030
+          - 500031
+          - 500032
+          - 500033
+          - 500034
+          - 500035
+          - 500036
+          - 500037
+          - 500038
+          - 500039
+          - 500040
+          - 500041
+          - 500042
+          - 500043
+          - 500044
+          - 500045
+          - 500046
+          - 500047
+          - 500048
+          - 500049
+          - 500050
+          - 500051
+          - 500052
+          - 500053
+          - 500054
+          - 500055
+          - 500056
+          - 500057
+          - 500058
+          - 500059
+          sensor_noise: none (full state)
+          commands:
+          - python scripts/fleet_classical_study.py tune --task AllDampers --family fleet_iso_lqr --episodes
+            60
+        validation_check:
+          fleet: fleet_validation
+          seeds:
+          - 500060
+          - 500061
+          - 500062
+          - 500063
+          - 500064
+          - 500065
+          - 500066
+          - 500067
+          - 500068
+          - 500069
+          - 500070
+          - 500071
+          - 500072
+          - 500073
+          - 500074
+          - 500075
+          - 500076
+          - 500077
+          - 500078
+          - 500079
+          - 500080
+          - 500081
+          - 500082
+          - 500083
+          - 500084
+          - 500085
+          - 500086
+          - 500087
+          - 500088
+          - 500089
+          - 500090
+          - 500091
+          - 500092
+          - 500093
+          - 500094
+          - 500095
+          - 500096
+          - 500097
+          - 500098
+          - 500099
+          - 500100
+          - 500101
+          - 500102
+          - 500103
+          - 500104
+          - 500105
+          - 500106
+          - 500107
+          - 500108
+          - 500109
+          - 500110
+          - 500111
+          - 500112
+          - 500113
+          - 500114
+          - 500115
+          - 500116
+          - 500117
+          - 500118
+          - 500119
+          ratio_to_passive: 0.6375293749524482
+          exceedance: 0.0028450000000000003
+      fleet_lqg_iso:
+        params:
+          rho: 0.0017782794100389228
+          q_stroke:
+          - 0.1
+          - 0.05
+          - 0.1
+          - 0.0
+          w_x: 2.0
+          road_pole_hz: 0.1
+          q_stroke_gain: 0.1
+          model_noise_m_s: 0.003
+          usage_gain: 1500.0
+          usage_power: 3.0
+          rate_source: measured
+          noise_floor: 0.02
+          rate_pole_hz: 10.0
+        objective: 0.664132004143714
+        ratio_to_passive: 0.664132004143714
+        exceedance: 0.003323333333333333
+        exceedance_limit: 0.004
+        evaluations: 15
+        tuned_on:
+          vehicles: fleet_train
+          roads: validation
+          seeds:
+          - 500000
+          - 500001
+          - 500002
+          - 500003
+          - 500004
+          - 500005
+          - 500006
+          - 500007
+          - 500008
+          - 500009
+          - 500010
+          - 500011
+          - 500012
+          - 500013
+          - 500014
+          - 500015
+          - 500016
+          - 500017
+          - 500018
+          - 500019
+          - 500020
+          - 500021
+          - 500022
+          - 500023
+          - 500024
+          - 500025
+          - 500026
+          - 500027
+          - 500028
+          - 500029
+          - 500030
+          - 500031
+          - 500032
+          - 500033
+          - 500034
+          - 500035
+          - 500036
+          - 500037
+          - 500038
+          - 500039
+          - 500040
+          - 500041
+          - 500042
+          - 500043
+          - 500044
+          - 500045
+          - 500046
+          - 500047
+          - 500048
+          - 500049
+          - 500050
+          - 500051
+          - 500052
+          - 500053
+          - 500054
+          - 500055
+          - 500056
+          - 500057
+          - 500058
+          - 500059
+          sensor_noise: datasheet (ride_env_agents.evaluation.SENSORS)
+          commands:
+          - python scripts/fleet_classical_study.py tune --task AllDampers --family fleet_lqg_iso --episodes
+            60
+        validation_check:
+          fleet: fleet_validation
+          seeds:
+          - 500060
+          - 500061
+          - 500062
+          - 500063
+          - 500064
+          - 500065
+          - 500066
+          - 500067
+          - 500068
+          - 500069
+          - 500070
+          - 500071
+          - 500072
+          - 500073
+          - 500074
+          - 500075
+          - 500076
+          - 500077
+          - 500078
+          - 500079
+          - 500080
+          - 500081
+          - 500082
+          - 500083
+          - 500084
+          - 500085
+          - 500086
+          - 500087
+          - 500088
+          - 500089
+          - 500090
+          - 500091
+          - 500092
+          - 500093
+          - 500094
+          - 500095
+          - 500096
+          - 500097
+          - 500098
+          - 500099
+          - 500100
+          - 500101
+          - 500102
+          - 500103
+          - 500104
+          - 500105
+          - 500106
+          - 500107
+          - 500108
+          - 500109
+          - 500110
+          - 500111
+          - 500112
+          - 500113
+          - 500114
+          - 500115
+          - 500116
+          - 500117
+          - 500118
+          - 500119
+          ratio_to_passive: 0.663005703825155
+          exceedance: 0.0036866666666666667
     wall_clock_s: 1247.0
   SeatDamperPreview:
     target_metric: a_wz_m_s2
