@@ -19,6 +19,13 @@ stroke motion, so the commanded coefficient is
 
 computed as f·Δ̇ / max(Δ̇², ε²) with ε = 1e-6 m/s (like the other controllers).
 The controller reads full-state observations (``full_state=True``).
+
+**Rigid joints** (issue 21): by default (``slow_state=True``) the gain's state block is
+restricted to the slow subspace of the model's penalty-spring joints, K → K P
+(:func:`ride_env_agents.iso_lqr.slow_projection`), as for the ISO LQRs: on the design
+vehicle the same law (the commanded forces differ at round-off), and on a vehicle whose
+stations differ (the fifth wheel slid) no phantom penalty-spring deflection, which made the
+unprojected law worse than passive. ``slow_state=False`` gives the original design.
 """
 
 from __future__ import annotations
@@ -32,6 +39,7 @@ from scipy import linalg
 from ride_env.envs.core import STATE_SCALES, RideBatch
 from ride_env.model import N_DOF, VehicleModel, output_table
 from ride_env_agents.classical import _EPS_V, ClassicalController
+from ride_env_agents.iso_lqr import slow_projection
 
 __all__ = ["ClippedLQR", "lqr_gain"]
 
@@ -105,17 +113,22 @@ class ClippedLQR(ClassicalController):
         rho: control weight ρ (> 0, dimensionless: f is scaled by c_max·0.1 m/s).
         w_x: weight of the driver longitudinal acceleration (>= 0).
         q_stroke: weight of the strokes scaled by their usable stroke (>= 0).
+        slow_state: restrict the gain to the slow subspace of the rigid joints (default
+            True; the module docstring).
     """
 
     name: ClassVar[str] = "clipped_lqr"
 
     def __init__(self, core: RideBatch, rho: float = 1e-2, w_x: float = 1.0,
-                 q_stroke: float = 0.0) -> None:
+                 q_stroke: float = 0.0, slow_state: bool = True) -> None:
         super().__init__(core)
         self.rho, self.w_x, self.q_stroke = float(rho), float(w_x), float(q_stroke)
+        self.slow_state = bool(slow_state)
         limit = np.array([d.stroke_limit_m for d in core.task.dampers])
         self.gain = lqr_gain(core.model, self.elements, self.c_max, limit, rho=self.rho,
                              w_x=self.w_x, q_stroke=self.q_stroke)
+        if self.slow_state:
+            self.gain = np.einsum("baj,bjk->bak", self.gain, slow_projection(core.model))
         # Δ̇ rows: g = s(g_body − g_base) per damper
         self._g = np.stack([np.asarray(core.model.elements[e].g, dtype=float)
                             for e in self.elements], axis=1)  # (n_config, m, 15)
@@ -141,4 +154,7 @@ class ClippedLQR(ClassicalController):
         return np.where(f * d_rate > 0.0, c, self.c_min)
 
     def params(self) -> dict[str, Any]:
-        return {"rho": self.rho, "w_x": self.w_x, "q_stroke": self.q_stroke}
+        p: dict[str, Any] = {"rho": self.rho, "w_x": self.w_x, "q_stroke": self.q_stroke}
+        if not self.slow_state:
+            p["slow_state"] = False
+        return p

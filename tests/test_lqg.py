@@ -14,6 +14,7 @@ from ride_env_agents.classical import LeakyIntegrator, SkyhookSensor
 from ride_env_agents.evaluation import ControllerSpec, rollout
 from ride_env_agents.iso_lqr import ClippedISOLQR, condensation, slow_projection
 from ride_env_agents.lqg import LQGISO, _sensor_rows, kalman_gain, sensor_model
+from ride_env_agents.lqr import ClippedLQR
 
 control = pytest.importorskip("control")
 
@@ -110,14 +111,19 @@ def test_condensation_is_a_projection_on_the_constraints():
     np.testing.assert_allclose(P @ P, P, atol=1e-12)
 
 
-def test_condensed_full_state_law_survives_moved_stations():
+@pytest.mark.parametrize("law", ["clipped_iso_lqr", "clipped_lqr"])
+def test_condensed_full_state_law_survives_moved_stations(law):
     """Designed on the nominal, run on a vehicle with the fifth wheel and the frame CG at
     the ends of their ranges: the law without condensation is worse than passive there,
-    the condensed one keeps most of its nominal gain (and is unchanged on the nominal)."""
+    the condensed one keeps most of its nominal gain (and is unchanged on the nominal), for
+    the ISO LQR and the plain clipped LQR of issue 5 alike."""
     nom_task = make_task("SeatDamper", full_state=True, observation_version=1)
     nom = RideBatch(nom_task, 1)
     scen = validation_scenarios(4, make_task("SeatDamper"))
-    params = {"rho": 0.01, "q_stroke": 0.1, "road_pole_hz": 0.02}
+    if law == "clipped_iso_lqr":
+        cls, params = ClippedISOLQR, {"rho": 0.01, "q_stroke": 0.1, "road_pole_hz": 0.02}
+    else:
+        cls, params = ClippedLQR, {"rho": 3.16, "q_stroke": 0.1, "w_x": 1.0}
     out = {}
     for lab, ov in (("nominal", ()), ("moved", (("geometry.b_fw_m", 5.2),
                                                  ("geometry.a1_m", 3.0)))):
@@ -125,8 +131,7 @@ def test_condensed_full_state_law_survives_moved_stations():
         from ride_env_agents.tuning import make_spec
         pas = rollout(t, make_spec("passive"), scen).metrics["a_wz_m_s2"].mean()
         for slow in (False, True):
-            spec = ControllerSpec("x", lambda c, s=slow: ClippedISOLQR(nom, **params,
-                                                                        slow_state=s),
+            spec = ControllerSpec("x", lambda c, s=slow: cls(nom, **params, slow_state=s),
                                   full_state=True, observation_version=1)
             out[lab, slow] = rollout(t, spec, scen).metrics["a_wz_m_s2"].mean() / pas
     assert abs(out["nominal", True] - out["nominal", False]) < 0.01 * out["nominal", False]
