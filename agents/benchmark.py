@@ -108,7 +108,9 @@ _HEADS = (*(m.short for m in ISO_METRICS), f"{VDV_Z.short} ({VDV_Z.unit})",
           STROKE_PEAK_RATIO.short, f"{EXCEEDANCE.short} (%)")
 
 _RECORD = ("driver_vertical_acc", "driver_longitudinal_acc")
-_CACHE_VERSION = 1
+#: Rollout-cache format; bumped when a controller's behaviour changes under the same family
+#: and parameters (2: the clipped LQR condensed on the rigid joints, issue 21).
+_CACHE_VERSION = 2
 
 
 def _band_spectra(rec: Mapping[str, np.ndarray], fs_hz: float) -> dict[str, Any]:

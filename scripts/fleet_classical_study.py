@@ -14,6 +14,9 @@ Sub-commands:
 * ``tune``: a small search of one sensor family's parameters on the training fleet
   (``fleet_train``) and validation roads, the sensors with the documented noise, the stroke
   rule with the tuning margin (0.4 %); ``--refine`` searches finer around an earlier best.
+* ``frontier``: single changes around the tuned fleet LQG (usage-schedule power and window,
+  ρ, stroke weight, w_x, severity gain and window, road pole) on the tuning's cell
+  (training fleet, validation roads): where each lands on the comfort-stroke trade-off.
 * ``record``: the searches' best parameters into ``configs/baselines/tuned.yaml``.
 * ``evaluate``: every law (designed on the nominal ``benchmark_v1`` vehicle: the rollout's
   design core) on the held-out roads and the held-out fleet (or the nominal vehicle), the
@@ -440,6 +443,44 @@ def loss(args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
+#: The changes ``frontier`` makes to the tuned ``fleet_lqg_iso`` parameters, one at a time.
+FRONTIER_CHANGES: tuple[dict[str, Any], ...] = (
+    {},
+    *({"usage_power": 4.0, "usage_gain": g} for g in (1e4, 2.5e4, 6e4)),
+    *({"usage_power": 2.0, "usage_gain": g} for g in (250.0, 600.0)),
+    *({"rho": r} for r in (3e-4, 5e-4)),
+    *({"q_stroke": [0.03], "usage_gain": g} for g in (2500.0, 5000.0)),
+    {"w_x": 0.5}, {"w_x": 0.0}, {"usage_tau_s": 3.0}, {"severity_tau_s": 4.0},
+    {"q_stroke_gain": 0.05}, {"road_pole_hz": 0.05},
+)
+
+
+def frontier(args: argparse.Namespace) -> dict[str, Any]:
+    """Each of :data:`FRONTIER_CHANGES` applied alone to the tuned ``fleet_lqg_iso`` of the
+    task, on the tuning's cell (``fleet_train``, validation roads, the datasheet noise):
+    mean ratio to each vehicle's passive and the worst damper's exceedance."""
+    task = cell_task(args.task, "sensors", "fleet", split="train")
+    scen = cell_scenarios(args.episodes, task, roads="validation")
+    ref = rollout(task, vehicle_passive_spec(), scen).metrics[task.target_metric]
+    tuned = dict(load_tuned()[args.task]["controllers"]["fleet_lqg_iso"]["params"])
+    els = [d.element for d in task.dampers]
+    rows = []
+    for change in FRONTIER_CHANGES:
+        m = rollout(task, make_spec("fleet_lqg_iso", {**tuned, **change}), scen).metrics
+        row = {"change": change, "ratio_to_passive": float(np.mean(m[task.target_metric] / ref)),
+               "exceedance": max(float(np.mean(m[f"{e}_exceedance"])) for e in els)}
+        rows.append(row)
+        print(f"{row['ratio_to_passive']:.4f} at {100 * row['exceedance']:.2f} % {change}",
+              flush=True)
+    out = {"task": args.task, "tuned": tuned, "fleet": "fleet_train", "episodes": len(ref),
+           "rows": rows, "exceedance_limit": TUNING_LIMIT,
+           "command": f"python scripts/fleet_classical_study.py frontier --task {args.task} "
+                      f"--episodes {args.episodes}"}
+    if args.out:
+        _write_json(Path(args.out) / f"frontier_{args.task}_fleet_lqg_iso.json", out)
+    return out
+
+
 def stations(args: argparse.Namespace) -> None:
     """The adaptive ISO LQR designed on the nominal, on the corners of the b_fw × a1
     ranges (validation roads), with and without the condensation, vs passive."""
@@ -492,6 +533,10 @@ def main() -> None:
     tu.add_argument("--checks", type=int, default=4,
                     help="training candidates checked on the validation fleet, best first")
     tu.add_argument("--out", default="")
+    fr = sub.add_parser("frontier")
+    fr.add_argument("--task", default="SeatDamper")
+    fr.add_argument("--episodes", type=int, default=60)
+    fr.add_argument("--out", default="")
     rc = sub.add_parser("record")
     rc.add_argument("--tasks", nargs="+", default=["SeatDamper", "AllDampers"])
     rc.add_argument("--source", default="docs/benchmark/issue21")
@@ -509,6 +554,8 @@ def main() -> None:
         loss(args)
     elif args.cmd == "tune":
         tune(args)
+    elif args.cmd == "frontier":
+        frontier(args)
     else:
         evaluate(args)
 
