@@ -461,14 +461,26 @@ def frontier(args: argparse.Namespace) -> dict[str, Any]:
     mean ratio to each vehicle's passive and the worst damper's exceedance."""
     task = cell_task(args.task, "sensors", "fleet", split="train")
     scen = cell_scenarios(args.episodes, task, roads="validation")
-    ref = rollout(task, vehicle_passive_spec(), scen).metrics[task.target_metric]
+    pm = rollout(task, vehicle_passive_spec(), scen).metrics
+    ref = pm[task.target_metric]
     tuned = dict(load_tuned()[args.task]["controllers"]["fleet_lqg_iso"]["params"])
     els = [d.element for d in task.dampers]
+    # the episodes on which passive itself leaves the usable stroke (the harsh ones)
+    harsh = np.max([pm[f"{e}_exceedance"] for e in els], axis=0) > 0.0
     rows = []
     for change in FRONTIER_CHANGES:
         m = rollout(task, make_spec("fleet_lqg_iso", {**tuned, **change}), scen).metrics
-        row = {"change": change, "ratio_to_passive": float(np.mean(m[task.target_metric] / ref)),
-               "exceedance": max(float(np.mean(m[f"{e}_exceedance"])) for e in els)}
+        r = m[task.target_metric] / ref
+        e = np.max([m[f"{d}_exceedance"] for d in els], axis=0)
+        row = {"change": change, "ratio_to_passive": float(np.mean(r)),
+               "exceedance": max(float(np.mean(m[f"{d}_exceedance"])) for d in els),
+               "harsh_episodes": int(harsh.sum()),
+               "ratio_harsh": float(np.mean(r[harsh])) if harsh.any() else None,
+               "ratio_other": float(np.mean(r[~harsh])) if (~harsh).any() else None,
+               "exceedance_share_harsh": float(e[harsh].sum() / len(e)),
+               "passive_exceedance_harsh": [float(x) for x in np.max(
+                   [pm[f"{d}_exceedance"] for d in els], axis=0)[harsh]],
+               "exceedance_harsh": [float(x) for x in e[harsh]]}
         rows.append(row)
         print(f"{row['ratio_to_passive']:.4f} at {100 * row['exceedance']:.2f} % {change}",
               flush=True)
