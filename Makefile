@@ -30,7 +30,7 @@ LOWEST_TESTS := tests/test_engine.py tests/test_sim_batch.py tests/test_sim_iso.
 
 # The `train` extra at its lowest allowed versions too, with the pinned torch (torch's lowest
 # build allowed by SB3 2.6, 2.3, is a multi-GB CUDA download from PyPI): `make test-lowest-train`.
-LOWEST_TRAIN := "stable-baselines3==2.6.0" "safetensors==0.4.*" "tensorboard==2.15.*" \
+LOWEST_TRAIN := "stable-baselines3==2.6.0" "sb3-contrib==2.6.0" "safetensors==0.4.*" "tensorboard==2.15.*" \
                 "optuna==4.0.*" "sqlalchemy==2.0.*" "psycopg2-binary==2.9.5"
 LOWEST_TRAIN_TESTS := tests/test_policies_safe.py tests/test_train.py tests/test_tune.py \
                       tests/test_imitation.py

@@ -1,4 +1,5 @@
-"""``ride-env train``: train a PPO, SAC or TD3 damper policy (needs the ``train`` extra).
+"""``ride-env train``: train a PPO, SAC, TD3, TQC or RecurrentPPO damper policy (needs the
+``train`` extra).
 
 Registered through the ``ride_env.commands`` entry point (``pyproject.toml``).
 
@@ -14,8 +15,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-# = ride_env_agents.train.ALGOS (not imported here: it needs the extra)
-ALGOS = ("ppo", "sac", "td3")
+# = ride_env_agents.train.ALL_ALGOS (not imported here: it needs the extra)
+ALGOS = ("ppo", "sac", "td3", "tqc", "recurrent_ppo")
 
 _EPILOG = """\
 configs:  configs/train/<Task>.yaml holds every algorithm of a task (--algo picks one);
@@ -26,18 +27,24 @@ output:   DIR/policy.json + policy.safetensors + vecnormalize.json (the best val
           best/, checkpoints/, evaluations.json, train_config.yaml, meta.json, tensorboard/
 resume:   an interrupted run continues from its latest checkpoint with the same command
           and --resume (a larger --timesteps extends a finished run)
+budget:   --budget-s S stops training when the run's wall clock (setup, training,
+          validations, checkpoints; a resumed run counts what its checkpoint recorded)
+          reaches S seconds; meta.json records budget_s and stopped_by
+algos:    ppo, sac, td3 (Stable-Baselines3); tqc, recurrent_ppo (sb3-contrib, where the
+          config has their section: configs/train/SeatDamper.yaml, AllDampers.yaml)
 
 examples:
   ride-env train --env SeatDamper
   ride-env train --env ride_env/AllDampers-v0 --algo sac --seed 1 --timesteps 300000
   ride-env train --env SeatDamper --resume
+  ride-env train --env SeatDamper --algo sac --timesteps 100000000 --budget-s 1800
 """
 
 
 def register(sub: Any) -> None:
     """Add the ``train`` sub-command."""
     p = sub.add_parser(
-        "train", help="train a PPO, SAC or TD3 damper policy (Stable-Baselines3)",
+        "train", help="train a PPO, SAC, TD3, TQC or RecurrentPPO damper policy",
         description="Train a learned semi-active damper policy on one task with "
                     "Stable-Baselines3, evaluating on the validation roads during training "
                     "and keeping the best model. Needs the training extra: "
@@ -57,6 +64,9 @@ def register(sub: Any) -> None:
                    help="output directory (default: results/train/<Task>_<algo>_seed<S>)")
     p.add_argument("--resume", action="store_true",
                    help="continue the run in --out from its latest checkpoint")
+    p.add_argument("--budget-s", type=float, metavar="S", default=None,
+                   help="wall-clock budget of the run in seconds (resumed runs included); "
+                        "training stops when it is spent (default: none)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -77,6 +87,7 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError("give --env (e.g. SeatDamper) or --config")
     check_option("--seed", args.seed, lo=0, hi=2**32 - 1)
     check_option("--timesteps", args.timesteps, lo=1, hi=10**10)
+    check_option("--budget-s", args.budget_s, lo=0, lo_open=True)
     check_output_dir("--out", args.out)
     path = args.config or default_config_path(args.env)
     cfg = load_train_config(path, algo=args.algo)
@@ -88,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
         f"{cfg.env}_{cfg.algo}_seed{seed}")
     try:
         train(cfg, out, timesteps=args.timesteps, seed=args.seed, resume=args.resume,
-              progress=not args.no_progress)
+              progress=not args.no_progress, budget_s=args.budget_s)
     except KeyboardInterrupt:
         print("ride-env train: interrupted; continue with the same command and --resume",
               file=sys.stderr)
@@ -97,8 +108,9 @@ def run(args: argparse.Namespace) -> int:
     best, final = meta["validation"]["best"], meta["validation"]["final"]
     metric = meta["target_metric"]
     rate = f" ({meta['steps_per_s']:,.0f} steps/s)" if meta["steps_per_s"] else ""
+    stop = " (budget reached)" if meta.get("stopped_by") == "budget" else ""
     print(f"trained {cfg.algo} on {cfg.env_id}: {meta['timesteps']:,} steps in "
-          f"{meta['wall_clock_s']:.0f} s{rate}\n"
+          f"{meta['wall_clock_s']:.0f} s{rate}{stop}\n"
           f"validation {metric} (mean of {meta['validation']['episodes']} episodes): "
           f"best {best['target']:.4f} m/s² at step {best['steps']:,}, final "
           f"{final['target']:.4f} m/s²\n"

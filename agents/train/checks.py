@@ -17,15 +17,30 @@ from ride_env._io import short_repr
 from ride_env.config import ConfigError
 from ride_env.metrics import A_V, A_WX, A_WZ, TRAILER_A_WZ
 
-#: The algorithms (Stable-Baselines3 classes PPO, SAC, TD3).
+#: The Stable-Baselines3 algorithms (PPO, SAC, TD3): every shipped ``configs/train`` file has
+#: a section for each, and each has an rl-zoo3 file (``configs/rl_zoo3/<algo>.yml``).
 ALGOS = ("ppo", "sac", "td3")
+#: The sb3-contrib algorithms (TQC, RecurrentPPO; the ``train`` extra installs sb3-contrib):
+#: trained by ``ride-env train`` where a config has their section (the leaderboard's tasks).
+CONTRIB_ALGOS = ("tqc", "recurrent_ppo")
+#: Every algorithm ``ride-env train`` accepts.
+ALL_ALGOS = ALGOS + CONTRIB_ALGOS
+#: Algorithms with a recurrent (LSTM) policy: evaluated with their hidden state carried
+#: through the episode.
+RECURRENT = ("recurrent_ppo",)
 #: Activation names of ``policy_kwargs.activation_fn`` -> ``torch.nn`` class names.
 ACTIVATIONS = {"tanh": "Tanh", "relu": "ReLU", "elu": "ELU", "leaky_relu": "LeakyReLU",
                "gelu": "GELU", "silu": "SiLU"}
 #: The ISO 2631-1 weighted RMS metrics evaluated on the validation roads (m/s²).
 METRICS = (A_WZ.key, A_V.key, TRAILER_A_WZ.key, A_WX.key)
-POLICIES = ("MlpPolicy",)
-OFF_POLICY = ("sac", "td3")
+POLICIES = ("MlpPolicy", "MlpLstmPolicy")
+#: The policy class each algorithm takes (RecurrentPPO: the LSTM one).
+POLICY_OF_ALGO = {"ppo": "MlpPolicy", "sac": "MlpPolicy", "td3": "MlpPolicy",
+                  "tqc": "MlpPolicy", "recurrent_ppo": "MlpLstmPolicy"}
+#: Algorithms with a replay buffer (checkpointed with the model).
+OFF_POLICY = ("sac", "td3", "tqc")
+#: Algorithms that collect whole rollouts of ``n_envs × n_steps`` (PPO's rules apply).
+ON_POLICY = ("ppo", "recurrent_ppo")
 
 # --------------------------------------------------------------------------- checkers
 # A checker takes (value, key path) and returns the normalised value or raises ConfigError.
@@ -191,6 +206,10 @@ HYPERPARAMS: dict[str, dict[str, Checker]] = {
         "target_noise_clip": _float(0.0), "action_noise_std": _float(0.0),
     },
 }
+#: TQC (sb3-contrib): SAC's arguments and the number of top quantiles dropped per critic.
+HYPERPARAMS["tqc"] = {**HYPERPARAMS["sac"], "top_quantiles_to_drop_per_net": _int(0)}
+#: RecurrentPPO (sb3-contrib): PPO's arguments.
+HYPERPARAMS["recurrent_ppo"] = dict(HYPERPARAMS["ppo"])
 _ACT = _choice(*ACTIVATIONS)
 #: Allowed ``policy_kwargs`` per algorithm.
 POLICY_KWARGS: dict[str, dict[str, Checker]] = {
@@ -200,5 +219,9 @@ POLICY_KWARGS: dict[str, dict[str, Checker]] = {
             "log_std_init": _float(), "n_critics": _int(1)},
     "td3": {"net_arch": _net_arch(("pi", "qf")), "activation_fn": _ACT, "n_critics": _int(1)},
 }
+POLICY_KWARGS["tqc"] = {**POLICY_KWARGS["sac"], "n_quantiles": _int(1)}
+POLICY_KWARGS["recurrent_ppo"] = {**POLICY_KWARGS["ppo"], "lstm_hidden_size": _int(1),
+                                  "n_lstm_layers": _int(1), "shared_lstm": _bool,
+                                  "enable_critic_lstm": _bool}
 # env_kwargs that a training config may not set (identity of the task, or not YAML-able)
 _FIXED_TASK_FIELDS = ("name", "dampers", "events", "description")

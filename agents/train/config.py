@@ -20,11 +20,14 @@ from ride_env.envs.tasks import OBSERVATION_VERSIONS, TASKS, RideTask, make_task
 from ride_env_agents.train.checks import (
     _FIXED_TASK_FIELDS,
     _GAMMA,
-    ALGOS,
+    ALL_ALGOS,
     HYPERPARAMS,
     OFF_POLICY,
+    ON_POLICY,
     POLICIES,
     POLICY_KWARGS,
+    POLICY_OF_ALGO,
+    RECURRENT,
     Checker,
     _bad,
     _bool,
@@ -143,7 +146,7 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
         return paths.get(key, key)
 
     out: dict[str, Any] = {}
-    out["algo"] = _choice(*ALGOS)(v["algo"], at("algo"))
+    out["algo"] = _choice(*ALL_ALGOS)(v["algo"], at("algo"))
     algo = out["algo"]
     try:
         out["env"] = task_name(v["env"])
@@ -156,6 +159,8 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
     out["checkpoint_freq_steps"] = _int(0)(v["checkpoint_freq_steps"],
                                            at("checkpoint_freq_steps"))
     out["policy"] = _choice(*POLICIES)(v["policy"], at("policy"))
+    if out["policy"] != POLICY_OF_ALGO[algo]:
+        raise _bad(at("policy"), out["policy"], f"{algo} takes {POLICY_OF_ALGO[algo]}")
     kw = v["env_kwargs"]
     if (isinstance(v["env"], str) and v["env"].endswith("-v1") and isinstance(kw, Mapping)
             and "observation_version" not in kw):  # the -v1 id: Markov observations
@@ -211,8 +216,12 @@ def _check_fields(v: dict[str, Any], paths: Mapping[str, str]) -> dict[str, Any]
     if out["seed"] + out["n_envs"] > VALIDATION_SEED_BASE:
         raise _bad(at("seed"), out["seed"], f"the training seeds seed .. seed + n_envs - 1 must "
                    f"lie below the validation seeds ({VALIDATION_SEED_BASE})")
-    if algo == "ppo":
-        n_steps, bs = hp.get("n_steps", 2048), hp.get("batch_size", 64)
+    if out["residual"] is not None and algo in RECURRENT:
+        raise _bad(at("residual"), v["residual"], f"{algo} cannot be a residual (its LSTM "
+                   "state has no place in the residual wrapper); remove the residual block")
+    if algo in ON_POLICY:
+        n_steps, bs = (hp.get("n_steps", 2048), hp.get("batch_size", 64)) if algo == "ppo" else (
+            hp.get("n_steps", 128), hp.get("batch_size", 128))  # RecurrentPPO's defaults
         rollout = n_steps * out["n_envs"]
         if rollout < 2:
             raise _bad(paths.get("hyperparams.n_steps", at("hyperparams") + ".n_steps"),
@@ -233,7 +242,8 @@ class TrainConfig:
     """One training run, validated on construction (also by ``dataclasses.replace``).
 
     Attributes:
-        algo: ``ppo``, ``sac`` or ``td3``.
+        algo: ``ppo``, ``sac``, ``td3`` (Stable-Baselines3), ``tqc`` or ``recurrent_ppo``
+            (sb3-contrib).
         env: task name (an id ``ride_env/<task>-v0`` is accepted and stored as the name).
         n_envs: parallel environments of the batched SB3 env.
         timesteps: total environment steps to train (summed over the envs).
@@ -242,7 +252,7 @@ class TrainConfig:
         normalize: VecNormalize settings.
         eval: validation settings.
         checkpoint_freq_steps: steps between checkpoints (0: only the final one).
-        policy: SB3 policy name (``MlpPolicy``).
+        policy: SB3 policy name (``MlpPolicy``; ``MlpLstmPolicy`` for ``recurrent_ppo``).
         policy_kwargs: ``net_arch``, ``activation_fn`` (a name of :data:`ACTIVATIONS`),
             ``log_std_init``, ...
         hyperparams: SB3 constructor arguments (see :data:`HYPERPARAMS`).
@@ -335,11 +345,11 @@ def _merge(raw: Mapping[str, Any], algo: str | None) -> tuple[dict[str, Any], di
         raise ConfigError(f"<root>: expected a mapping, got {short_repr(raw)}")
     _check_keys(raw, _TOP_KEYS, "")
     if algo is not None:
-        _choice(*ALGOS)(algo, "--algo")
+        _choice(*ALL_ALGOS)(algo, "--algo")
     chosen = algo if algo is not None else raw.get("algo")
     if chosen is None:
-        raise ConfigError("algo: missing (ppo, sac or td3)")
-    _choice(*ALGOS)(chosen, "algo")
+        raise ConfigError("algo: missing (" + ", ".join(ALL_ALGOS) + ")")
+    _choice(*ALL_ALGOS)(chosen, "algo")
     values: dict[str, Any] = {"algo": chosen}
     paths: dict[str, str] = {"algo": "--algo" if algo is not None else "algo"}
 
@@ -366,9 +376,9 @@ def _merge(raw: Mapping[str, Any], algo: str | None) -> tuple[dict[str, Any], di
         if not isinstance(sections, Mapping):
             raise _bad("algos", sections, "must be a mapping algo -> settings")
         for name in sections:
-            if name not in ALGOS:
+            if name not in ALL_ALGOS:
                 raise ConfigError(f"algos.{name}: unknown algorithm; allowed: "
-                                  f"{', '.join(ALGOS)}." + _hint(str(name), ALGOS))
+                                  f"{', '.join(ALL_ALGOS)}." + _hint(str(name), ALL_ALGOS))
         if chosen not in sections:
             raise ConfigError(f"algos: no section for {short_repr(chosen)}; this file has "
                               f"{', '.join(sections) or 'none'}")

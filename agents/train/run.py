@@ -8,6 +8,7 @@ import contextlib
 import dataclasses
 import io
 import json
+import math
 import os
 import pickle
 import platform
@@ -26,7 +27,7 @@ import ride_env_agents.train.sb3 as sb3
 from ride_env._io import atomic_write_bytes, atomic_write_json, atomic_write_text
 from ride_env.config import ConfigError
 from ride_env.envs.scenarios import VALIDATION_SEED_BASE, validation_scenarios
-from ride_env_agents.train.checks import METRICS, OFF_POLICY
+from ride_env_agents.train.checks import METRICS, OFF_POLICY, ON_POLICY
 from ride_env_agents.train.config import TrainConfig
 from ride_env_agents.train.sb3 import (
     _load_vecnormalize,
@@ -91,6 +92,15 @@ def _git_commit() -> str | None:
     return (r.stdout.strip() or None) if r.returncode == 0 else None
 
 
+def _has_policy_files(algo: str) -> bool:
+    """Whether ``algo``'s models have the pickle-free shipped format
+    (:data:`ride_env_agents.policies.POLICY_CLASSES`: PPO, SAC, TD3; the sb3-contrib
+    algorithms keep only the SB3 zip)."""
+    from ride_env_agents.policies import POLICY_CLASSES
+
+    return any(a == algo for a, _ in POLICY_CLASSES)
+
+
 def _rank(m: Mapping[str, Any], limit: float | None = None) -> tuple[bool, float]:
     """Model selection: within the stroke rule first (``limit``, default the benchmark's
     :data:`ride_env_agents.evaluation.STROKE_EXCEEDANCE_LIMIT`), then the target."""
@@ -103,8 +113,13 @@ def _rank(m: Mapping[str, Any], limit: float | None = None) -> tuple[bool, float
 class _Run:
     """State of one training session (validation history, best model, checkpoints)."""
 
-    def __init__(self, cfg: TrainConfig, out: Path, progress: bool) -> None:
+    def __init__(self, cfg: TrainConfig, out: Path, progress: bool,
+                 budget_s: float | None = None) -> None:
         self.cfg, self.out, self.show_progress = cfg, out, progress
+        #: the wall-clock budget of the whole run (s, resumed sessions included), or None
+        self.budget_s = budget_s
+        #: why learning stopped: "timesteps", "budget" (set when training ends)
+        self.stopped_by: str | None = None
         self.task = cfg.make_task()
         self.evaluations: list[dict[str, Any]] = []
         self.best: dict[str, Any] | None = None
@@ -166,10 +181,11 @@ class _Run:
         shutil.rmtree(new, ignore_errors=True)
         atomic_write_bytes(new / "model.zip", _model_bytes(model))
         atomic_write_bytes(new / "vecnormalize.pkl", pickle.dumps(vecnorm))
-        from ride_env_agents.policies import save_policy_files  # the pickle-free shipped format
+        if _has_policy_files(self.cfg.algo):
+            from ride_env_agents.policies import save_policy_files  # the pickle-free format
 
-        save_policy_files(new, model.policy, vecnorm, algo=self.cfg.algo,
-                          env_kwargs=self.cfg.env_kwargs, residual=self.cfg.residual)
+            save_policy_files(new, model.policy, vecnorm, algo=self.cfg.algo,
+                              env_kwargs=self.cfg.env_kwargs, residual=self.cfg.residual)
         atomic_write_json(new / "metrics.json", rec)
         if best.exists():
             shutil.rmtree(old, ignore_errors=True)
@@ -186,6 +202,7 @@ class _Run:
             "episodes": self.cfg.eval.episodes, "seeds": [scen[0][0], scen[-1][0]],
             "steps": [e["steps"] for e in ev],
             "wall_clock_s": [e["wall_clock_s"] for e in ev],
+            "budget_s": self.budget_s,
             "metrics": {k: [e.get(k) for e in ev] for k in (*METRICS, "return",
                                                              "exceedance", "score")},
             "score_reference": (None if not self._reference
@@ -204,7 +221,13 @@ class _Run:
 
     # ---------------------------------------------------------------- checkpoints
     def wall_clock_s(self) -> float:
+        """The run's wall clock (s): this session's since its start plus what the resumed
+        checkpoint had recorded (time after that checkpoint was lost with the work done)."""
         return self.wall_before_s + time.perf_counter() - self.t0
+
+    def budget_spent(self) -> bool:
+        """Whether the wall-clock budget (if any) is used up."""
+        return self.budget_s is not None and self.wall_clock_s() >= self.budget_s
 
     def checkpoint(self, model: Any, steps: int, reason: str = "periodic") -> Path:
         d = self.out / "checkpoints" / f"step_{steps:012d}"
@@ -274,6 +297,9 @@ def _callback(run: _Run) -> Any:
         """Progress bar, validation and checkpoints, on every vectorised step."""
 
         def _on_step(self) -> bool:
+            if run.budget_spent():
+                run.stopped_by = "budget"
+                return False  # SB3 ends learn() (PPO: the partial rollout is not trained on)
             n = self.num_timesteps
             if run.bar is not None:
                 run.bar.update(n - run.bar.n)
@@ -288,10 +314,12 @@ def _callback(run: _Run) -> Any:
     return _Hooks()
 
 
-def _command(cfg: TrainConfig, out: Path) -> str:
+def _command(cfg: TrainConfig, out: Path, budget_s: float | None = None) -> str:
     args = ["ride-env", "train", "--algo", cfg.algo, "--env", cfg.env_id, "--config",
             str(out / "train_config.yaml"), "--timesteps", str(cfg.timesteps), "--seed",
             str(cfg.seed), "--out", str(out)]
+    if budget_s is not None:
+        args += ["--budget-s", f"{budget_s:g}"]
     return shlex.join(args)
 
 
@@ -303,8 +331,9 @@ def planned_steps(cfg: TrainConfig, start_steps: int = 0) -> int:
     remaining = cfg.timesteps - int(start_steps)
     if remaining <= 0:
         return int(start_steps)
-    if cfg.algo == "ppo":
-        chunk = int(cfg.hyperparams.get("n_steps", 2048)) * cfg.n_envs
+    if cfg.algo in ON_POLICY:
+        default = 2048 if cfg.algo == "ppo" else 128
+        chunk = int(cfg.hyperparams.get("n_steps", default)) * cfg.n_envs
     else:  # train_freq env steps per collection (an episode count: unknown, per step)
         tf = cfg.hyperparams.get("train_freq", 1)
         per = tf if isinstance(tf, int) else (int(tf[0]) if str(tf[1]) == "step" else 1)
@@ -344,10 +373,23 @@ def run_lock(out: Path) -> Iterator[None]:
 
 
 def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = None,
-          seed: int | None = None, resume: bool = False, progress: bool = True) -> Path:
+          seed: int | None = None, resume: bool = False, progress: bool = True,
+          budget_s: float | None = None) -> Path:
     """Train ``config`` into ``out_dir`` holding its lock (:func:`run_lock`); see
     :func:`_train` (``resume=True`` on a folder without a complete checkpoint is refused:
-    there is nothing to resume)."""
+    there is nothing to resume).
+
+    ``budget_s``: a wall-clock budget (s) for the whole run. Training stops at the first
+    vectorised step at which the run's wall clock (``evaluations.json``'s ``wall_clock_s``:
+    setup, training, validations and checkpoints; a resumed run starts from the clock its
+    checkpoint recorded) reaches it, or at ``timesteps``, whichever comes first; the final
+    validation and checkpoint follow (they take seconds, beyond the budget). ``meta.json``
+    records ``budget_s`` and ``stopped_by`` (``budget`` or ``timesteps``). A resumed run
+    whose budget is spent trains no further."""
+    if budget_s is not None and not (isinstance(budget_s, int | float) and not isinstance(
+            budget_s, bool) and math.isfinite(budget_s) and budget_s > 0):
+        raise ValueError(f"budget_s={budget_s!r} is not allowed; a number of seconds > 0 "
+                         "(or None: no budget)")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     with run_lock(out):
@@ -356,11 +398,12 @@ def train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = N
                              f"{out / 'checkpoints'}); start the run without --resume "
                              "(resume=False)")
         return _train(config, out, timesteps=timesteps, seed=seed, resume=resume,
-                      progress=progress)
+                      progress=progress, budget_s=budget_s)
 
 
 def _train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = None,
-           seed: int | None = None, resume: bool = False, progress: bool = True) -> Path:
+           seed: int | None = None, resume: bool = False, progress: bool = True,
+           budget_s: float | None = None) -> Path:
     """Train ``config`` (with ``timesteps`` / ``seed`` overriding its own) into ``out_dir``.
 
     Returns ``out_dir``. The shipped artefact ``out_dir/model.zip`` + ``vecnormalize.pkl`` is
@@ -388,7 +431,7 @@ def _train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = 
                          "(resume=True) or choose another output directory")
     out.mkdir(parents=True, exist_ok=True)
     _recover_best(out)
-    run = _Run(cfg, out, progress)
+    run = _Run(cfg, out, progress, budget_s)
     if ckpts:
         run.restore(ckpts[-1])  # first: a mismatching config must not touch the run
     atomic_write_text(out / "train_config.yaml", cfg.to_yaml())
@@ -427,7 +470,7 @@ def _train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = 
                    smoothing=0.05)
     t_learn = time.perf_counter()
     try:
-        if remaining > 0:
+        if remaining > 0 and not run.budget_spent():
             # a fresh run logs to tensorboard/<ALGO>_1; a resumed one continues its latest
             callbacks = [_callback(run)]
             if run.constraint is not None:
@@ -445,7 +488,11 @@ def _train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = 
     finally:
         run.bar.close()
     learn_s = time.perf_counter() - t_learn
+    stopped_at_s = run.wall_clock_s()
     steps = int(model.num_timesteps)
+    if run.stopped_by is None:
+        run.stopped_by = "budget" if (run.budget_spent() and steps < cfg.timesteps) \
+            else "timesteps"
     evaluated = run.last_eval != steps
     if evaluated:
         run.evaluate(model, steps)
@@ -464,7 +511,9 @@ def _train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = 
     atomic_write_bytes(out / "vecnormalize.pkl", (out / "best" / "vecnormalize.pkl").read_bytes())
     from ride_env_agents.policies import POLICY_FILES, save_policy_files
 
-    if all((out / "best" / f).is_file() for f in POLICY_FILES):
+    if not _has_policy_files(cfg.algo):
+        pass  # sb3-contrib: the SB3 zip only (model.zip, best/model.zip)
+    elif all((out / "best" / f).is_file() for f in POLICY_FILES):
         for f in POLICY_FILES:
             atomic_write_bytes(out / f, (out / "best" / f).read_bytes())
     else:  # best/ of a run resumed from before the pickle-free format: write them now
@@ -480,9 +529,11 @@ def _train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = 
         "timesteps_this_run": trained, "resumed_from_steps": run.resumed_from,
         "wall_clock_s": run.wall_clock_s(),
         "wall_clock_s_this_run": time.perf_counter() - run.t0,
+        "budget_s": budget_s, "stopped_by": run.stopped_by,
+        "stopped_at_wall_clock_s": stopped_at_s,
         "steps_per_s": trained / learn_s if trained > 0 and learn_s > 0 else None,
         "versions": _versions(), "git_commit": _git_commit(),
-        "command": _command(cfg, out), "argv": list(sys.argv),
+        "command": _command(cfg, out, budget_s), "argv": list(sys.argv),
         "target_metric": run.task.target_metric,
         "shipped_model": "best validation model (policy.json, policy.safetensors, "
                          "vecnormalize.json; for --resume also model.zip, vecnormalize.pkl: "

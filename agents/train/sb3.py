@@ -18,7 +18,7 @@ from ride_env.envs.core import RideBatch
 from ride_env.envs.scenarios import validation_scenarios
 from ride_env.envs.tasks import RideTask
 from ride_env.metrics import REWARD
-from ride_env_agents.train.checks import ACTIVATIONS, METRICS
+from ride_env_agents.train.checks import ACTIVATIONS, CONTRIB_ALGOS, METRICS
 from ride_env_agents.train.config import TrainConfig, load_train_config
 
 if TYPE_CHECKING:
@@ -42,9 +42,59 @@ class LinearDecay:
 
 
 def _algo_class(algo: str) -> type[BaseAlgorithm]:
+    """The algorithm class of ``algo`` (``tqc`` and ``recurrent_ppo`` from sb3-contrib)."""
+    if algo in CONTRIB_ALGOS:
+        try:
+            from sb3_contrib import TQC, RecurrentPPO
+        except ImportError:
+            raise ImportError(f"algo {algo!r} needs sb3-contrib (pip install "
+                              "'ride_env[train]', which pins it to the locked "
+                              "stable-baselines3)") from None
+        return {"tqc": TQC, "recurrent_ppo": RecurrentPPO}[algo]
     from stable_baselines3 import PPO, SAC, TD3
 
     return {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]
+
+
+def is_recurrent(model: Any) -> bool:
+    """Whether an SB3 model (or policy) has a recurrent (LSTM) policy."""
+    policy = getattr(model, "policy", model)
+    return hasattr(policy, "lstm_actor")
+
+
+class RecurrentModelPolicy:
+    """A recurrent SB3 model (RecurrentPPO) as a batched controller: like
+    :class:`ride_env_agents.policies.ModelPolicy` (deterministic actions on observations
+    normalised by frozen VecNormalize statistics), with the LSTM state carried from step to
+    step and ``episode_start`` true on the first step after :meth:`reset` (the evaluation
+    rolls every episode of the batch in lockstep from one reset)."""
+
+    name = "learned"
+
+    def __init__(self, model: Any, vecnormalize: Any = None) -> None:
+        self.model = model
+        self.vecnormalize = vecnormalize
+        self.state: tuple[np.ndarray, ...] | None = None
+        self.starts: np.ndarray | None = None
+
+    def __call__(self, obs: Any, config_index: Any = None) -> np.ndarray:
+        o = np.asarray(obs, dtype=np.float32)
+        if o.ndim == 1:
+            o = o[None]
+        if self.starts is None or self.starts.shape[0] != o.shape[0]:
+            self.starts, self.state = np.ones(o.shape[0], dtype=bool), None
+        x = self.vecnormalize.normalize_obs(o) if self.vecnormalize is not None else o
+        act, self.state = self.model.predict(x, state=self.state, episode_start=self.starts,
+                                             deterministic=True)
+        self.starts = np.zeros(o.shape[0], dtype=bool)
+        return np.clip(np.asarray(act, dtype=np.float32).reshape(o.shape[0], -1), -1.0, 1.0)
+
+    def reset(self, mask: Any = None) -> None:
+        """Start new episodes: every member (``mask`` None) or the masked ones."""
+        if mask is None or self.starts is None:
+            self.starts, self.state = None, None
+        else:
+            self.starts = self.starts | np.asarray(mask, dtype=bool)
 
 
 def _sb3_kwargs(cfg: TrainConfig, n_act: int) -> tuple[dict[str, Any], dict[str, Any], str]:
@@ -67,6 +117,18 @@ def _sb3_kwargs(cfg: TrainConfig, n_act: int) -> tuple[dict[str, Any], dict[str,
     return hp, pk, device
 
 
+def _build_model_policy(core: RideBatch, model: Any, vecnorm: Any,
+                        residual: Mapping[str, Any] | None) -> Any:
+    from ride_env_agents.policies import ModelPolicy
+
+    res = None
+    if residual:
+        from ride_env_agents.residual import ResidualAction
+
+        res = ResidualAction(core, residual)
+    return ModelPolicy(model, vecnorm, res)
+
+
 def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideTask,
                            episodes: int, residual: Mapping[str, Any] | None = None,
                            reference: Mapping[str, Any] | None = None
@@ -77,7 +139,8 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     ``VALIDATION_SEED_BASE``), run in one batch by :func:`ride_env_agents.evaluation.rollout` with
     the deterministic policy (:class:`ride_env_agents.policies.ModelPolicy`: observations
     normalised by ``vecnorm``'s statistics, not updated; with ``residual``, a correction
-    of that base law; sensor noise off), so training validates as the benchmark evaluates.
+    of that base law; a recurrent model: :class:`RecurrentModelPolicy`; sensor noise off),
+    so training validates as the benchmark evaluates.
     Returns
     ``{metric: mean}`` for :data:`METRICS` and ``return`` (mean undiscounted episode return,
     unnormalised), ``target`` (the mean of ``task.target_metric``) and ``exceedance`` (the
@@ -86,15 +149,17 @@ def evaluate_on_validation(model: Any, vecnorm: VecNormalize | None, task: RideT
     also ``score``, the mean normalised score (0 passive, 100 the clairvoyant ceiling).
     """
     from ride_env_agents.evaluation import ControllerSpec, rollout
-    from ride_env_agents.policies import ModelPolicy
 
-    def build(core: RideBatch) -> ModelPolicy:
-        res = None
+    if is_recurrent(model):
         if residual:
-            from ride_env_agents.residual import ResidualAction
+            raise ValueError("a recurrent policy cannot be a residual (no residual wrapper "
+                             "carries its LSTM state)")
 
-            res = ResidualAction(core, residual)
-        return ModelPolicy(model, vecnorm, res)
+        def build(core: RideBatch) -> Any:
+            return RecurrentModelPolicy(model, vecnorm)
+    else:
+        def build(core: RideBatch) -> Any:
+            return _build_model_policy(core, model, vecnorm, residual)
 
     spec = ControllerSpec("validation", build, full_state=task.full_state, kind="learned",
                           observation_version=task.observation_version)

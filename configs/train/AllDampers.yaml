@@ -76,3 +76,38 @@ algos:
       target_policy_noise: 0.2
       target_noise_clip: 0.5
       action_noise_std: 0.1  # Gaussian exploration noise on the [-1, 1] actions
+  # sb3-contrib (the train extra): TQC (distributional critics, SAC's settings) and
+  # RecurrentPPO (an LSTM policy, for the sensor observations: it sees no model state).
+  # Starting points for the leaderboard (configs/leaderboard/), not tuned yet.
+  tqc:
+    n_envs: 8
+    timesteps: 500000
+    normalize: {norm_reward: false}
+    policy_kwargs: {net_arch: [128, 128], activation_fn: relu, n_quantiles: 25, n_critics: 2}
+    hyperparams:
+      learning_rate: 1.0e-3
+      buffer_size: 300000
+      batch_size: 256
+      train_freq: 1
+      gradient_steps: 2
+      learning_starts: 5000
+      tau: 0.01
+      gamma: 0.99
+      top_quantiles_to_drop_per_net: 2
+  recurrent_ppo:
+    n_envs: 16
+    timesteps: 2000000
+    policy: MlpLstmPolicy
+    residual: null        # learns from scratch: a residual cannot carry the LSTM state
+    env_kwargs: {full_state: false}  # the sensors: the memory is what the LSTM adds
+    policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -0.5,
+                    lstm_hidden_size: 64, enable_critic_lstm: true}
+    hyperparams:
+      learning_rate: 3.0e-4
+      n_steps: 256        # rollout 16 x 256 = 4096 steps, 4 minibatches of 1024
+      batch_size: 1024
+      n_epochs: 10
+      gamma: 0.9
+      gae_lambda: 0.8
+      clip_range: 0.2
+      ent_coef: 0.0
