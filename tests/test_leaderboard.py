@@ -15,9 +15,9 @@ import yaml
 
 pytest.importorskip("stable_baselines3")
 
-from ride_env.config import ConfigError  # noqa: E402
-from ride_env_agents.train import TrainConfig, evaluate_on_validation, load_run, train  # noqa: E402
-from ride_env_agents.train.leaderboard import (  # noqa: E402
+from ride_env.config import ConfigError
+from ride_env_agents.train import TrainConfig, evaluate_on_validation, load_run, train
+from ride_env_agents.train.leaderboard import (
     leaderboard_config_from_dict,
     load_leaderboard_config,
     report_leaderboard,
