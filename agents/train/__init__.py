@@ -1,4 +1,5 @@
-"""Training of learned damper policies: PPO, SAC and TD3 (Stable-Baselines3) on the ride tasks.
+"""Training of learned damper policies: PPO, SAC and TD3 (Stable-Baselines3), TQC and
+RecurrentPPO (sb3-contrib) on the ride tasks.
 
 The package, one job per module (every name is importable from ``ride_env_agents.train`` itself):
 
@@ -9,7 +10,10 @@ The package, one job per module (every name is importable from ``ride_env_agents
   arguments, VecNormalize, validation of a model, :func:`load_run`);
 * :mod:`ride_env_agents.train.run`: the run lifecycle (:func:`train`: validation, best model,
   checkpoints, resume, ``meta.json``);
-* :mod:`ride_env_agents.train.zoo`: the rl-zoo3 export.
+* :mod:`ride_env_agents.train.zoo`: the rl-zoo3 export (PPO, SAC, TD3);
+* :mod:`ride_env_agents.train.leaderboard` (and ``leaderboard_plots``): the RL leaderboard,
+  rows of ``ride-env train`` runs under one wall-clock budget and their report (its names
+  are imported from that module, not from this package).
 
 Configuration
 -------------
@@ -103,6 +107,26 @@ new episodes (the interrupted ones and a PPO rollout in progress are lost) from 
 derived from (seed, checkpoint step), torch's generator is re-seeded from the same
 derived seed, and SB3's episode statistics restart. It is reproducible: resuming from the
 same checkpoint gives the same run.
+
+Wall-clock budget
+-----------------
+``train(..., budget_s=S)`` (``ride-env train --budget-s S``) stops training at the first
+vectorised step at which the run's wall clock reaches S seconds (the clock of
+``evaluations.json``'s ``wall_clock_s``: setup, training, validations, checkpoints; a
+resumed run starts from the clock its checkpoint recorded, so the time after that
+checkpoint, lost with its work, is not counted), or at ``timesteps``, whichever comes
+first. A validation started before the budget ran out is finished, and the final
+validation and checkpoint follow; ``meta.json`` records ``budget_s``, ``stopped_by``
+(``budget`` or ``timesteps``) and ``stopped_at_wall_clock_s``. A run resumed with a
+spent budget trains no further; a larger budget extends it.
+
+sb3-contrib
+-----------
+``tqc`` (TQC, off-policy like SAC: its replay buffer is checkpointed) and
+``recurrent_ppo`` (RecurrentPPO with ``policy: MlpLstmPolicy``; validated by
+:class:`RecurrentModelPolicy`, which carries the LSTM state through the episode; no
+residual) keep only the SB3 zip (``model.zip``, ``best/model.zip``): the pickle-free
+policy format (:mod:`ride_env_agents.policies`) has no reader for them yet.
 """
 
 from __future__ import annotations
@@ -116,11 +140,16 @@ from ride_env_agents.train.checks import (
     _OFF_COMMON,
     ACTIVATIONS,
     ALGOS,
+    ALL_ALGOS,
+    CONTRIB_ALGOS,
     HYPERPARAMS,
     METRICS,
     OFF_POLICY,
+    ON_POLICY,
     POLICIES,
     POLICY_KWARGS,
+    POLICY_OF_ALGO,
+    RECURRENT,
     Checker,
     _as_number,
     _auto_or,
@@ -165,6 +194,7 @@ from ride_env_agents.train.run import (
     _command,
     _config_diff,
     _git_commit,
+    _has_policy_files,
     _rank,
     _recover_best,
     _resume_seed,
@@ -175,12 +205,15 @@ from ride_env_agents.train.run import (
 )
 from ride_env_agents.train.sb3 import (
     LinearDecay,
+    RecurrentModelPolicy,
     _algo_class,
+    _build_model_policy,
     _load_vecnormalize,
     _model_bytes,
     _sb3_kwargs,
     _wrap,
     evaluate_on_validation,
+    is_recurrent,
     load_run,
 )
 from ride_env_agents.train.zoo import (
@@ -193,13 +226,17 @@ from ride_env_agents.train.zoo import (
 __all__ = [
     "ACTIVATIONS",
     "ALGOS",
+    "ALL_ALGOS",
+    "CONTRIB_ALGOS",
     "METRICS",
     "EvalConfig",
     "LinearDecay",
     "NormalizeConfig",
+    "RecurrentModelPolicy",
     "TrainConfig",
     "default_config_path",
     "evaluate_on_validation",
+    "is_recurrent",
     "load_run",
     "load_train_config",
     "rl_zoo3_hyperparams",

@@ -15,10 +15,10 @@
 # 1.3-2.0M steps and 9-10 min on the shared 2-core machine (≈ 6 min alone at ≈ 5.5k
 # steps/s), their best validation models came at 0.2-2.0M steps, and PPO from scratch was
 # run to 2M steps; 30 min gives PPO ≈ 9M steps alone, several times what those curves
-# needed to flatten. The off-policy algorithms are ≈ 5-10× slower per env step on one core
-# (SAC with 2 gradient steps per vectorised step); 30 min gives them ≈ 0.5-1M steps,
-# 2-3× the 0.3M at which SAC from scratch had not learned (issue 5): the budget is set by
-# what the slow algorithms need, not by PPO. Equal wall clock, not equal steps, is the
+# needed to flatten. SAC and TD3 run at ≈ 400 steps/s on one core (README: 2 gradient
+# steps per vectorised step of 8 envs), so 30 min give them ≈ 0.7M steps, more than their
+# configs' 0.5M and 2× the 0.3M at which SAC from scratch had not learned (issue 5): the
+# budget is set by what the slow algorithms need, not by PPO. Equal wall clock, not equal steps, is the
 # comparison a user with one core cares about.
 #
 # Hyperparameters: each task's configs/train/<Task>.yaml section of the algorithm (PPO,
