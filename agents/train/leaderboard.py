@@ -305,7 +305,9 @@ def run_leaderboard(cfg: LeaderboardConfig, only: Sequence[str] | None = None, j
     """Train the selected rows (``only``: shell patterns on the row names), ``jobs`` at a
     time, each a ``ride-env train`` subprocess (one torch thread) logging to
     ``<out>/logs/<row>.log``; returns ``{row: outcome}`` (``skipped (done)``, ``skipped
-    (running)``, ``trained``, ``resumed``, ``failed (exit N)``)."""
+    (running)``, ``trained``, ``resumed``, ``failed (exit N)``). Ctrl-C reaches the rows
+    too: each writes a checkpoint (``ride-env train``'s own handling) before this returns,
+    and the next run resumes them."""
     if not isinstance(jobs, int) or isinstance(jobs, bool) or jobs < 1:
         raise ValueError(f"jobs={jobs!r} is not allowed; a whole number >= 1")
     root = Path(out) if out is not None else cfg.out
@@ -344,8 +346,13 @@ def run_leaderboard(cfg: LeaderboardConfig, only: Sequence[str] | None = None, j
         with open(logf, "a", encoding="utf-8") as fh:
             fh.write(f"$ {' '.join(cmd)}\n")
             fh.flush()
-            code = subprocess.run(cmd, stdout=fh, stderr=subprocess.STDOUT, env=env,
-                                  check=False).returncode
+            proc = subprocess.Popen(cmd, stdout=fh, stderr=subprocess.STDOUT, env=env)
+            try:
+                code = proc.wait()
+            except KeyboardInterrupt:
+                # the child got the Ctrl-C too: let it write its checkpoint and exit
+                proc.wait()
+                raise
         outcome = ("resumed" if resume else "trained") if code == 0 else f"failed (exit {code})"
         say(f"{r.name}: {outcome} in {time.perf_counter() - t0:.0f} s"
             + ("" if code == 0 else f"; see {logf}"))
