@@ -3,7 +3,9 @@
 :func:`plot_curves` draws, for one task × observation, the normalised score and the
 largest stroke exceedance against env steps and against wall clock, one colour per
 algorithm: the mean over seeds and the min–max band (seeds interpolated linearly on a
-common grid over the range all of them cover; a single seed is drawn as measured).
+common grid over the range all of them cover; a single seed is drawn as measured). The
+env-steps axis turns logarithmic when the algorithms' step counts differ by more than
+:data:`LOG_STEPS_RATIO` (an equal wall clock gives PPO ≈ 10× SAC's steps).
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from ride_env._io import atomic_write_bytes
 
 #: Points of the common grid of a mean curve.
 GRID_POINTS = 60
+#: The env-steps axis is logarithmic when the algorithms' last steps differ more than this.
+LOG_STEPS_RATIO = 5.0
 
 
 def seed_band(curves: Sequence[Mapping[str, Any]], x_key: str, y_key: str
@@ -78,6 +82,12 @@ def plot_curves(curves: Mapping[str, Sequence[Mapping[str, Any]]], path: str | P
                 if len(cs) > 1:
                     ax.fill_between(x, lo * scale, hi * scale, color=colour, alpha=0.2,
                                     linewidth=0)
+    ends = [max(c["steps"][-1] for c in cs) for cs in curves.values()]
+    if min(ends) > 0 and max(ends) / min(ends) > LOG_STEPS_RATIO:  # e.g. PPO against SAC
+        from matplotlib.ticker import NullFormatter
+
+        axes[1, 0].set_xscale("log")
+        axes[1, 0].xaxis.set_minor_formatter(NullFormatter())
     for col in range(2):
         axes[1, col].axhline(0.5, color="k", linestyle="--", linewidth=0.8,
                              label="stroke rule (0.5 %)")
