@@ -89,6 +89,7 @@ def test_budget_stops_the_run_and_a_resumed_run_counts_the_time_spent(tmp_path):
 
 
 def test_tqc_and_recurrent_ppo_train_validate_and_reload(tmp_path):
+    pytest.importorskip("sb3_contrib")
     from sb3_contrib import TQC, RecurrentPPO
 
     for algo, cls in (("tqc", TQC), ("recurrent_ppo", RecurrentPPO)):
@@ -106,6 +107,7 @@ def test_tqc_and_recurrent_ppo_train_validate_and_reload(tmp_path):
 
 
 def test_recurrent_validation_carries_the_lstm_state_like_sb3s_own_loop(tmp_path):
+    pytest.importorskip("sb3_contrib")
     from ride_env_agents.train.sb3 import RecurrentModelPolicy
 
     cfg = tiny("recurrent_ppo", env_kwargs={**TINY_ENV, "full_state": False})
