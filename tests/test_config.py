@@ -158,8 +158,12 @@ def test_configs_ship_in_the_wheel(built_wheel):
     for shipped in (root / "agents").glob("policies*/**/*"):  # sensors/<Task>/ included
         if shipped.is_file():
             assert f"ride_env_agents/{shipped.relative_to(root / 'agents').as_posix()}" in names
-    for cached in (root / "agents" / "oracle").iterdir():
-        assert f"ride_env_agents/oracle/{cached.name}" in names
+    # the ceilings: held-out (oracle/) and validation (oracle/validation/), every file of
+    # every subfolder (a folder is no wheel entry: only files are checked)
+    cached = [f for f in (root / "agents" / "oracle").rglob("*") if f.is_file()]
+    assert any(f.parent.name == "validation" for f in cached), "no validation ceiling"
+    for f in cached:
+        assert f"ride_env_agents/{f.relative_to(root / 'agents').as_posix()}" in names, f
     entry = next(n for n in names if n.endswith("entry_points.txt"))
     assert "ride_env_agents.commands.train:register" in zf.read(entry).decode()
 
