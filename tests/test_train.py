@@ -473,3 +473,33 @@ def test_validation_curves_report_the_normalised_score(tmp_path, monkeypatch):
                   cache_dir=tmp_path / "bad")
     with pytest.raises(ValueError, match="does not replay"):
         O.ceiling_reference(task, scen, tmp_path / "bad")
+
+
+def test_training_scores_against_the_shipped_validation_ceiling(tmp_path):
+    """The shipped ceiling of the 30 validation episodes (``agents/oracle/validation``,
+    ``compute_oracle.py --split validation``) is what a run with the shipped evaluation
+    (SeatDamper's physics, ``eval.episodes`` 30) scores against: ``score_reference`` names
+    it (not None) and the logged score is the per-episode score recomputed here from the
+    passive and oracle values ``compute_oracle.py`` stored in its JSON."""
+    from ride_env.envs import make_task, validation_scenarios
+    from ride_env_agents.evaluation import rollout
+    from ride_env_agents.oracle import validation_cache_dir
+    from ride_env_agents.policies import policy_spec
+
+    shipped = load_train_config(ROOT / "configs" / "train" / "SeatDamper.yaml")
+    assert shipped.eval.episodes == 30
+    cfg = tiny("ppo", timesteps=128, env_kwargs=shipped.env_kwargs,
+               eval={"freq_steps": 0, "episodes": shipped.eval.episodes})
+    out = T.train(cfg, tmp_path / "run", progress=False)
+    ev = json.loads((out / "evaluations.json").read_text())
+    npz = validation_cache_dir() / "SeatDamper.npz"
+    assert ev["score_reference"] == str(npz)
+    stored = json.loads(npz.with_suffix(".json").read_text())["replay"]
+    p, o = np.asarray(stored["passive"]), np.asarray(stored["oracle"])
+    assert p.shape == o.shape == (30,) and np.all(o < p)
+    task = cfg.make_task()
+    x = rollout(make_task(task), policy_spec(out), validation_scenarios(30, task)).metrics[
+        task.target_metric]
+    want = float(np.mean(100.0 * (p - x) / (p - o)))
+    (score,) = ev["metrics"]["score"]
+    assert np.isfinite(score) and score == pytest.approx(want, rel=1e-6, abs=1e-6)
