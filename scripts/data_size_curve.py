@@ -1,0 +1,112 @@
+"""The data-size curve of the sensor students (issue 25, part 3): validation quality of
+students fitted on more and more teacher episodes, from the runs' own ``meta.json``.
+
+Each run is a ``scripts/train_imitation.py`` output folder (its ``meta.json`` holds the
+number of teacher episodes, the command and the validation of every α tried: the change
+against each compared law, paired by episode, and the stroke exceedance). The figure shows
+per task the change against the fleet LQG (``--reference``) against the episodes, one line
+per α, the points beyond the selection limit hollow; the JSON beside it holds the numbers.
+
+Usage::
+
+    python scripts/data_size_curve.py --runs RUN [RUN ...] \\
+        --out docs/figures/teacher/data_size_sensors.png
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+
+def read_run(path: Path, reference: str) -> dict[str, Any]:
+    """The task, episodes and per-α validation (change vs ``reference`` in %, its 95 %
+    half-interval, worst exceedance) of one run folder."""
+    f = path / "meta.json"
+    if not f.is_file():
+        raise ValueError(f"{path}: no meta.json (not a train_imitation.py output folder)")
+    m = json.loads(f.read_text())
+    val = m.get("validation") or {}
+    rows = []
+    for a in val.get("alphas", []):
+        ch = a.get("changes", {}).get(reference)
+        if ch is None:
+            raise ValueError(f"{f}: α {a.get('alpha')} has no change against {reference!r} "
+                             f"(compared: {sorted(a.get('changes', {}))})")
+        alpha = a["alpha"]
+        rows.append({"alpha": alpha if isinstance(alpha, (int, float)) else list(alpha),
+                     "change_pct": 100.0 * ch["mean"], "ci_pct": 100.0 * ch["ci"],
+                     "max_exceedance": a["max_exceedance"]})
+    if not rows:
+        raise ValueError(f"{f}: no validation of any α")
+    task = m["command"].split("--task", 1)[1].split()[0]
+    return {"run": str(path), "task": task, "episodes": int(m["episodes"]),
+            "select_limit": float(val.get("select_limit", 0.004)), "alphas": rows,
+            "command": m["command"]}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", nargs="+", required=True, help="train_imitation.py output folders")
+    ap.add_argument("--reference", default="fleet_lqg_iso",
+                    help="the compared law the change is against (default fleet_lqg_iso)")
+    ap.add_argument("--out", required=True, help="the PNG; the JSON is written beside it")
+    args = ap.parse_args(argv)
+    out = Path(args.out)
+    if out.suffix != ".png":
+        ap.error(f"--out must be a .png file, got {args.out!r}")
+    runs = [read_run(Path(r), args.reference) for r in args.runs]
+    by_task: dict[str, list[dict[str, Any]]] = defaultdict(list)
+    for r in runs:
+        by_task[r["task"]].append(r)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(by_task), figsize=(5.5 * len(by_task), 4.2), squeeze=False)
+    for ax, (task, rs) in zip(axes[0], sorted(by_task.items()), strict=True):
+        rs.sort(key=lambda r: r["episodes"])
+        lines: dict[str, list[tuple[int, dict[str, Any]]]] = defaultdict(list)
+        for r in rs:
+            for a in r["alphas"]:
+                lines[json.dumps(a["alpha"])].append((r["episodes"], a))
+        for key, pts in sorted(lines.items()):
+            x = [p[0] for p in pts]
+            y = [p[1]["change_pct"] for p in pts]
+            e = [p[1]["ci_pct"] for p in pts]
+            ok = [p[1]["max_exceedance"] <= rs[0]["select_limit"] for p in pts]
+            line = ax.errorbar(x, y, yerr=e, capsize=3, label=f"α {json.loads(key)}")
+            c = line[0].get_color()
+            ax.scatter([xi for xi, k in zip(x, ok, strict=True) if not k],
+                       [yi for yi, k in zip(y, ok, strict=True) if not k],
+                       facecolors="white", edgecolors=c, zorder=3, s=40)
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_xticks(sorted({r["episodes"] for r in rs}))
+        ax.set_xticklabels([str(t) for t in sorted({r["episodes"] for r in rs})])
+        ax.set_xlabel("teacher episodes")
+        ax.set_ylabel(f"change vs {args.reference} (%, validation)")
+        lim = 100 * rs[0]["select_limit"]
+        ax.set_title(f"{task}: sensor students (hollow: beyond {lim:.1f} %)", fontsize=9)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    from ride_env._io import atomic_write_bytes, atomic_write_text
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=120)
+    plt.close(fig)
+    atomic_write_bytes(out, buf.getvalue())
+    atomic_write_text(out.with_suffix(".json"),
+                      json.dumps({"reference": args.reference, "runs": runs}, indent=1) + "\n")
+    print(f"wrote {out} and {out.with_suffix('.json')}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
