@@ -67,6 +67,7 @@ def main(argv: list[str] | None = None) -> int:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     fig, axes = plt.subplots(1, len(by_task), figsize=(5.5 * len(by_task), 4.2), squeeze=False)
     for ax, (task, rs) in zip(axes[0], sorted(by_task.items()), strict=True):
@@ -87,6 +88,7 @@ def main(argv: list[str] | None = None) -> int:
                        facecolors="white", edgecolors=c, zorder=3, s=40)
         ax.axhline(0.0, color="k", lw=0.8)
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xticks(sorted({r["episodes"] for r in rs}))
         ax.set_xticklabels([str(t) for t in sorted({r["episodes"] for r in rs})])
         ax.set_xlabel("teacher episodes")
