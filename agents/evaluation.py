@@ -54,6 +54,7 @@ Aggregates (:func:`summarize`): mean, sample standard deviation and the half-wid
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -85,6 +86,7 @@ __all__ = [
     "cell_scenarios",
     "cell_task",
     "damper_metrics",
+    "evaluate_rows",
     "normalised_score",
     "paired_change",
     "rollout",
@@ -426,6 +428,34 @@ def normalised_score(values: ArrayLike, passive: ArrayLike, oracle: ArrayLike,
     return {"mean": float(per.mean()), "ci": _t_half_width(per, confidence), "n": int(per.size),
             "of_means": float(100.0 * (p.mean() - x.mean()) / gap.mean()),
             "per_episode": per.tolist()}
+
+
+def evaluate_rows(task: RideTask, specs: Sequence[tuple[str, ControllerSpec]],
+                  scenarios: Sequence[tuple[int, Mapping[str, Any]]], *,
+                  progress: Callable[[str, float, float], None] | None = None
+                  ) -> tuple[dict[str, dict[str, Any]], dict[str, FloatArray]]:
+    """Roll out each named spec on the same episodes (paired): per name a row of the target
+    metric (``mean``, ``ci``), each damper's mean ``exceedance``, ``max_exceedance``,
+    ``within_rule`` (the stroke rule), ``per_episode`` and ``eval_s`` (wall clock), and the
+    per-episode target values (for :func:`paired_change`). ``progress(name, mean, s)`` is
+    called after each row."""
+    m = task.target_metric
+    rows: dict[str, dict[str, Any]] = {}
+    values: dict[str, FloatArray] = {}
+    for name, spec in specs:
+        t0 = time.perf_counter()
+        r = rollout(task, spec, scenarios)
+        s = summarize(r.metrics)
+        exc = {e: float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements}
+        values[name] = np.asarray(r.metrics[m], dtype=float)
+        rows[name] = {"mean": s[m]["mean"], "ci": s[m]["ci"], "exceedance": exc,
+                      "max_exceedance": max(exc.values()),
+                      "within_rule": max(exc.values()) <= STROKE_EXCEEDANCE_LIMIT,
+                      "per_episode": values[name].tolist(),
+                      "eval_s": time.perf_counter() - t0}
+        if progress is not None:
+            progress(name, s[m]["mean"], rows[name]["eval_s"])
+    return rows, values
 
 
 def within_stroke_limits(metrics: Mapping[str, ArrayLike], elements: Sequence[str],

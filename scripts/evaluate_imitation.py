@@ -13,14 +13,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
 from pathlib import Path
-
-import numpy as np
 
 from ride_env.envs import evaluation_scenarios, validation_scenarios
 from ride_env.envs.tasks import TASKS
-from ride_env_agents.evaluation import STROKE_EXCEEDANCE_LIMIT, paired_change, rollout, summarize
+from ride_env_agents.evaluation import evaluate_rows, paired_change
 from ride_env_agents.policies import policy_spec
 from ride_env_agents.tuning import load_tuned, make_spec
 
@@ -42,17 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     tuned = load_tuned().get(args.task, {}).get("controllers", {})
     specs = [(f, make_spec(f, tuned[f]["params"])) for f in args.compare.split(",") if f]
     specs += [(p, policy_spec(p)) for p in args.policy]
-    rows: dict[str, dict] = {}
-    values: dict[str, np.ndarray] = {}
-    for name, spec in specs:
-        t0 = time.perf_counter()
-        r = rollout(task, spec, scen)
-        s = summarize(r.metrics)
-        exc = {e: float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements}
-        values[name] = np.asarray(r.metrics[m])
-        rows[name] = {"mean": s[m]["mean"], "ci": s[m]["ci"], "exceedance": exc,
-                      "within_rule": max(exc.values()) <= STROKE_EXCEEDANCE_LIMIT,
-                      "eval_s": time.perf_counter() - t0}
+    rows, values = evaluate_rows(task, specs, scen)
     for name in args.policy:
         rows[name]["change"] = {f: paired_change(values[name], values[f])
                                 for f, _ in specs if f not in args.policy}

@@ -19,20 +19,15 @@ from __future__ import annotations
 import argparse
 import shlex
 import sys
-import time
 from pathlib import Path
-
-import numpy as np
 
 from ride_env._io import atomic_write_json
 from ride_env.envs.tasks import TASKS
 from ride_env_agents.evaluation import (
-    STROKE_EXCEEDANCE_LIMIT,
     cell_scenarios,
     cell_task,
+    evaluate_rows,
     paired_change,
-    rollout,
-    summarize,
     vehicle_passive_spec,
 )
 from ride_env_agents.policies import policy_spec
@@ -66,20 +61,9 @@ def main(argv: list[str] | None = None) -> int:
     specs += [(f, make_spec(f, tuned[f]["params"]))
               for f in ["passive_best", *args.compare.split(",")] if f]
     specs += [(p, policy_spec(p)) for p in args.policy]
-    rows: dict[str, dict] = {}
-    values: dict[str, np.ndarray] = {}
-    for name, spec in specs:
-        t0 = time.perf_counter()
-        r = rollout(task, spec, scen)
-        s = summarize(r.metrics)
-        exc = {e: float(np.mean(r.metrics[f"{e}_exceedance"])) for e in r.elements}
-        values[name] = np.asarray(r.metrics[m])
-        rows[name] = {"mean": s[m]["mean"], "ci": s[m]["ci"], "exceedance": exc,
-                      "max_exceedance": max(exc.values()),
-                      "within_rule": max(exc.values()) <= STROKE_EXCEEDANCE_LIMIT,
-                      "per_episode": values[name].tolist(),
-                      "eval_s": time.perf_counter() - t0}
-        print(f"{name}: {s[m]['mean']:.4f} ({time.perf_counter() - t0:.0f} s)", flush=True)
+    rows, values = evaluate_rows(
+        task, specs, scen,
+        progress=lambda name, mean, sec: print(f"{name}: {mean:.4f} ({sec:.0f} s)", flush=True))
     for name, row in rows.items():
         row["change"] = {f: paired_change(values[name], values[f]) for f in rows if f != name}
     where = (f"held-out set {args.held_out_set}" if args.roads == "held_out"

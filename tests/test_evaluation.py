@@ -343,3 +343,43 @@ def test_tune_baselines_script_writes_a_loadable_file(tmp_path):
     assert labels[:2] == ["passive", "passive_best"]
     with pytest.raises(ValueError, match="does not exist"):
         load_tuned(tmp_path / "missing.yaml")
+
+
+def test_evaluate_rows_are_the_rollouts_own_numbers(tmp_path):
+    """``evaluate_rows`` (the row loop of the evaluation scripts): each row's numbers are
+    those of a separate rollout of the same spec on the same episodes, and the script that
+    uses it pairs the changes on them."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from ride_env_agents.evaluation import evaluate_rows, paired_change
+
+    task = make_task("SeatDamper", episode_s=2.0, warmup_s=0.5)
+    scen = [(11, {"road": "iso_c", "speed_m_s": 25.0}), (12, {"road": "iso_b"})]
+    specs = [("passive", make_spec("passive")),
+             ("soft", make_spec("passive_best", {"c_N_s_per_m": [300.0]}))]
+    rows, values = evaluate_rows(task, specs, scen)
+    for name, spec in specs:
+        r = rollout(task, spec, scen)
+        np.testing.assert_array_equal(values[name], r.metrics["a_wz_m_s2"])
+        assert rows[name]["mean"] == pytest.approx(float(np.mean(r.metrics["a_wz_m_s2"])))
+        assert rows[name]["max_exceedance"] == pytest.approx(
+            float(np.mean(r.metrics["seat_exceedance"])))
+        assert rows[name]["within_rule"] == (float(np.mean(r.metrics["seat_exceedance"]))
+                                             <= 0.005)
+    # the script on the shipped sensor student: its changes are paired on its own rows
+    root = Path(__file__).resolve().parents[1]
+    out = tmp_path / "s.json"
+    p = subprocess.run([sys.executable, str(root / "scripts" / "evaluate_students.py"),
+                        "--task", "SeatDamper", "--policy",
+                        str(root / "agents" / "policies" / "sensors" / "SeatDamper"),
+                        "--compare", "fleet_lqg_iso", "--episodes", "2", "--out", str(out)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-2000:]
+    got = json.loads(out.read_text())
+    rows2 = got["rows"]
+    stud = next(k for k in rows2 if k.endswith("SeatDamper"))
+    ch = paired_change(rows2[stud]["per_episode"], rows2["fleet_lqg_iso"]["per_episode"])
+    assert rows2[stud]["change"]["fleet_lqg_iso"]["mean"] == pytest.approx(ch["mean"])
