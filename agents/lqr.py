@@ -22,10 +22,13 @@ The controller reads full-state observations (``full_state=True``).
 
 **Rigid joints** (issue 21): by default (``slow_state=True``) the gain's state block is
 restricted to the slow subspace of the model's penalty-spring joints, K → K P
-(:func:`ride_env_agents.iso_lqr.slow_projection`), as for the ISO LQRs: on the design
-vehicle the same law (the commanded forces differ at round-off), and on a vehicle whose
-stations differ (the fifth wheel slid) no phantom penalty-spring deflection, which made the
-unprojected law worse than passive. ``slow_state=False`` gives the original design.
+(:func:`ride_env_agents.iso_lqr.slow_projection`), as for the ISO LQRs. On the design
+vehicle the law is nearly the same (SeatDamper a_wz 0.55 % higher on validation episodes:
+the continuous design leans a little on the penalty-spring dynamics; AllDampers has no
+rigid joint and is unchanged); on a vehicle whose stations differ (the fifth wheel slid)
+it reads no phantom penalty-spring deflection, which made the unprojected law worse than
+passive (``docs/BENCHMARKS.md``, "the plain clipped LQR condensed too").
+``slow_state=False`` gives the original design.
 """
 
 from __future__ import annotations
