@@ -443,13 +443,14 @@ def loss(args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
-#: The changes ``frontier`` makes to the tuned ``fleet_lqg_iso`` parameters, one at a time.
+#: The changes ``frontier`` makes to the tuned ``fleet_lqg_iso`` parameters, one at a time
+#: (``q_stroke_factor``: every damper's tuned stroke weight times the factor).
 FRONTIER_CHANGES: tuple[dict[str, Any], ...] = (
     {},
     *({"usage_power": 4.0, "usage_gain": g} for g in (1e4, 2.5e4, 6e4)),
     *({"usage_power": 2.0, "usage_gain": g} for g in (250.0, 600.0)),
     *({"rho": r} for r in (3e-4, 5e-4)),
-    *({"q_stroke": [0.03], "usage_gain": g} for g in (2500.0, 5000.0)),
+    *({"q_stroke_factor": 0.6, "usage_gain": g} for g in (2500.0, 5000.0)),
     {"w_x": 0.5}, {"w_x": 0.0}, {"usage_tau_s": 3.0}, {"severity_tau_s": 4.0},
     {"q_stroke_gain": 0.05}, {"road_pole_hz": 0.05},
 )
@@ -469,7 +470,11 @@ def frontier(args: argparse.Namespace) -> dict[str, Any]:
     harsh = np.max([pm[f"{e}_exceedance"] for e in els], axis=0) > 0.0
     rows = []
     for change in FRONTIER_CHANGES:
-        m = rollout(task, make_spec("fleet_lqg_iso", {**tuned, **change}), scen).metrics
+        p = {**tuned, **change}
+        if "q_stroke_factor" in p:
+            p["q_stroke"] = (np.asarray(tuned["q_stroke"], float)
+                             * p.pop("q_stroke_factor")).tolist()
+        m = rollout(task, make_spec("fleet_lqg_iso", p), scen).metrics
         r = m[task.target_metric] / ref
         e = np.max([m[f"{d}_exceedance"] for d in els], axis=0)
         row = {"change": change, "ratio_to_passive": float(np.mean(r)),
