@@ -563,7 +563,7 @@ def _parse_dataclass(cls: type, raw: Any, path: str) -> Any:
     names = _field_names(cls)
     for key in raw:
         if key not in names:
-            raise ConfigError(f"{_join(path, str(key)[:MAX_KEY_CHARS])}: unknown key; "
+            raise ConfigError(f"{_join(path, _key_text(key))}: unknown key; "
                               f"allowed under {_fmt_path(path)}: {_allowed(names)}."
                               + _did_you_mean(str(key), names))
     hints = get_type_hints(cls)
@@ -576,6 +576,14 @@ def _parse_dataclass(cls: type, raw: Any, path: str) -> Any:
             raise ConfigError(f"{sub}: missing required key")
         kwargs[f.name] = _parse_value(hints[f.name], raw[f.name], sub, f.metadata)
     return cls(**kwargs)
+
+
+def _key_text(key: Any) -> str:
+    """A mapping key as an error message shows it: as it is when it is a plain printable
+    name, else its repr (a key such as ``"\\n"`` or ``" "`` must not break the one-line
+    message or vanish), cut to :data:`MAX_KEY_CHARS`."""
+    k = str(key)[:MAX_KEY_CHARS]
+    return k if k and k.isprintable() and k.strip() == k else repr(k)
 
 
 def _join(path: str, key: str) -> str:

@@ -65,6 +65,17 @@ def test_unknown_key_names_path_and_close_match(tmp_path, raw_nominal):
         load_config(_write(tmp_path, raw_nominal))
 
 
+@pytest.mark.parametrize("key", ["\n", " ", "a\tb", ""])
+def test_unknown_unprintable_key_is_shown_quoted_on_one_line(tmp_path, raw_nominal, key):
+    """A key that is blank or holds a control character is shown as its repr: the message
+    stays on one line and names it (found by tests/test_properties.py's fuzzing)."""
+    raw_nominal["mass"][key] = 1.0
+    with pytest.raises(ConfigError) as info:
+        load_config(_write(tmp_path, raw_nominal))
+    msg = str(info.value)
+    assert "\n" not in msg and msg.startswith(f"mass.{key!r}: unknown key")
+
+
 def test_wrong_type(tmp_path, raw_nominal):
     raw_nominal["options"]["seat_suspension"] = "yes"
     with pytest.raises(ConfigError, match=r"options\.seat_suspension: expected true or false"):

@@ -13,7 +13,7 @@ import string
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from ride_env.config import (
@@ -131,6 +131,7 @@ _PATHS = _paths(_nominal_raw())
 @FAST
 @given(st.lists(st.tuples(st.sampled_from(_PATHS), _values), min_size=1, max_size=3),
        st.lists(st.tuples(st.text(max_size=12), _values), max_size=2))
+@example(changes=[("name", None)], extra=[("\n", None)])  # an unknown key "\n": one line
 def test_mutated_configs_load_or_give_a_clear_error(changes, extra):
     raw = _nominal_raw()
     for path, value in changes:
