@@ -467,7 +467,8 @@ def frontier(args: argparse.Namespace) -> dict[str, Any]:
     tuned = dict(load_tuned()[args.task]["controllers"]["fleet_lqg_iso"]["params"])
     els = [d.element for d in task.dampers]
     # the episodes on which passive itself leaves the usable stroke (the harsh ones)
-    harsh = np.max([pm[f"{e}_exceedance"] for e in els], axis=0) > 0.0
+    passive_exc = np.max([pm[f"{e}_exceedance"] for e in els], axis=0)
+    harsh = passive_exc > 0.0
     rows = []
     for change in FRONTIER_CHANGES:
         p = {**tuned, **change}
@@ -483,8 +484,7 @@ def frontier(args: argparse.Namespace) -> dict[str, Any]:
                "ratio_harsh": float(np.mean(r[harsh])) if harsh.any() else None,
                "ratio_other": float(np.mean(r[~harsh])) if (~harsh).any() else None,
                "exceedance_share_harsh": float(e[harsh].sum() / len(e)),
-               "passive_exceedance_harsh": [float(x) for x in np.max(
-                   [pm[f"{d}_exceedance"] for d in els], axis=0)[harsh]],
+               "passive_exceedance_harsh": [float(x) for x in passive_exc[harsh]],
                "exceedance_harsh": [float(x) for x in e[harsh]]}
         rows.append(row)
         print(f"{row['ratio_to_passive']:.4f} at {100 * row['exceedance']:.2f} % {change}",
