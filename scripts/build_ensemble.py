@@ -20,9 +20,23 @@ Two kinds (``--kind``):
   the controller study (issue 21): round 1's 8 calibrated parameters and round 1's targets
   (the point values, the gross weight): benchmark_v1 was calibrated to those only.
 
+Two acceptance sets (``--acceptance``, for ``--kind nominal``):
+
+* ``strict`` (default): every target the base meets (above);
+* ``cv``: only what the model predicts: the targets that the leave-one-target-out
+  cross-validation (``docs/figures/reconstruction/cv_round3.json``, read here) says hold
+  unfitted, the four point values within the tests' tolerance *plus the model's own
+  error* (the modal truncation: the nominal's values with the most frame bending modes
+  studied against one, ``docs/figures/reconstruction/frame_modes.json``), and the physical
+  checks the base meets (tractor beaming below its input, one seat mode, gross weight).
+  The targets that hold only when fitted are reported per member (a band and the number
+  of members meeting each, under ``targets.reported_not_required``), not required.
+
 Usage::
 
     python scripts/build_ensemble.py --kind nominal --name nominal_r3 --n 32 --seed 2026
+    python scripts/build_ensemble.py --kind nominal --name nominal_r3_cv --n 32 --seed 2026 \\
+        --scale 0.5 --acceptance cv
     python scripts/build_ensemble.py --kind benchmark --name benchmark_v1 --n 32 --seed 2026
 
 Cheap screen first (points, trends without the two fifth-wheel surfaces, modes), then the
