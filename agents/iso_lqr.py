@@ -194,7 +194,8 @@ def iso_lqr_design(model: VehicleModel, elements: tuple[str, ...], c_max_N_s_per
                    w_x: float = 1.0, q_stroke: ArrayLike = 0.0,
                    stroke_factors: ArrayLike | None = None,
                    road_pole_hz: float = 0.05, preview_steps: int = 0,
-                   slow_state: bool = False) -> FloatArray:
+                   slow_state: bool = False, problems: list[dict[str, Any]] | None = None
+                   ) -> FloatArray:
     """Gains K (n_config, [n_f,] n_act, n_s) of the lifted ISO-weighted LQR (module docstring):
     v = −K s with s = [x, u, z_Wk, z_Wd] and v the extra damper forces (N).
 
@@ -207,6 +208,11 @@ def iso_lqr_design(model: VehicleModel, elements: tuple[str, ...], c_max_N_s_per
     between points the road is linear in time, beyond the last one Gauss–Markov.
     ``q_stroke`` is one stroke weight for every damper or one per damper;
     ``stroke_factors`` (n_f,), if given, multiplies them: one gain per factor (axis 1).
+    If ``problems`` is a list, the lifted problem of every config and factor is appended
+    to it (``problems[b * n_f + f]``): the scaled one-step model ``A``, ``B``, weights
+    ``Q``, ``N``, ``R``, Riccati solution ``P`` and gain ``K`` (ṽ = −K s̃), the scalings
+    ``T`` (s = T s̃) and ``f_ref`` (v = f_ref ṽ, N) and the damper directions ``g``
+    (n_act, n_dof): what a receding-horizon law on the same cost needs.
     Raises ValueError for bad weights or when the Riccati equation has no stabilising
     solution.
     """
@@ -348,6 +354,9 @@ def iso_lqr_design(model: VehicleModel, elements: tuple[str, ...], c_max_N_s_per
                                  f"{(q * qv).tolist()!r} is not stabilising (spectral radius "
                                  f"{rad:.6f})")
             per_q.append(K * f_ref[:, None] / T[None, :])  # v = f_ref ṽ (N), s = T s̃
+            if problems is not None:
+                problems.append({"A": A, "B": Bm, "Q": Q, "N": N, "R": R, "P": P, "K": K,
+                                 "T": T, "f_ref": f_ref, "g": g[b]})
         gains.append(np.stack(per_q))
     out = np.stack(gains)  # (n_config, n_f, m, n_s)
     if slow_state:

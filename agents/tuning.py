@@ -48,6 +48,7 @@ from ride_env_agents.evaluation import (
 from ride_env_agents.iso_lqr import AdaptiveISOLQR, ClippedISOLQR, PreviewISOLQR
 from ride_env_agents.lqg import LQGISO, AdaptiveLQGISO, FleetLQGISO
 from ride_env_agents.lqr import ClippedLQR
+from ride_env_agents.receding import RecedingLQGISO
 
 __all__ = ["FAMILIES", "FLEET_FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "SENSOR_FAMILIES",
            "TUNING_EXCEEDANCE_LIMIT",
@@ -58,14 +59,15 @@ __all__ = ["FAMILIES", "FLEET_FAMILIES", "PREVIEW_FAMILIES", "SEARCH_SPACES", "S
 FAMILIES = ("passive_best", "skyhook_on_off", "skyhook_continuous", "groundhook", "hybrid",
             "add", "mixed_sh_add", "clipped_lqr", "clipped_iso_lqr", "adaptive_iso_lqr",
             "preview_iso_lqr", "fleet_iso_lqr", "skyhook_sensor", "lqg_iso", "adaptive_lqg_iso",
-            "fleet_lqg_iso")
+            "fleet_lqg_iso", "receding_lqg_iso")
 #: Families tuned on the training fleet (issue 21): the benchmark runs them only where a
 #: task has a tuned entry (never with defaults tuned for nobody).
 FLEET_FAMILIES = ("fleet_iso_lqr", "skyhook_sensor", "lqg_iso", "adaptive_lqg_iso",
-                  "fleet_lqg_iso")
+                  "fleet_lqg_iso", "receding_lqg_iso")
 #: Families that read the sensor observation (``full_state=False``): the benchmark's
 #: sensors cells run them (issue 21).
-SENSOR_FAMILIES = ("skyhook_sensor", "lqg_iso", "adaptive_lqg_iso", "fleet_lqg_iso")
+SENSOR_FAMILIES = ("skyhook_sensor", "lqg_iso", "adaptive_lqg_iso", "fleet_lqg_iso",
+                   "receding_lqg_iso")
 #: Families that need the road preview sensor (only the preview tasks have them).
 PREVIEW_FAMILIES = ("preview_iso_lqr",)
 
@@ -73,7 +75,7 @@ _CLASS = {**CONTROLLERS, "passive_best": CONTROLLERS["passive"], "clipped_lqr": 
           "clipped_iso_lqr": ClippedISOLQR, "adaptive_iso_lqr": AdaptiveISOLQR,
           "preview_iso_lqr": PreviewISOLQR, "skyhook_sensor": SkyhookSensor, "lqg_iso": LQGISO,
           "adaptive_lqg_iso": AdaptiveLQGISO, "fleet_lqg_iso": FleetLQGISO,
-          "fleet_iso_lqr": AdaptiveISOLQR}
+          "fleet_iso_lqr": AdaptiveISOLQR, "receding_lqg_iso": RecedingLQGISO}
 
 _FULL_STATE = {"passive_best": False}
 
@@ -126,6 +128,8 @@ SEARCH_SPACES: dict[str, dict[str, tuple[str, Any]]] = {
                       "usage_gain": ("scalar", [5.0, 10.0, 20.0, 40.0])},
 }
 SEARCH_SPACES["fleet_iso_lqr"] = SEARCH_SPACES["adaptive_iso_lqr"]
+SEARCH_SPACES["receding_lqg_iso"] = {**SEARCH_SPACES["fleet_lqg_iso"],
+                                     "horizon_steps": ("scalar", [4, 6, 8, 10, 12])}
 
 #: Starting points that differ from the grid's middle: family -> parameter -> value (a
 #: per-damper value is repeated for every damper).
@@ -142,6 +146,7 @@ _START: dict[str, dict[str, float]] = {
                       "model_noise_m_s": 3e-3, "usage_gain": 20.0},
 }
 _START["fleet_iso_lqr"] = _START["adaptive_iso_lqr"]
+_START["receding_lqg_iso"] = {**_START["fleet_lqg_iso"], "horizon_steps": 8}
 
 #: A coarse joint grid evaluated before the coordinate descent, whose best point is the
 #: descent's start: family -> parameter -> values (per-damper values repeated for every

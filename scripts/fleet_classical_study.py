@@ -86,9 +86,10 @@ def _rows(task_name: str) -> dict[str, tuple[str, ControllerSpec]]:
     if "fleet_iso_lqr" in tuned:
         rows["adaptive ISO LQR, full state (condensed, fleet-tuned)"] = ("full_state", make_spec(
             "fleet_iso_lqr", tuned["fleet_iso_lqr"]["params"]))
-    for fam in ("skyhook_sensor", "lqg_iso", "adaptive_lqg_iso", "fleet_lqg_iso"):
+    for fam in ("skyhook_sensor", "lqg_iso", "adaptive_lqg_iso", "fleet_lqg_iso",
+                "receding_lqg_iso"):
         params = tuned.get(fam, {}).get("params")
-        if fam == "fleet_lqg_iso" and params is None:
+        if fam in ("fleet_lqg_iso", "receding_lqg_iso") and params is None:
             continue
         rows[f"{fam}, sensors" + ("" if params else " (defaults)")] = (
             "sensors", make_spec(fam, params))
@@ -212,6 +213,18 @@ def _grid_candidates(family: str, task_name: str) -> tuple[dict[str, Any], list[
         coords = [("rate_source", ["measured"]), ("design_vehicle", ["nominal"]),
                   ("model_noise_m_s", [1e-2]), ("noise_floor", [0.02]),
                   ("rate_pole_hz", [2.0, 10.0]), ("usage_tau_s", [1.0, 4.0])]
+        return start, grid, coords
+    if family == "receding_lqg_iso":
+        # the receding-horizon LQG (ride_env_agents.receding): the tuned fleet LQG's
+        # estimate and schedules; planning under the constraint spends less stroke at the
+        # same weights, so the joint grid lowers the stroke weight and moves the schedule
+        start = {**tuned["fleet_lqg_iso"]["params"], "horizon_steps": 8}
+        q0 = np.asarray(start["q_stroke"], float)
+        g0 = float(start["usage_gain"])
+        grid = [{**start, "q_stroke": (q0 * f).tolist(), "usage_gain": g0 * gf}
+                for f in (0.4, 0.5, 0.6) for gf in (1.0, 1.3, 1.6)]
+        coords = [("horizon_steps", [6, 10]), ("rho", [start["rho"] * 3]),
+                  ("usage_power", [2.0])]
         return start, grid, coords
     if family == "fleet_iso_lqr":
         # the full-state adaptive ISO LQR's stroke weights on the training fleet
