@@ -14,6 +14,8 @@ generated_by:
 - 'python scripts/fleet_classical_study.py tune ... then record (issue 21: the fleet-tuned families SeatDamper/fleet_iso_lqr,
   SeatDamper/fleet_lqg_iso, AllDampers/fleet_iso_lqr, AllDampers/fleet_lqg_iso on training vehicles and
   validation roads)'
+- 'python scripts/fleet_classical_study.py tune ... then record (issue 21: the fleet-tuned families SeatDamper/receding_lqg_iso
+  on training vehicles and validation roads)'
 date: '2026-12-15'
 method: coordinate descent on validation roads (agents/tuning.py); objective = mean ratio of the task's
   target metric to passive
@@ -599,6 +601,158 @@ tasks:
           - 500119
           ratio_to_passive: 0.6609904598541707
           exceedance: 0.0037775
+      receding_lqg_iso:
+        params:
+          rho: 0.001
+          q_stroke:
+          - 0.020000000000000004
+          w_x: 1.0
+          road_pole_hz: 0.02
+          q_stroke_gain: 0.1
+          model_noise_m_s: 0.003
+          usage_gain: 4000.0
+          usage_power: 3.0
+          noise_floor: 0.02
+          rate_pole_hz: 2.0
+          horizon_steps: 8
+        objective: 0.6544211943379646
+        ratio_to_passive: 0.6544211943379646
+        exceedance: 0.003941666666666666
+        exceedance_limit: 0.004
+        evaluations: 14
+        tuned_on:
+          vehicles: fleet_train
+          roads: validation
+          seeds:
+          - 500000
+          - 500001
+          - 500002
+          - 500003
+          - 500004
+          - 500005
+          - 500006
+          - 500007
+          - 500008
+          - 500009
+          - 500010
+          - 500011
+          - 500012
+          - 500013
+          - 500014
+          - 500015
+          - 500016
+          - 500017
+          - 500018
+          - 500019
+          - 500020
+          - 500021
+          - 500022
+          - 500023
+          - 500024
+          - 500025
+          - 500026
+          - 500027
+          - 500028
+          - 500029
+          - 500030
+          - 500031
+          - 500032
+          - 500033
+          - 500034
+          - 500035
+          - 500036
+          - 500037
+          - 500038
+          - 500039
+          - 500040
+          - 500041
+          - 500042
+          - 500043
+          - 500044
+          - 500045
+          - 500046
+          - 500047
+          - 500048
+          - 500049
+          - 500050
+          - 500051
+          - 500052
+          - 500053
+          - 500054
+          - 500055
+          - 500056
+          - 500057
+          - 500058
+          - 500059
+          sensor_noise: datasheet (ride_env_agents.evaluation.SENSORS)
+          commands:
+          - python scripts/fleet_classical_study.py tune --task SeatDamper --family receding_lqg_iso --episodes
+            60
+        validation_check:
+          fleet: fleet_validation
+          seeds:
+          - 500060
+          - 500061
+          - 500062
+          - 500063
+          - 500064
+          - 500065
+          - 500066
+          - 500067
+          - 500068
+          - 500069
+          - 500070
+          - 500071
+          - 500072
+          - 500073
+          - 500074
+          - 500075
+          - 500076
+          - 500077
+          - 500078
+          - 500079
+          - 500080
+          - 500081
+          - 500082
+          - 500083
+          - 500084
+          - 500085
+          - 500086
+          - 500087
+          - 500088
+          - 500089
+          - 500090
+          - 500091
+          - 500092
+          - 500093
+          - 500094
+          - 500095
+          - 500096
+          - 500097
+          - 500098
+          - 500099
+          - 500100
+          - 500101
+          - 500102
+          - 500103
+          - 500104
+          - 500105
+          - 500106
+          - 500107
+          - 500108
+          - 500109
+          - 500110
+          - 500111
+          - 500112
+          - 500113
+          - 500114
+          - 500115
+          - 500116
+          - 500117
+          - 500118
+          - 500119
+          ratio_to_passive: 0.647058711950849
+          exceedance: 0.004874999999999999
     wall_clock_s: 625.4
   CabDampers:
     target_metric: a_v_m_s2
