@@ -124,8 +124,9 @@ from ride_env_agents.iso_lqr import (
     set_iso_weights,
 )
 
-__all__ = ["DESIGN_VEHICLES", "LQGISO", "RATE_SOURCES", "AdaptiveLQGISO", "FleetLQGISO",
-           "SensorModel", "design_core", "fleet_centre", "kalman_gain", "sensor_model"]
+__all__ = ["DESIGN_VEHICLES", "FILTER_STARTS", "LQGISO", "RATE_SOURCES", "START_STEPS",
+           "AdaptiveLQGISO", "FleetLQGISO", "SensorModel", "design_core", "fleet_centre",
+           "kalman_gain", "process_noise", "sensor_model", "start_gains"]
 
 FloatArray = NDArray[np.float64]
 
@@ -339,6 +340,44 @@ def kalman_gain(A: FloatArray, C: FloatArray, Qn: FloatArray, Rn: FloatArray,
     return P, M
 
 
+#: How the filter starts an episode (:class:`LQGISO`, ``filter_start``).
+FILTER_STARTS = ("steady", "stationary")
+#: Control steps of time-varying gains after a ``stationary`` start (4 s at 100 Hz; by
+#: then they are within 1e-4 of the steady state, ``tests/test_lqg.py``).
+START_STEPS = 400
+
+
+def process_noise(sm: SensorModel, model_noise_m_s: float) -> FloatArray:
+    """The filter's process-noise covariance (n_e, n_e): the road-rate noise through G,
+    plus white accelerations of ``model_noise_m_s`` (per control step) on every velocity
+    state, its allowance for model error."""
+    Qn = sm.G @ np.diag(sm.Qw) @ sm.G.T
+    nq = sm.T.shape[1]
+    Qn[nq:sm.n_x, nq:sm.n_x] += np.eye(nq) * model_noise_m_s**2
+    return Qn
+
+
+def start_gains(sm: SensorModel, Qn: FloatArray, Rn: FloatArray,
+                steps: int = START_STEPS) -> FloatArray:
+    """The time-varying Kalman correction gains (steps, n_e, n_y) of a filter that starts
+    from a zero estimate with the model's stationary state covariance P₀ (P₀ = A P₀ Aᵀ +
+    Qn, ``scipy.linalg.solve_discrete_lyapunov``; the prior of a vehicle already driving
+    on the road): M_k = P_k Cᵀ (C P_k Cᵀ + Rn)⁻¹, P_{k+1} = A (I − M_k C) P_k Aᵀ + Qn."""
+    t = sm.scale
+    At = sm.A * (t[None, :] / t[:, None])
+    Qt = 0.5 * (Qn + Qn.T) / np.outer(t, t)
+    P = linalg.solve_discrete_lyapunov(At, Qt) * np.outer(t, t)
+    C = sm.C
+    out = np.empty((int(steps), sm.n_e, C.shape[0]))
+    for k in range(int(steps)):
+        M = np.linalg.solve(C @ P @ C.T + Rn, C @ P).T
+        out[k] = M
+        Pc = P - M @ (C @ P)
+        P = sm.A @ Pc @ sm.A.T + Qn
+        P = 0.5 * (P + P.T)
+    return out
+
+
 def _sensor_rows(core: RideBatch) -> tuple[list[int], list[str]]:
     """Observation indices and model output names of the sensors the filter reads."""
     idx, outs = [], []
@@ -437,6 +476,11 @@ class LQGISO(ClassicalController):
             (:data:`DESIGN_VEHICLES`).
         end_stop_horizon_s: prediction horizon of the end-stop control (s, >= 0; 0: the
             measured stroke itself).
+        filter_start: how the filter starts an episode (:data:`FILTER_STARTS`): ``steady``
+            (a zero estimate corrected with the steady-state gain from the first step) or
+            ``stationary`` (a zero estimate whose error covariance is the model's own
+            stationary state covariance, corrected with the time-varying Kalman gains of
+            that start until they reach the steady state).
     """
 
     name: ClassVar[str] = "lqg_iso"
@@ -451,7 +495,8 @@ class LQGISO(ClassicalController):
                  model_noise_m_s: float = 3e-3, design_speed_m_s: float | None = None,
                  end_stop: float = 0.0, rate_source: str = "measured",
                  usage_gain: float = 0.0, usage_tau_s: float = 2.0, usage_power: float = 1.0,
-                 design_vehicle: str = "nominal", end_stop_horizon_s: float = 0.0) -> None:
+                 design_vehicle: str = "nominal", end_stop_horizon_s: float = 0.0,
+                 filter_start: str = "steady") -> None:
         task = core.task
         if task.observation_version < 1 or task.full_state:
             raise ValueError(f"{type(self).__name__} reads the version-1 sensor observation: "
@@ -471,6 +516,10 @@ class LQGISO(ClassicalController):
         if self.usage_gain > 0 and self._factors is None:  # scheduled on the usage alone
             self._factors = np.geomspace(1.0, 1e3, self._Q_GRID)
             self.adaptive = True
+        if filter_start not in FILTER_STARTS:
+            raise ValueError(f"filter_start must be one of {', '.join(FILTER_STARTS)}, got "
+                             f"{filter_start!r}")
+        self.filter_start = str(filter_start)
         if design_vehicle not in DESIGN_VEHICLES:
             raise ValueError(f"design_vehicle must be one of {', '.join(DESIGN_VEHICLES)}, "
                              f"got {design_vehicle!r}")
@@ -527,10 +576,7 @@ class LQGISO(ClassicalController):
                                road=self.road, rate_pole_hz=self.rate_pole_hz)
             Ps, Ms = [], []
             for sm in sms:
-                Qn = sm.G @ np.diag(sm.Qw) @ sm.G.T
-                # model error: white accelerations on every velocity state
-                nq = sm.T.shape[1]
-                Qn[nq:sm.n_x, nq:sm.n_x] += np.eye(nq) * self.model_noise_m_s**2
+                Qn = process_noise(sm, self.model_noise_m_s)
                 P, M = kalman_gain(sm.A, sm.C, Qn, np.diag(sigma**2), scale=sm.scale)
                 Ps.append(P)
                 Ms.append(M)
@@ -542,6 +588,13 @@ class LQGISO(ClassicalController):
         self.models, self.prior_cov, self.kalman = _design_cached(
             ("filter", mkey, self.design_speed_m_s, self.road, self.rate_pole_hz,
              sigma.tobytes(), self.model_noise_m_s), build_filter)
+        self._M_start: FloatArray | None = None
+        if self.filter_start == "stationary":
+            self._M_start = _design_cached(
+                ("filter_start", mkey, self.design_speed_m_s, self.road, self.rate_pole_hz,
+                 sigma.tobytes(), self.model_noise_m_s),
+                lambda: np.stack([start_gains(sm, process_noise(sm, self.model_noise_m_s),
+                                              np.diag(sigma**2)) for sm in self.models]))
         self._i_r1 = self.models[0].i_r.start
         # the ISO LQR's gain on the estimator's state: K S (per config [and factor])
         smap = np.stack([sm.state_map() for sm in self.models])
@@ -562,6 +615,7 @@ class LQGISO(ClassicalController):
         self._rate_prev: FloatArray | None = None
         self._fresh: NDArray[np.bool_] | None = None
         self._var: FloatArray | None = None
+        self._age = np.zeros(0, dtype=np.intp)  # control steps since each member's start
 
     def reset(self, mask: ArrayLike | None = None) -> None:
         if mask is None or self._xhat is None:
@@ -572,6 +626,7 @@ class LQGISO(ClassicalController):
         m = np.asarray(mask, dtype=bool).reshape(-1)
         assert self._fresh is not None and self._var is not None and self._use is not None
         self._fresh[m] = True
+        self._age[m] = 0
         self._var[m] = np.nan
         self._use[m] = np.nan
 
@@ -581,6 +636,7 @@ class LQGISO(ClassicalController):
             self._c_prev = np.zeros((n, self.n_act))
             self._rate_prev = np.zeros((n, self.n_act))
             self._fresh = np.ones(n, dtype=bool)
+            self._age = np.zeros(n, dtype=np.intp)
             self._var = np.full(n, np.nan)
             self._use = np.full(n, np.nan)
 
@@ -617,7 +673,14 @@ class LQGISO(ClassicalController):
         v_now[fresh] = 0.0
         innov = y - np.einsum("nij,nj->ni", self._C[ci], xp) - np.einsum(
             "nij,nj->ni", self._D[ci], v_now)
-        self._xhat = xp + np.einsum("nij,nj->ni", self._M[ci], innov)
+        M = self._M[ci]
+        if self._M_start is not None:  # the time-varying gains of the stationary start
+            early = self._age < self._M_start.shape[1]
+            if early.any():
+                M = M.copy()
+                M[early] = self._M_start[ci[early], self._age[early]]
+        self._age = self._age + 1
+        self._xhat = xp + np.einsum("nij,nj->ni", M, innov)
         if self.rate_source == "estimate":  # the filtered stroke rate (m/s)
             rate = np.einsum("naj,nj->na", c_rate, self._xhat)
         self._ci = ci
@@ -689,6 +752,8 @@ class LQGISO(ClassicalController):
             p["design_vehicle"] = self.design_vehicle
         if self.end_stop_horizon_s > 0:
             p["end_stop_horizon_s"] = self.end_stop_horizon_s
+        if self.filter_start != "steady":
+            p["filter_start"] = self.filter_start
         if self.adaptive:
             p.update(q_stroke_gain=self.q_stroke_gain, severity_tau_s=self.severity_tau_s)
         return p
@@ -707,7 +772,8 @@ class AdaptiveLQGISO(LQGISO):
                  model_noise_m_s: float = 3e-3, design_speed_m_s: float | None = None,
                  end_stop: float = 0.0, rate_source: str = "measured",
                  usage_gain: float = 0.0, usage_tau_s: float = 2.0, usage_power: float = 1.0,
-                 design_vehicle: str = "nominal", end_stop_horizon_s: float = 0.0) -> None:
+                 design_vehicle: str = "nominal", end_stop_horizon_s: float = 0.0,
+                 filter_start: str = "steady") -> None:
         if not (np.isfinite(q_stroke_gain) and q_stroke_gain > 0):
             raise ValueError(f"q_stroke_gain must be finite and > 0 for the adaptive law "
                              f"(0 is lqg_iso), got {q_stroke_gain!r}")
@@ -717,7 +783,8 @@ class AdaptiveLQGISO(LQGISO):
                          model_noise_m_s=model_noise_m_s, design_speed_m_s=design_speed_m_s,
                          end_stop=end_stop, rate_source=rate_source, usage_gain=usage_gain,
                          usage_tau_s=usage_tau_s, usage_power=usage_power,
-                         design_vehicle=design_vehicle, end_stop_horizon_s=end_stop_horizon_s)
+                         design_vehicle=design_vehicle, end_stop_horizon_s=end_stop_horizon_s,
+                         filter_start=filter_start)
 
 
 
@@ -738,12 +805,13 @@ class FleetLQGISO(AdaptiveLQGISO):
                  model_noise_m_s: float = 3e-3, design_speed_m_s: float | None = None,
                  end_stop: float = 0.0, rate_source: str = "estimate",
                  usage_gain: float = 1500.0, usage_tau_s: float = 2.0, usage_power: float = 3.0,
-                 design_vehicle: str = "fleet_train_mean", end_stop_horizon_s: float = 0.0
-                 ) -> None:
+                 design_vehicle: str = "fleet_train_mean", end_stop_horizon_s: float = 0.0,
+                 filter_start: str = "steady") -> None:
         super().__init__(core, rho=rho, w_x=w_x, q_stroke=q_stroke, road_pole_hz=road_pole_hz,
                          q_stroke_gain=q_stroke_gain, severity_tau_s=severity_tau_s, road=road,
                          rate_pole_hz=rate_pole_hz, noise_floor=noise_floor,
                          model_noise_m_s=model_noise_m_s, design_speed_m_s=design_speed_m_s,
                          end_stop=end_stop, rate_source=rate_source, usage_gain=usage_gain,
                          usage_tau_s=usage_tau_s, usage_power=usage_power,
-                         design_vehicle=design_vehicle, end_stop_horizon_s=end_stop_horizon_s)
+                         design_vehicle=design_vehicle, end_stop_horizon_s=end_stop_horizon_s,
+                         filter_start=filter_start)

@@ -221,10 +221,13 @@ def _grid_candidates(family: str, task_name: str) -> tuple[dict[str, Any], list[
         start = {**tuned["fleet_lqg_iso"]["params"], "horizon_steps": 8}
         q0 = np.asarray(start["q_stroke"], float)
         g0 = float(start["usage_gain"])
-        grid = [{**start, "q_stroke": (q0 * f).tolist(), "usage_gain": g0 * gf}
-                for f in (0.4, 0.5, 0.6) for gf in (1.0, 1.3, 1.6)]
-        coords = [("horizon_steps", [6, 10]), ("rho", [start["rho"] * 3]),
-                  ("usage_power", [2.0])]
+        # (the filter's model-error allowance interacts with the lower stroke weight: a
+        # first pass without it in the grid ended at 0.6544 at 0.39 %)
+        grid = [{**start, "q_stroke": (q0 * f).tolist(), "usage_gain": g0 * gf,
+                 "model_noise_m_s": mn}
+                for f in (0.32, 0.4, 0.5) for gf in (1.6, 1.76) for mn in (3e-3, 1e-2)]
+        coords = [("model_noise_m_s", [7e-3, 1.4e-2]), ("horizon_steps", [6, 10]),
+                  ("usage_gain", [g0 * 1.5, g0 * 1.9])]
         return start, grid, coords
     if family == "fleet_iso_lqr":
         # the full-state adaptive ISO LQR's stroke weights on the training fleet

@@ -266,3 +266,64 @@ def test_fleet_centre_is_a_training_vehicle_inside_the_fleet():
     d1, d2 = design_core(core, "fleet_train_mean"), design_core(held, "fleet_train_mean")
     assert d1 is d2  # cached: one design vehicle, not the simulated one
     assert not np.allclose(d1.model.M, core.model.M)
+
+
+def test_stationary_start_gains(seat_sensor_model):
+    """The time-varying gains of the stationary start: P₀ solves the Lyapunov equation of
+    the filter's model, the first gain is P₀'s Kalman gain, and the sequence reaches the
+    steady-state gain of :func:`kalman_gain` (the same Riccati equation, solved apart)."""
+    from scipy import linalg
+
+    from ride_env_agents.lqg import START_STEPS, start_gains
+
+    sm, Qn, Rn = seat_sensor_model
+    seq = start_gains(sm, Qn, Rn)
+    assert seq.shape[0] == START_STEPS
+    t = sm.scale
+    P0 = linalg.solve_discrete_lyapunov(sm.A * (t[None, :] / t[:, None]),
+                                        Qn / np.outer(t, t)) * np.outer(t, t)
+    np.testing.assert_allclose(sm.A @ P0 @ sm.A.T + Qn, P0, rtol=1e-6,
+                               atol=1e-9 * np.abs(P0).max())
+    M0 = P0 @ sm.C.T @ np.linalg.inv(sm.C @ P0 @ sm.C.T + Rn)
+    np.testing.assert_allclose(seq[0], M0, rtol=1e-6, atol=1e-9 * np.abs(M0).max())
+    _, M = kalman_gain(sm.A, sm.C, Qn, Rn, scale=sm.scale)
+    err = np.abs(seq - M[None]).max(axis=(1, 2)) / np.abs(M).max()
+    assert err[0] > 1e-2  # the start is not the steady state
+    assert err[100] > 1e-3 and err[-1] < 1e-4  # within START_STEPS it is
+
+
+def test_stationary_start_changes_only_the_first_seconds():
+    """``filter_start="stationary"`` moves the first control steps' estimate, not the
+    law after the gains have converged: a 7-s episode's coefficients agree with the
+    steady start's after 6 s (the filter forgets its start) and differ at the start."""
+    from ride_env_agents.evaluation import cell_scenarios, cell_task
+
+    task = make_task(cell_task("SeatDamper", "sensors", "fleet", split="train"),
+                     episode_s=7.0)
+    scen = cell_scenarios(2, task, roads="validation")
+    out = {}
+    for start in ("steady", "stationary"):
+        cs = []
+
+        def build(core, start=start, cs=cs):
+            law = LQGISO(core, rho=0.01, q_stroke=0.05, filter_start=start)
+            orig = law.coefficients
+
+            def record(obs, config_index=None):
+                c = orig(obs, config_index)
+                cs.append(np.clip(c, law.c_min, law.c_max))
+                return c
+
+            law.coefficients = record
+            return law
+
+        rollout(task, ControllerSpec("lqg", build, full_state=False, observation_version=1),
+                scen)
+        out[start] = np.array(cs)
+    a, b = out["steady"], out["stationary"]
+    assert np.abs(a[:20] - b[:20]).max() > 1.0  # N s/m: the start differs
+    late = np.abs(a[600:] - b[600:])
+    assert late.mean() < 0.01 * np.abs(a[:20] - b[:20]).mean()
+    with pytest.raises(ValueError, match="filter_start"):
+        LQGISO(RideBatch(make_task("SeatDamper", observation_version=1, full_state=False), 1),
+               filter_start="cold")
