@@ -220,18 +220,34 @@ def cell_task(task: RideTask | str, information: str = "full_state",
 
 def cell_scenarios(n: int, task: RideTask, roads: str = "held_out", held_out_set: int = 1,
                    offset: int = 0) -> list[tuple[int, dict[str, Any]]]:
-    """``n`` episodes of a cell: the held-out (or ``roads="validation"``) road episodes of
-    :mod:`ride_env.envs.scenarios`, and on a task with a fleet episode i on vehicle
-    ``i mod n_vehicles`` (the option ``vehicle``)."""
-    from ride_env.envs.scenarios import evaluation_scenarios, validation_scenarios
+    """``n`` episodes of a cell, and on a task with a fleet episode i on vehicle
+    ``i mod n_vehicles`` (the option ``vehicle``).
+
+    ``roads``: ``"held_out"`` (held-out set ``held_out_set`` of
+    :func:`ride_env.envs.evaluation_scenarios`), ``"validation"``
+    (:func:`~ride_env.envs.validation_scenarios` from ``offset``) or ``"ood"``: the
+    out-of-distribution episodes of :func:`ride_env.envs.ood_scenarios`, roads and speeds
+    that no training, tuning or selection saw (``iso_a`` and ``highway_with_gravel``
+    besides the task's roads, speeds 7.5–12.5 and 32.5–35 m/s outside its 15–30 m/s; the
+    (road, speed) pairs of ``OOD_CONDITIONS``; seeds from ``OOD_SEED_BASE`` = 1,050,000,
+    apart from every other set's). The task is not changed: its speed range (and the
+    design speed of the controllers built from it) stays as it is.
+    """
+    from ride_env.envs.scenarios import (
+        evaluation_scenarios,
+        ood_scenarios,
+        validation_scenarios,
+    )
     from ride_env.envs.tasks import resolve_vehicles
 
     if roads == "held_out":
         scen = evaluation_scenarios(n, task, held_out_set)
     elif roads == "validation":
         scen = validation_scenarios(n, task, offset)
+    elif roads == "ood":
+        scen = ood_scenarios(n, task)
     else:
-        raise ValueError(f"roads {roads!r} is not allowed; allowed: held_out, validation")
+        raise ValueError(f"roads {roads!r} is not allowed; allowed: held_out, validation, ood")
     nv = len(resolve_vehicles(task))
     if nv:
         scen = [(s, {**o, "vehicle": i % nv}) for i, (s, o) in enumerate(scen)]

@@ -11,7 +11,9 @@ Example (held-out: only for the chosen students)::
         --policy agents/policies/sensors/SeatDamper --compare adaptive_lqg_iso \\
         --held-out-set 1 --out docs/benchmark/issue21/students_SeatDamper_set1.json
 
-``--roads validation --vehicles-split validation`` gives the selection cell instead.
+``--roads validation --vehicles-split validation`` gives the selection cell instead;
+``--roads ood`` the out-of-distribution roads and speeds of
+:func:`ride_env.envs.ood_scenarios` (issue 25), on the held-out fleet.
 """
 
 from __future__ import annotations
@@ -41,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--compare", default="adaptive_lqg_iso",
                     help="comma-separated tuned families (besides passive and passive_best)")
     ap.add_argument("--held-out-set", type=int, default=1, choices=(1, 2))
-    ap.add_argument("--roads", default="held_out", choices=("held_out", "validation"))
+    ap.add_argument("--roads", default="held_out", choices=("held_out", "validation", "ood"))
     ap.add_argument("--vehicles", default="fleet", choices=("fleet", "nominal"),
                     help="the cell's vehicles: the fleet of --vehicles-split, or the "
                          "nominal vehicle (the sensors x nominal cell)")
@@ -66,8 +68,8 @@ def main(argv: list[str] | None = None) -> int:
         progress=lambda name, mean, sec: print(f"{name}: {mean:.4f} ({sec:.0f} s)", flush=True))
     for name, row in rows.items():
         row["change"] = {f: paired_change(values[name], values[f]) for f in rows if f != name}
-    where = (f"held-out set {args.held_out_set}" if args.roads == "held_out"
-             else "validation roads")
+    where = {"held_out": f"held-out set {args.held_out_set}", "validation": "validation roads",
+             "ood": "out-of-distribution roads and speeds"}[args.roads]
     print(f"\n{args.task} ({m}, {len(scen)} episodes, {where}, {args.information}, "
           f"vehicles {task.vehicles or 'nominal'}):\n")
     ref = args.compare.split(",")[0]
@@ -85,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
         atomic_write_json(Path(args.out), {
             "task": args.task, "metric": m, "information": args.information,
             "fleet": task.vehicles or None, "roads": args.roads,
-            "held_out_set": args.held_out_set,
+            "held_out_set": args.held_out_set if args.roads == "held_out" else None,
             "seeds": [s for s, _ in scen], "scenarios": [o for _, o in scen], "rows": rows,
             "command": "python " + " ".join(shlex.quote(a) for a in
                                             (sys.argv if argv is None else argv))})

@@ -8,7 +8,8 @@
 * :mod:`ride_env.envs.scenarios`: the training / validation / held-out seed ranges
   (:data:`TRAINING_SEED_BASE`, :data:`VALIDATION_SEED_BASE`, :data:`EVAL_SEED_BASE`,
   :data:`HELD_OUT_SET_STRIDE`, :func:`seed_split`) and their episode lists
-  (:func:`training_scenarios`, :func:`validation_scenarios`, :func:`evaluation_scenarios`).
+  (:func:`training_scenarios`, :func:`validation_scenarios`, :func:`evaluation_scenarios`,
+  and the out-of-distribution :func:`ood_scenarios`).
 """
 
 from ride_env.envs.core import STROKE_COST_LIMIT, RideBatch, observation_table
@@ -16,9 +17,11 @@ from ride_env.envs.gym_env import RideEnv, RideVectorEnv
 from ride_env.envs.scenarios import (
     EVAL_SEED_BASE,
     HELD_OUT_SET_STRIDE,
+    OOD_SEED_BASE,
     TRAINING_SEED_BASE,
     VALIDATION_SEED_BASE,
     evaluation_scenarios,
+    ood_scenarios,
     seed_split,
     training_scenarios,
     validation_scenarios,
@@ -29,6 +32,7 @@ __all__ = [
     "DEFAULT_DAMPERS",
     "EVAL_SEED_BASE",
     "HELD_OUT_SET_STRIDE",
+    "OOD_SEED_BASE",
     "STROKE_COST_LIMIT",
     "TASKS",
     "TRAINING_SEED_BASE",
@@ -41,6 +45,7 @@ __all__ = [
     "evaluation_scenarios",
     "make_task",
     "observation_table",
+    "ood_scenarios",
     "register_envs",
     "seed_split",
     "training_scenarios",

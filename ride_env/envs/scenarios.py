@@ -14,6 +14,13 @@ and the speed. The seed ranges are disjoint, so no road is both trained on and e
 * **held-out**: ``EVAL_SEED_BASE`` and above; the benchmark only
   (:func:`evaluation_scenarios`; set k from ``EVAL_SEED_BASE + (k − 1)·HELD_OUT_SET_STRIDE``).
 
+The training, validation and held-out episodes all use the task's roads (the benchmark
+tasks: ``smooth_highway``, ``iso_b``, ``iso_c``) and speeds inside its speed range (15–30
+m/s); :func:`ood_scenarios` gives **out-of-distribution** episodes, a benchmark-only check
+of generalisation: other surfaces and speeds outside the range (:data:`OOD_CONDITIONS`), on
+held-out seeds of their own (from :data:`OOD_SEED_BASE`, halfway between held-out sets 1
+and 2).
+
 :func:`seed_split` names the split of a seed. Everything here is exported from
 :mod:`ride_env.envs` (and the constants and the two held-out/validation functions still
 from :mod:`ride_env.envs.core`, where they used to live).
@@ -30,9 +37,12 @@ from ride_env.envs.tasks import TASKS, RideTask
 __all__ = [
     "EVAL_SEED_BASE",
     "HELD_OUT_SET_STRIDE",
+    "OOD_CONDITIONS",
+    "OOD_SEED_BASE",
     "TRAINING_SEED_BASE",
     "VALIDATION_SEED_BASE",
     "evaluation_scenarios",
+    "ood_scenarios",
     "seed_split",
     "training_scenarios",
     "validation_scenarios",
@@ -52,6 +62,27 @@ HELD_OUT_SET_STRIDE = 100_000
 #: Speeds of held-out set k: lo + (i + frac((k−1)·this))·(hi − lo)/5, i < 5 (0.382: none of
 #: them coincides with set 1's lo + i·(hi − lo)/4 or with another set's for small k).
 _SPEED_SHIFT = 0.382
+#: Seeds of :func:`ood_scenarios` start here: in the held-out range, halfway between held-out
+#: sets 1 and 2 (set k uses ``EVAL_SEED_BASE + (k − 1)·HELD_OUT_SET_STRIDE + i``, i < n; both
+#: stay apart while n <= HELD_OUT_SET_STRIDE // 2, which :func:`ood_scenarios` enforces).
+OOD_SEED_BASE = EVAL_SEED_BASE + HELD_OUT_SET_STRIDE // 2
+#: The (road, speed in m/s) of the out-of-distribution episodes: every speed outside the
+#: benchmark tasks' 15–30 m/s (by 2.5 m/s at least), every pair unseen in training, tuning and
+#: selection. ``iso_a`` (milder than any training road) at all five speeds; Wong's
+#: ``highway_with_gravel`` (rougher than ``iso_c``: its PSD lies between ISO classes C and
+#: D) and ``iso_c`` slowly, as rough roads are driven; ``smooth_highway`` and ``iso_b`` fast.
+#: Rough roads fast are left out on purpose: the passive vehicles already exceed the seat
+#: stroke there (SeatDamper, ``fleet_held_out``: up to 19 % of the samples of an episode on
+#: ``highway_with_gravel`` at 15–35 m/s, 3.6–4.5 % on ``iso_c`` at 35 m/s), a test of the
+#: stroke limit rather than of control.
+OOD_CONDITIONS: tuple[tuple[str, float], ...] = (
+    ("iso_a", 7.5), ("iso_a", 10.0), ("iso_a", 12.5), ("iso_a", 32.5), ("iso_a", 35.0),
+    ("highway_with_gravel", 7.5), ("highway_with_gravel", 10.0),
+    ("highway_with_gravel", 12.5),
+    ("iso_c", 7.5), ("iso_c", 10.0), ("iso_c", 12.5),
+    ("smooth_highway", 32.5), ("smooth_highway", 35.0),
+    ("iso_b", 32.5), ("iso_b", 35.0),
+)
 
 
 def seed_split(seed: int) -> str:
@@ -115,6 +146,39 @@ def validation_scenarios(n: int, task: RideTask | None = None, offset: int = 0
         raise ValueError(f"validation seeds must stay in [{VALIDATION_SEED_BASE}, "
                          f"{EVAL_SEED_BASE}), got offset {offset} and {n} episodes")
     return _scenarios(n, task, VALIDATION_SEED_BASE + offset)
+
+
+def ood_scenarios(n: int, task: RideTask | None = None
+                  ) -> list[tuple[int, dict[str, Any]]]:
+    """``n`` out-of-distribution evaluation episodes: seeds ``OOD_SEED_BASE + i``; episode i
+    on the (road, speed) ``OOD_CONDITIONS[i mod 15]`` and the task's load
+    ``loads[(i // 15) mod n_loads]`` (30 episodes: every condition with each load once).
+
+    The speeds lie outside the task's speed range (``RideBatch.reset`` accepts any speed
+    of the vehicle configs, 0.1–100 m/s); the task itself, and so every controller designed
+    from it, is left as it is.
+
+    Raises:
+        ValueError: ``n`` above ``HELD_OUT_SET_STRIDE // 2`` (the seeds would reach held-out
+            set 2's), or a speed of :data:`OOD_CONDITIONS` inside the task's speed range.
+    """
+    task = task or TASKS["SeatDamper"]
+    if not 0 <= int(n) <= HELD_OUT_SET_STRIDE // 2 or int(n) != n:
+        raise ValueError(f"ood_scenarios takes 0 to {HELD_OUT_SET_STRIDE // 2} episodes, "
+                         f"got {n!r}")
+    lo, hi = task.speed_range_m_s
+    inside = [c for c in OOD_CONDITIONS if lo <= c[1] <= hi]
+    if inside:
+        raise ValueError(f"task {task.name}'s speed range {lo:g}–{hi:g} m/s holds the "
+                         f"out-of-distribution speed of {inside[0]}")
+    nc = len(OOD_CONDITIONS)
+    out = []
+    for i in range(int(n)):
+        road, speed = OOD_CONDITIONS[i % nc]
+        load = task.loads[(i // nc) % len(task.loads)]
+        out.append((OOD_SEED_BASE + i, {"road": road, "trailer_load": load,
+                                        "speed_m_s": float(speed)}))
+    return out
 
 
 def training_scenarios(n: int, task: RideTask | None = None,
