@@ -383,3 +383,67 @@ def test_evaluate_rows_are_the_rollouts_own_numbers(tmp_path):
     stud = next(k for k in rows2 if k.endswith("SeatDamper"))
     ch = paired_change(rows2[stud]["per_episode"], rows2["fleet_lqg_iso"]["per_episode"])
     assert rows2[stud]["change"]["fleet_lqg_iso"]["mean"] == pytest.approx(ch["mean"])
+
+
+def test_ood_scenarios_are_unseen_roads_and_speeds():
+    """The out-of-distribution set against what training, tuning and selection recorded:
+    the teacher-data chunks the students were fitted on (data/), the tuning runs' seeds and
+    the held-out runs' episodes (docs/benchmark/issue21), and the seed ranges."""
+    import json
+    from pathlib import Path
+
+    from ride_env.envs import ood_scenarios
+    from ride_env.envs.scenarios import HELD_OUT_SET_STRIDE, OOD_SEED_BASE, seed_split
+    from ride_env_agents.evaluation import cell_scenarios, cell_task, vehicle_passive_spec
+
+    root = Path(__file__).resolve().parents[1]
+    task = cell_task("SeatDamper", "sensors", "fleet", split="held_out")
+    ood = cell_scenarios(30, task, roads="ood")
+    assert ood == cell_scenarios(30, task, roads="ood")  # deterministic
+    assert [s for s, _ in ood] == list(range(1_050_000, 1_050_030)) and OOD_SEED_BASE == 1_050_000
+    assert {seed_split(s) for s, _ in ood} == {"held_out"}
+    pairs = {(o["road"], o["speed_m_s"]) for _, o in ood}
+    assert len(pairs) == 15 and len({(o["road"], o["speed_m_s"], o["trailer_load"])
+                                     for _, o in ood}) == 30
+    assert all(not 15.0 <= v <= 30.0 for _, v in pairs)  # the tasks' 15–30 m/s
+    assert {o["vehicle"] for _, o in ood} == set(range(30))
+
+    # recorded elsewhere: teacher data (training), tuning seeds (validation), held-out runs
+    seen_seeds: set[int] = set()
+    seen_pairs: set[tuple[str, float]] = set()
+    chunks = sorted((root / "data").glob("oracle_fleet_train*/*.npz"))
+    assert len(chunks) >= 60
+    for p in chunks:
+        with np.load(p, allow_pickle=False) as z:
+            seen_seeds |= {int(s) for s in z["seeds"]}
+            seen_pairs |= {(o["road"], round(float(o["speed_m_s"]), 6))
+                           for o in json.loads(str(z["options"]))}
+    bench = root / "docs" / "benchmark" / "issue21"
+    for p in sorted(bench.glob("tune_*.json")):
+        seen_seeds |= {int(s) for s in json.loads(p.read_text())["seeds"]}
+    for p in sorted(bench.glob("students_*_set*.json")):
+        d = json.loads(p.read_text())
+        seen_seeds |= {int(s) for s in d["seeds"]}
+        seen_pairs |= {(o["road"], float(o["speed_m_s"])) for o in d["scenarios"]}
+    assert len(seen_seeds) > 600 and len(seen_pairs) > 600
+    assert not seen_seeds & {s for s, _ in ood}
+    assert not seen_pairs & pairs
+    # and the sets generated here, larger than any run so far
+    for scen in (training_scenarios(600, task), validation_scenarios(600, task),
+                 *(evaluation_scenarios(600, task, k) for k in (1, 2, 3))):
+        assert not {s for s, _ in scen} & {s for s, _ in ood}
+        assert not {(o["road"], o["speed_m_s"]) for _, o in scen} & pairs
+    big = ood_scenarios(HELD_OUT_SET_STRIDE // 2, task)
+    assert not {s for s, _ in big} & {s for s, _ in evaluation_scenarios(600, task, 2)}
+    with pytest.raises(ValueError, match="episodes"):
+        ood_scenarios(HELD_OUT_SET_STRIDE // 2 + 1, task)
+    with pytest.raises(ValueError, match="speed range"):
+        ood_scenarios(3, make_task(task, speed_range_m_s=(5.0, 40.0)))
+
+    # one short episode through rollout, at 35 m/s (beyond the task's speed range)
+    short = make_task(task, episode_s=1.0, warmup_s=0.5)
+    fast = [(s, o) for s, o in ood if o["speed_m_s"] == 35.0 and o["road"] == "iso_b"][:1]
+    ro = rollout(short, vehicle_passive_spec(), fast)
+    assert ro.scenarios[0][1]["speed_m_s"] == 35.0
+    assert all(np.all(np.isfinite(v)) for v in ro.metrics.values())
+    assert ro.metrics[task.target_metric][0] > 0.0
