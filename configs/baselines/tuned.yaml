@@ -16,6 +16,8 @@ generated_by:
   validation roads)'
 - 'python scripts/fleet_classical_study.py tune ... then record (issue 21: the fleet-tuned families SeatDamper/receding_lqg_iso
   on training vehicles and validation roads)'
+- 'python scripts/fleet_classical_study.py tune ... then record (issue 21: the fleet-tuned families SeatDamper/receding_lqg_iso
+  on training vehicles and validation roads)'
 date: '2026-12-15'
 method: coordinate descent on validation roads (agents/tuning.py); objective = mean ratio of the task's
   target metric to passive
@@ -605,21 +607,21 @@ tasks:
         params:
           rho: 0.001
           q_stroke:
-          - 0.020000000000000004
+          - 0.016
           w_x: 1.0
           road_pole_hz: 0.02
           q_stroke_gain: 0.1
-          model_noise_m_s: 0.003
-          usage_gain: 4000.0
+          model_noise_m_s: 0.01
+          usage_gain: 4400.0
           usage_power: 3.0
           noise_floor: 0.02
           rate_pole_hz: 2.0
-          horizon_steps: 8
-        objective: 0.6544211943379646
-        ratio_to_passive: 0.6544211943379646
-        exceedance: 0.003941666666666666
+          horizon_steps: 6
+        objective: 0.6447088498116699
+        ratio_to_passive: 0.6447088498116699
+        exceedance: 0.003945833333333333
         exceedance_limit: 0.004
-        evaluations: 14
+        evaluations: 19
         tuned_on:
           vehicles: fleet_train
           roads: validation
@@ -751,8 +753,8 @@ tasks:
           - 500117
           - 500118
           - 500119
-          ratio_to_passive: 0.647058711950849
-          exceedance: 0.004874999999999999
+          ratio_to_passive: 0.6420903454834961
+          exceedance: 0.004864166666666666
     wall_clock_s: 625.4
   CabDampers:
     target_metric: a_v_m_s2
