@@ -92,6 +92,11 @@ The fleet options (issue 21, part 3; every default keeps the law as it was)
   held-out vehicles are never read.
 * ``end_stop_horizon_s``: a predictive end-stop
   (:func:`ride_env_agents.classical.end_stop_override`).
+* ``filter_start="stationary"``: the filter starts an episode from a zero estimate with the
+  model's stationary state covariance and the time-varying Kalman gains of that start
+  (:func:`start_gains`, :data:`START_STEPS` control steps), instead of the steady-state gain
+  from the first step (``steady``, the default). Measured on the SeatDamper fleet it moves
+  the receding-horizon law by 0.07 points (``docs/BENCHMARKS.md``).
 
 :class:`FleetLQGISO` (family ``fleet_lqg_iso``) is the adaptive LQG with the first three
 on by default.
