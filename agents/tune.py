@@ -143,7 +143,8 @@ def storage(url: str, *, heartbeat_interval_s: int = HEARTBEAT_S, retries: int =
     """An Optuna ``RDBStorage`` on a SQLAlchemy URL, shared safely by concurrent workers.
 
     SQLite waits up to 60 s for a lock (two workers writing at once); creating the tables
-    is retried when another worker creates them at the same moment.
+    is retried when another worker creates them at the same moment (on PostgreSQL also
+    its enum types: ``DuplicateObject``, seen in CI with two workers started together).
 
     A killed worker: every worker's running trial records a heartbeat every
     ``heartbeat_interval_s``; a RUNNING trial whose heartbeat is older than
@@ -194,6 +195,13 @@ def storage(url: str, *, heartbeat_interval_s: int = HEARTBEAT_S, retries: int =
                              f"{parsed.drivername!r} ({exc})") from None
         except (sqlalchemy.exc.OperationalError, sqlalchemy.exc.IntegrityError) as exc:
             last = exc  # a concurrent worker creating the schema, or a server starting
+            time.sleep(0.2 + random.random())
+        except sqlalchemy.exc.ProgrammingError as exc:
+            # PostgreSQL: two workers creating the schema at once both issue CREATE TYPE
+            # for Optuna's enums; the second gets DuplicateObject ("... already exists")
+            if "already exists" not in str(exc):
+                raise
+            last = exc
             time.sleep(0.2 + random.random())
     raise ValueError(f"--storage {url!r}: cannot open the study storage: {last}")
 

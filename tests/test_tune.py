@@ -486,3 +486,78 @@ def test_a_sqlite_study_file_is_in_write_ahead_log_mode(tmp_path):
         assert con.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
     finally:
         con.close()
+
+
+def _open_storage(url: str, barrier, out) -> None:
+    from ride_env_agents.tune import storage
+
+    barrier.wait()
+    try:
+        storage(url)
+        out.put("ok")
+    except Exception as exc:  # reported by the test
+        out.put(repr(exc))
+
+
+def test_workers_creating_the_postgresql_schema_at_once(postgres):
+    """Eight worker processes open the storage of a fresh PostgreSQL database at the same
+    instant (the race CI met: two workers both issue CREATE TYPE for Optuna's enums and
+    the second gets DuplicateObject); every one gets a working storage. The race is not
+    certain on every run; the retry itself is tested deterministically below."""
+    import multiprocessing as mp
+
+    import sqlalchemy
+
+    from ride_env_agents.tune import storage
+
+    admin = sqlalchemy.create_engine(postgres.replace("postgresql://",
+                                                      "postgresql+psycopg2://"),
+                                     isolation_level="AUTOCOMMIT")
+    with admin.connect() as c:
+        c.execute(sqlalchemy.text("CREATE DATABASE fresh_schema"))
+    admin.dispose()
+    url = postgres.rsplit("/", 1)[0] + "/fresh_schema"
+    ctx = mp.get_context("fork")
+    barrier, out = ctx.Barrier(8), ctx.Queue()
+    procs = [ctx.Process(target=_open_storage, args=(url, barrier, out)) for _ in range(8)]
+    for p in procs:
+        p.start()
+    res = [out.get(timeout=120) for _ in procs]
+    for p in procs:
+        p.join(timeout=60)
+    assert res == ["ok"] * 8, res
+    st = storage(url)
+    study = optuna.create_study(storage=st, study_name="s")
+    assert optuna.load_study(study_name="s", storage=st).study_name == study.study_name
+
+
+def test_schema_race_is_retried_and_other_programming_errors_are_not(monkeypatch):
+    """The retry of :func:`storage` on PostgreSQL's DuplicateObject ("already exists"),
+    and no retry for any other ProgrammingError."""
+    import sqlalchemy.exc
+
+    import ride_env_agents.tune as tune
+
+    calls = []
+
+    def flaky(*a, **k):
+        calls.append(1)
+        if len(calls) == 1:
+            raise sqlalchemy.exc.ProgrammingError(
+                "CREATE TYPE studydirection", {},
+                Exception('type "studydirection" already exists'))
+        return "storage"
+
+    monkeypatch.setattr(optuna.storages, "RDBStorage", flaky)
+    monkeypatch.setattr(tune.time, "sleep", lambda s: None)
+    assert tune.storage("sqlite:///:memory:") == "storage" and len(calls) == 2
+
+    def broken(*a, **k):
+        calls.append(1)
+        raise sqlalchemy.exc.ProgrammingError("SELECT", {}, Exception("syntax error"))
+
+    calls.clear()
+    monkeypatch.setattr(optuna.storages, "RDBStorage", broken)
+    with pytest.raises(sqlalchemy.exc.ProgrammingError, match="syntax"):
+        tune.storage("sqlite:///:memory:")
+    assert len(calls) == 1
