@@ -5,7 +5,10 @@ Each run is a ``scripts/train_imitation.py`` output folder (its ``meta.json`` ho
 number of teacher episodes, the command and the validation of every α tried: the change
 against each compared law, paired by episode, and the stroke exceedance). The figure shows
 per task the change against the fleet LQG (``--reference``) against the episodes, one line
-per α, the points beyond the selection limit hollow; the JSON beside it holds the numbers.
+per α and memory variant (solid: the student observes the base LQG's Kalman-filter
+estimate, ``--estimate`` in the run's command; dashed: it does not), the points beyond the
+selection limit hollow; the JSON beside it holds the numbers (``runs``, and ``series``:
+one entry per task, memory variant and α).
 
 Usage::
 
@@ -18,6 +21,7 @@ from __future__ import annotations
 import argparse
 import io
 import json
+import shlex
 from collections import defaultdict
 from pathlib import Path
 from typing import Any
@@ -43,10 +47,35 @@ def read_run(path: Path, reference: str) -> dict[str, Any]:
                      "max_exceedance": a["max_exceedance"]})
     if not rows:
         raise ValueError(f"{f}: no validation of any α")
-    task = m["command"].split("--task", 1)[1].split()[0]
+    words = shlex.split(m["command"])
+    if "--task" not in words or words.index("--task") + 1 >= len(words):
+        raise ValueError(f"{f}: the command names no --task: {m['command']!r}")
+    task = words[words.index("--task") + 1]
     return {"run": str(path), "task": task, "episodes": int(m["episodes"]),
+            "memory": "--estimate" in words,
             "select_limit": float(val.get("select_limit", 0.004)), "alphas": rows,
             "command": m["command"]}
+
+
+def series(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One entry per task, memory variant (``--estimate`` or not) and α: its points
+    (episodes, change in %, 95 % half-interval in %, worst exceedance) by episodes."""
+    out: dict[tuple[str, bool, str], list[dict[str, Any]]] = defaultdict(list)
+    for r in runs:
+        for a in r["alphas"]:
+            out[(r["task"], r["memory"], json.dumps(a["alpha"]))].append(
+                {"episodes": r["episodes"], "change_pct": a["change_pct"],
+                 "ci_pct": a["ci_pct"], "max_exceedance": a["max_exceedance"]})
+    for (task, mem, key), pts in out.items():
+        n = [p["episodes"] for p in pts]
+        if len(set(n)) != len(n):
+            raise ValueError(f"{task}, memory {mem}, α {json.loads(key)}: two runs at "
+                             f"the same number of episodes ({sorted(n)})")
+    return [{"task": t, "memory": mem, "alpha": json.loads(key),
+             "points": sorted(pts, key=lambda p: p["episodes"])}
+            for (t, mem, key), pts in sorted(out.items(), key=lambda kv: (kv[0][0],
+                                                                          not kv[0][1],
+                                                                          kv[0][2]))]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -55,7 +84,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--reference", default="fleet_lqg_iso",
                     help="the compared law the change is against (default fleet_lqg_iso)")
     ap.add_argument("--out", required=True, help="the PNG; the JSON is written beside it")
+    ap.add_argument("--alphas", nargs="+", default=None, metavar="[TASK:]A,B",
+                    help="draw only these α (e.g. SeatDamper:0.5,0.75 AllDampers:0.375,0.5; "
+                         "without TASK: for every task); the JSON keeps every α")
     args = ap.parse_args(argv)
+    drawn: dict[str, set[float]] = {}
+    for item in args.alphas or ():
+        task_part, _, vals = item.rpartition(":")
+        try:
+            drawn.setdefault(task_part or "*", set()).update(float(v) for v in vals.split(","))
+        except ValueError:
+            ap.error(f"--alphas: {item!r} is not [TASK:]A,B,... with numbers A, B")
     out = Path(args.out)
     if out.suffix != ".png":
         ap.error(f"--out must be a .png file, got {args.out!r}")
@@ -69,20 +108,27 @@ def main(argv: list[str] | None = None) -> int:
     import matplotlib.pyplot as plt
     import matplotlib.ticker
 
+    sers = series(runs)
     fig, axes = plt.subplots(1, len(by_task), figsize=(5.5 * len(by_task), 4.2), squeeze=False)
     for ax, (task, rs) in zip(axes[0], sorted(by_task.items()), strict=True):
-        rs.sort(key=lambda r: r["episodes"])
-        lines: dict[str, list[tuple[int, dict[str, Any]]]] = defaultdict(list)
-        for r in rs:
-            for a in r["alphas"]:
-                lines[json.dumps(a["alpha"])].append((r["episodes"], a))
-        for key, pts in sorted(lines.items()):
-            x = [p[0] for p in pts]
-            y = [p[1]["change_pct"] for p in pts]
-            e = [p[1]["ci_pct"] for p in pts]
-            ok = [p[1]["max_exceedance"] <= rs[0]["select_limit"] for p in pts]
-            line = ax.errorbar(x, y, yerr=e, capsize=3, label=f"α {json.loads(key)}")
-            c = line[0].get_color()
+        limit = rs[0]["select_limit"]
+        colors: dict[str, str] = {}
+        keep = drawn.get(task, drawn.get("*"))
+        for sr in (x for x in sers if x["task"] == task):
+            if keep is not None and not (isinstance(sr["alpha"], (int, float))
+                                         and sr["alpha"] in keep):
+                continue
+            key = json.dumps(sr["alpha"])
+            pts = sr["points"]
+            x = [p["episodes"] for p in pts]
+            y = [p["change_pct"] for p in pts]
+            e = [p["ci_pct"] for p in pts]
+            ok = [p["max_exceedance"] <= limit for p in pts]
+            mem = "with" if sr["memory"] else "without"
+            line = ax.errorbar(x, y, yerr=e, capsize=3, color=colors.get(key),
+                               ls="-" if sr["memory"] else "--",
+                               label=f"α {sr['alpha']}, {mem} memory")
+            c = colors.setdefault(key, line[0].get_color())
             ax.scatter([xi for xi, k in zip(x, ok, strict=True) if not k],
                        [yi for yi, k in zip(y, ok, strict=True) if not k],
                        facecolors="white", edgecolors=c, zorder=3, s=40)
@@ -93,8 +139,8 @@ def main(argv: list[str] | None = None) -> int:
         ax.set_xticklabels([str(t) for t in sorted({r["episodes"] for r in rs})])
         ax.set_xlabel("teacher episodes")
         ax.set_ylabel(f"change vs {args.reference} (%, validation)")
-        lim = 100 * rs[0]["select_limit"]
-        ax.set_title(f"{task}: sensor students (hollow: beyond {lim:.1f} %)", fontsize=9)
+        ax.set_title(f"{task}: sensor students (solid: with the Kalman estimate, dashed: "
+                     f"without;\nhollow: beyond {100 * limit:.1f} %)", fontsize=9)
         ax.legend(fontsize=7)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -105,7 +151,8 @@ def main(argv: list[str] | None = None) -> int:
     plt.close(fig)
     atomic_write_bytes(out, buf.getvalue())
     atomic_write_text(out.with_suffix(".json"),
-                      json.dumps({"reference": args.reference, "runs": runs}, indent=1) + "\n")
+                      json.dumps({"reference": args.reference, "runs": runs,
+                                  "series": sers}, indent=1) + "\n")
     print(f"wrote {out} and {out.with_suffix('.json')}")
     return 0
 
