@@ -120,7 +120,8 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             key = json.dumps(sr["alpha"])
             pts = sr["points"]
-            x = [p["episodes"] for p in pts]
+            # the dashed (without memory) points 4 % to the right, their bars apart
+            x = [p["episodes"] * (1.0 if sr["memory"] else 1.04) for p in pts]
             y = [p["change_pct"] for p in pts]
             e = [p["ci_pct"] for p in pts]
             ok = [p["max_exceedance"] <= limit for p in pts]
@@ -139,8 +140,8 @@ def main(argv: list[str] | None = None) -> int:
         ax.set_xticklabels([str(t) for t in sorted({r["episodes"] for r in rs})])
         ax.set_xlabel("teacher episodes")
         ax.set_ylabel(f"change vs {args.reference} (%, validation)")
-        ax.set_title(f"{task}: sensor students (solid: with the Kalman estimate, dashed: "
-                     f"without;\nhollow: beyond {100 * limit:.1f} %)", fontsize=9)
+        ax.set_title(f"{task}: sensor students\nsolid: with the Kalman estimate, dashed: "
+                     f"without; hollow: beyond {100 * limit:.1f} %", fontsize=9)
         ax.legend(fontsize=7)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
