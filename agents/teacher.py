@@ -416,6 +416,9 @@ def run_teacher(task: RideTask | str, n_episodes: int, out: str | Path, *, chunk
             rescheduled by the scheduler whatever this is).
         progress: a tqdm bar (episodes, episodes/s, ETA).
         log: where one line per finished chunk goes (default print).
+
+    One driver per ``out`` at a time: a run removes the temporary files of its pending
+    chunks that an interrupted run left behind.
     """
     say = log or (lambda s: print(s, flush=True))
     t0 = time.perf_counter()
@@ -424,6 +427,13 @@ def run_teacher(task: RideTask | str, n_episodes: int, out: str | Path, *, chunk
                                          seed_base=seed_base, settings=settings,
                                          information=information, vehicles=vehicles)
     Path(out).mkdir(parents=True, exist_ok=True)
+    # an earlier run killed while writing a chunk leaves its hidden temporary file
+    # (``atomic_write_bytes``: ``.<chunk>.npz.<random>.tmp``); the chunk is pending again
+    stale = [t for c in pending for t in Path(out).glob(f".{c.path.name}.*.tmp")]
+    for t in stale:
+        t.unlink(missing_ok=True)
+    if stale:
+        say(f"removed {len(stale)} temporary file(s) of interrupted chunk writes in {out}")
     order = {c.path: c.seeds[0] for c in pending}
     n_done = int(n_episodes) - sum(len(c.scenarios) for c in pending)
     if done:

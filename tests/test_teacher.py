@@ -154,13 +154,19 @@ def test_killed_driver_resumes_to_the_same_files(client, reference, tmp_path):
         assert gone, "the killed driver's workers outlived it by 30 s"
         done = sorted(p.name for p in out.glob("*.npz"))
         assert 1 <= len(done) < N_EP
-        assert not list(out.glob(".*.tmp"))  # atomic writes: no partial file is visible
+        for p in out.glob("*.npz"):  # atomic writes: no partial chunk is visible
+            with np.load(p, allow_pickle=False) as z:
+                assert len(z["seeds"]) >= 1
+        # (a worker killed inside a write may leave its hidden .<chunk>.npz.*.tmp file)
     finally:
         try:
             os.killpg(proc.pid, signal.SIGKILL)  # only the group this test started
         except ProcessLookupError:
             pass
+    missing = sorted({p.name for p in rep.files} - set(done))[0]
+    (out / f".{missing}.killed.tmp").write_bytes(b"partial")  # as a write killed midway
     again = _run(out, client=client)
+    assert not list(out.glob(".*.tmp"))  # the resume removed the interrupted writes' files
     assert sorted(p.name for p in again.skipped) == done
     assert len(again.computed) == N_EP - len(done)
     got_a, ref_a = _actions(again.files), _actions(rep.files)
