@@ -569,11 +569,14 @@ class LQGISO(ClassicalController):
         model = design.model
         mkey = (_model_key(model), self.elements, tuple(outs), core.dt_s, task.steps_per_action)
 
-        def build_gain() -> FloatArray:
-            return iso_lqr_design(model, self.elements, self.c_max, limit, dt_s=core.dt_s,
-                                  n_sub=task.steps_per_action, rho=self.rho, w_x=self.w_x,
-                                  q_stroke=self.q_stroke, stroke_factors=self._factors,
-                                  road_pole_hz=self.road_pole_hz, slow_state=True)
+        def build_gain() -> tuple[FloatArray, list[dict[str, Any]]]:
+            problems: list[dict[str, Any]] = []
+            K = iso_lqr_design(model, self.elements, self.c_max, limit, dt_s=core.dt_s,
+                               n_sub=task.steps_per_action, rho=self.rho, w_x=self.w_x,
+                               q_stroke=self.q_stroke, stroke_factors=self._factors,
+                               road_pole_hz=self.road_pole_hz, slow_state=True,
+                               problems=problems)
+            return K, problems
 
         def build_filter() -> tuple[list[SensorModel], list[FloatArray], list[FloatArray]]:
             sms = sensor_model(model, self.elements, outs, dt_s=core.dt_s,
@@ -587,7 +590,9 @@ class LQGISO(ClassicalController):
                 Ms.append(M)
             return sms, Ps, Ms
 
-        self.gain = _design_cached(
+        #: the gain and the lifted problems it solved (``iso_lqr_design(problems=...)``:
+        #: per config and stroke-weight factor, for laws that plan on the same cost)
+        self.gain, self.problems = _design_cached(
             ("gain", mkey, self.c_max.tobytes(), limit.tobytes(), self.rho, self.w_x,
              self.q_stroke.tobytes(), self.road_pole_hz, self.adaptive), build_gain)
         self.models, self.prior_cov, self.kalman = _design_cached(

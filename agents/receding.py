@@ -44,7 +44,7 @@ from ride_env.envs.core import RideBatch
 from ride_env.model import N_DOF
 from ride_env.sim.discretize import N_STATES
 from ride_env_agents.classical import _EPS_V, end_stop_override
-from ride_env_agents.iso_lqr import iso_lqr_design, slow_projection
+from ride_env_agents.iso_lqr import slow_projection
 from ride_env_agents.lqg import FleetLQGISO, _design_cached, _model_key, design_core
 
 __all__ = ["RecedingLQGISO", "condensed_qp", "solve_box_qp"]
@@ -129,11 +129,7 @@ class RecedingLQGISO(FleetLQGISO):
                self.q_stroke.tobytes(), self.road_pole_hz, self.adaptive, self.horizon_steps)
 
         def build() -> dict[str, FloatArray]:
-            problems: list[dict[str, Any]] = []
-            iso_lqr_design(model, self.elements, self.c_max, self._limit, dt_s=core.dt_s,
-                           n_sub=task.steps_per_action, rho=self.rho, w_x=self.w_x,
-                           q_stroke=self.q_stroke, stroke_factors=self._factors,
-                           road_pole_hz=self.road_pole_hz, slow_state=True, problems=problems)
+            problems = self.problems  # the fleet LQG's own design (iso_lqr_design)
             nf = 1 if self._factors is None else len(self._factors)
             nb = len(problems) // nf
             H, F, step, K, rs, rv = [], [], [], [], [], []
@@ -161,7 +157,14 @@ class RecedingLQGISO(FleetLQGISO):
                     "T": np.stack([problems[b * nf]["T"] for b in range(nb)]),
                     "f_ref": problems[0]["f_ref"], "slow": slow_projection(model)}
 
-        self._qp = _design_cached(key, build)
+        self._qp = qp = _design_cached(key, build)
+        # the programme's maps of the filter's estimate ê, once: s̃ = E ê with
+        # E = diag(1/T) [P_slow ⊕ I] S per configuration (S the state map)
+        E = np.array([np.concatenate([qp["slow"][b] @ S[:N_STATES], S[N_STATES:]])
+                      / qp["T"][b][:, None] for b, S in enumerate(self._smap)])
+        self._F_e = np.einsum("bfij,bje->bfie", qp["F"], E)  # linear term: F s̃
+        self._K_e = np.einsum("bfaj,bje->bfae", qp["K"], E)  # the LQR's ṽ = −K s̃
+        self._rate_e = np.einsum("bkaj,bje->bkae", qp["rate_s"], E)  # free stroke rates
         self._plan: FloatArray | None = None
         self._plan_fresh: NDArray[np.bool_] | None = None
 
@@ -181,12 +184,9 @@ class RecedingLQGISO(FleetLQGISO):
         cb = ci % qp["H"].shape[0]
         fi = (np.zeros(n, dtype=np.intp) if not self.adaptive
               else self._gain_index(xhat, stroke))
-        s = np.einsum("nje,ne->nj", self._smap[ci], xhat)
-        s[:, :N_STATES] = np.einsum("njk,nk->nj", qp["slow"][cb], s[:, :N_STATES])
-        st = s / qp["T"][cb]
-        H, g = qp["H"][cb, fi], np.einsum("nij,nj->ni", qp["F"][cb, fi], st)
+        H, g = qp["H"][cb, fi], np.einsum("nie,ne->ni", self._F_e[cb, fi], xhat)
         # warm start: the previous plan shifted by one step, the LQR's force where fresh
-        v_lqr = -np.einsum("naj,nj->na", qp["K"][cb, fi], st)
+        v_lqr = -np.einsum("nae,ne->na", self._K_e[cb, fi], xhat)
         v = np.tile(v_lqr, nh)
         if self._plan is not None and self._plan.shape[0] == n:
             assert self._plan_fresh is not None
@@ -194,7 +194,7 @@ class RecedingLQGISO(FleetLQGISO):
             v[keep, :-m] = self._plan[keep, m:]
         cnom = self.c_nom[ci]
         f_ref = qp["f_ref"]
-        r_free = np.einsum("nkaj,nj->nka", qp["rate_s"][cb], st)
+        r_free = np.einsum("nkae,ne->nka", self._rate_e[cb], xhat)
         for _ in range(self.passes):
             r = r_free + np.einsum("nkav,nv->nka", qp["rate_v"][cb], v)
             r[:, 0] = rate

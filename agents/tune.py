@@ -193,13 +193,13 @@ def storage(url: str, *, heartbeat_interval_s: int = HEARTBEAT_S, retries: int =
         except sqlalchemy.exc.NoSuchModuleError as exc:
             raise ValueError(f"--storage {url!r}: no SQLAlchemy dialect for "
                              f"{parsed.drivername!r} ({exc})") from None
-        except (sqlalchemy.exc.OperationalError, sqlalchemy.exc.IntegrityError) as exc:
-            last = exc  # a concurrent worker creating the schema, or a server starting
-            time.sleep(0.2 + random.random())
-        except sqlalchemy.exc.ProgrammingError as exc:
-            # PostgreSQL: two workers creating the schema at once both issue CREATE TYPE
-            # for Optuna's enums; the second gets DuplicateObject ("... already exists")
-            if "already exists" not in str(exc):
+        except (sqlalchemy.exc.OperationalError, sqlalchemy.exc.IntegrityError,
+                sqlalchemy.exc.ProgrammingError) as exc:
+            # a concurrent worker creating the schema (on PostgreSQL both may issue CREATE
+            # TYPE for Optuna's enums: the second gets DuplicateObject, "already exists"),
+            # or a server starting; any other ProgrammingError is a real one
+            if (isinstance(exc, sqlalchemy.exc.ProgrammingError)
+                    and "already exists" not in str(exc)):
                 raise
             last = exc
             time.sleep(0.2 + random.random())
