@@ -1,0 +1,158 @@
+"""Fine-tuning from the reward (agents/finetune.py): the critic warm-up leaves the actor
+alone, the anchor is the Gaussian KL to the start (an MLP policy) and pulls a perturbed
+student back to it, the
+selection's start row is the loaded policy's own evaluation, and a run resumes."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from ride_env.envs.sb3 import make_sb3_env
+from ride_env.envs.tasks import make_task
+from ride_env_agents.evaluation import cell_scenarios, cell_task, evaluate_rows
+from ride_env_agents.finetune import FinetuneConfig, _frozen_obs_wrapper, build_model, finetune
+from ride_env_agents.policies import load_policy, policy_spec
+from ride_env_agents.residual import ResidualVecEnv
+
+ROOT = Path(__file__).resolve().parents[1]
+POLICY = ROOT / "agents" / "policies" / "sensors" / "SeatDamper"
+TINY = {"episode_s": 1.0, "warmup_s": 0.5}
+SMALL = FinetuneConfig(timesteps=256, n_envs=4, n_steps=32, batch_size=64, n_epochs=2,
+                       learning_rate=1e-3, critic_warmup_rollouts=1, eval_every_rollouts=1,
+                       eval_episodes=2)
+
+
+def _model(cfg: FinetuneConfig):
+    files = load_policy(POLICY)
+    task = make_task(cell_task("SeatDamper", "sensors", "fleet", split="train"), **TINY)
+    venv = make_sb3_env(task, cfg.n_envs, seed=0, **files.env_kwargs)
+    venv = _frozen_obs_wrapper(ResidualVecEnv(venv, files.residual), files.vecnormalize)
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    return build_model(files, VecNormalize(venv, norm_obs=False, gamma=cfg.gamma), cfg)
+
+
+def _split(model) -> tuple[dict, dict]:
+    sd = {k: v.clone() for k, v in model.policy.state_dict().items()}
+    critic = {k: v for k, v in sd.items() if "value" in k}
+    actor = {k: v for k, v in sd.items() if "value" not in k}
+    return actor, critic
+
+
+def test_warmup_trains_the_critic_alone_then_the_actor_moves() -> None:
+    model = _model(SMALL)
+    start = load_policy(POLICY).model.state_dict()
+    actor0, critic0 = _split(model)
+    for k, v in actor0.items():  # the start's actor, buffers and all (log_std: fixed)
+        if k != "log_std":
+            torch.testing.assert_close(v, start[k], rtol=0, atol=0)
+    model.learn(SMALL.n_envs * SMALL.n_steps)  # one rollout: the warm-up
+    assert model.rollouts_trained == 1
+    actor1, critic1 = _split(model)
+    for k in actor0:
+        torch.testing.assert_close(actor1[k], actor0[k], rtol=0, atol=0)
+    assert any(not torch.equal(critic1[k], critic0[k]) for k in critic0)
+    model.learn(SMALL.n_envs * SMALL.n_steps, reset_num_timesteps=False)
+    actor2, _ = _split(model)
+    assert any(not torch.equal(actor2[k], actor1[k]) for k in actor1 if "policy_net" in k)
+    torch.testing.assert_close(actor2["log_std"], actor0["log_std"], rtol=0, atol=0)
+
+
+def test_anchor_is_the_gaussian_kl_for_an_mlp_policy() -> None:
+    from ride_env_agents.finetune import anchored_ppo_class, fix_exploration
+
+    venv = make_sb3_env(make_task("SeatDamper", **TINY), 2, seed=0)
+    model = anchored_ppo_class()("MlpPolicy", venv, n_steps=16, batch_size=32, seed=0,
+                                 device="cpu", bc_coef=1.0,
+                                 policy_kwargs={"net_arch": [16, 16]})
+    model.set_reference(model.policy)
+    fix_exploration(model, 0.07)
+    with torch.no_grad():
+        model.policy.action_net.bias.add_(0.3)
+    obs = torch.as_tensor(np.random.default_rng(0).normal(
+        size=(64, venv.observation_space.shape[0])), dtype=torch.float32)
+    with torch.no_grad():
+        d = model.policy.get_distribution(obs).distribution
+        d0 = model.reference.get_distribution(obs).distribution
+        kl = torch.distributions.kl_divergence(d, d0).sum(dim=1).mean()
+        torch.testing.assert_close(model.anchor(obs), kl, rtol=1e-5, atol=0.0)
+    assert float(kl) > 1.0
+
+
+def test_anchor_pulls_a_perturbed_student_back() -> None:
+    """From a perturbed student (π_0 the start), training with a strong anchor brings the
+    network's force back towards π_0's; without it the distance does not shrink so."""
+    from ride_env_agents.finetune import _actor_output
+
+    cfg = FinetuneConfig(**{**SMALL.__dict__, "critic_warmup_rollouts": 0, "n_epochs": 4,
+                            "learning_rate": 3e-4})
+    dist = {}
+    for coef in (0.0, 100.0):
+        model = _model(FinetuneConfig(**{**cfg.__dict__, "bc_coef": coef}))
+        gen = torch.Generator().manual_seed(1)
+        with torch.no_grad():
+            w = model.policy.action_net.weight
+            w.add_(0.01 * torch.randn(w.shape, generator=gen))
+        perturbed = copy.deepcopy(model.policy)
+        model.learn(2 * cfg.n_envs * cfg.n_steps)
+        obs = torch.as_tensor(model.rollout_buffer.observations.reshape(
+            -1, model.observation_space.shape[0]))  # states the policy visits
+        with torch.no_grad():
+            y0 = _actor_output(model.reference, obs)
+            var = 2 * cfg.exploration_std ** 2
+            before = float(((_actor_output(perturbed, obs) - y0) ** 2).sum(1).mean() / var)
+            after = float(((_actor_output(model.policy, obs) - y0) ** 2).sum(1).mean() / var)
+            torch.testing.assert_close(float(model.anchor(obs)), after, rtol=1e-5, atol=0.0)
+        assert before > 0.05
+        dist[coef] = (before, after)
+    assert dist[100.0][1] < 0.6 * dist[100.0][0]
+    assert dist[0.0][1] > 2.0 * dist[0.0][0]
+
+
+def test_finetune_selects_writes_and_resumes(tmp_path: Path) -> None:
+    out = tmp_path / "ft"
+    res = finetune(POLICY, out, SMALL, task_name="SeatDamper", task_overrides=TINY,
+                   progress=False, log=None)
+    assert [h["steps"] for h in res["history"]] == [128, 256]
+    # the start row is the loaded policy's own evaluation on the selection cell
+    task = make_task(cell_task("SeatDamper", "sensors", "fleet", split="validation"), **TINY)
+    scen = cell_scenarios(2, task, roads="validation")
+    rows, _ = evaluate_rows(task, [("p", policy_spec(POLICY))], scen)
+    assert res["start"]["mean"] == pytest.approx(rows["p"]["mean"], rel=1e-12)
+    # the kept policy, loaded from the files, scores what the selection recorded
+    kept, _ = evaluate_rows(task, [("k", policy_spec(out))], scen)
+    assert kept["k"]["mean"] == pytest.approx(res["best"]["mean"], rel=1e-9)
+    assert res["best"]["mean"] <= res["start"]["mean"]
+    saved = json.loads((out / "finetune.json").read_text())
+    assert saved["history"] == res["history"]
+    with pytest.raises(ValueError, match="holds a checkpoint"):
+        finetune(POLICY, out, SMALL, task_name="SeatDamper", task_overrides=TINY,
+                 progress=False, log=None)
+    more = FinetuneConfig(**{**SMALL.__dict__, "timesteps": 384})
+    res2 = finetune(POLICY, out, more, task_name="SeatDamper", task_overrides=TINY,
+                    resume=True, progress=False, log=None)
+    assert [h["steps"] for h in res2["history"]] == [128, 256, 384]
+    assert res2["history"][:2] == res["history"]
+    assert res2["history"][2]["rollouts_trained"] == 3
+    with pytest.raises(ValueError, match="no checkpoint"):
+        finetune(POLICY, tmp_path / "empty", SMALL, task_name="SeatDamper", resume=True,
+                 progress=False, log=None)
+
+
+@pytest.mark.parametrize(("field", "value", "match"), [
+    ("timesteps", 0, "finetune.timesteps=0"),
+    ("exploration_std", 0.0, "finetune.exploration_std"),
+    ("bc_coef", float("nan"), "finetune.bc_coef"),
+    ("batch_size", 10_000, "larger than a rollout"),
+    ("eval_split", "held_out", "held-out vehicles stay held out"),
+])
+def test_bad_settings_are_refused(field: str, value: object, match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        FinetuneConfig(**{field: value}).check()
+
