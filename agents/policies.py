@@ -8,13 +8,18 @@ A policy directory (the shipped ones are ``agents/policies/<Task>/`` and
 folder) holds:
 
 ``policy.json``
-    the metadata (:data:`FORMAT`): ``algo`` (``ppo``, ``sac``, ``td3``), ``policy_class``
-    from an allow-list (:data:`POLICY_CLASSES`: SB3's ``MlpPolicy`` of the algo, and for PPO
-    the oracle-imitation ``ForcePolicy`` of
-    :func:`ride_env_agents.force_policy.force_policy_class`),
+    the metadata (:data:`FORMAT`): ``algo`` (``ppo``, ``sac``, ``td3``; ``tqc``,
+    ``recurrent_ppo`` of sb3-contrib), ``policy_class`` from an allow-list
+    (:data:`POLICY_CLASSES`: SB3's ``MlpPolicy`` of the algo, for PPO also the
+    oracle-imitation ``ForcePolicy`` of
+    :func:`ride_env_agents.force_policy.force_policy_class`, for TQC sb3-contrib's
+    ``MlpPolicy``, for RecurrentPPO its ``MlpLstmPolicy``),
     ``policy_kwargs`` (the class's constructor parameters: ``net_arch``, ``activation_fn``
-    by name from :data:`ACTIVATIONS`, ``log_std_init``, ... ; classes only by allow-listed
-    name), ``observation_space`` / ``action_space`` (Box: shape, dtype, low, high),
+    by name from :data:`ACTIVATIONS`, ``log_std_init``, ... ; TQC's ``n_quantiles``,
+    ``n_critics``; RecurrentPPO's ``lstm_hidden_size``, ``n_lstm_layers``, ``shared_lstm``,
+    ``enable_critic_lstm``, which sb3-contrib does not list among its constructor
+    parameters and :func:`save_policy_files` records from the LSTM itself; classes only by
+    allow-listed name), ``observation_space`` / ``action_space`` (Box: shape, dtype, low, high),
     ``env_kwargs`` and ``residual`` (the training config's; :mod:`ride_env_agents.residual`).
 ``policy.safetensors``
     the policy's ``state_dict`` (weights and buffers) in the safetensors format (a header
@@ -31,7 +36,10 @@ folder) holds:
 ``safetensors.torch.load_file``, constructs the allow-listed class with the recorded
 kwargs and loads the state dict: **nothing is unpickled**, so a policy folder from
 anywhere (``ride-env benchmark --policies DIR``) cannot run code; an unknown class or a
-malformed file is a ``ValueError`` naming the file and what is allowed. A folder that only
+malformed file is a ``ValueError`` naming the file and what is allowed; the declared
+architecture (layer widths, critics, quantiles, LSTM size and layers: :func:`declared_shapes`)
+is checked against the limits (:data:`MAX_POLICY_PARAMETERS`, ...) and against the weights'
+header before anything is built. A folder that only
 holds SB3's ``model.zip`` / ``vecnormalize.pkl`` (pickles) is not a policy directory here.
 Those pickle-based files remain inside a user's own training runs (``--resume``,
 :func:`ride_env_agents.train.load_run`): trusted files only. ``scripts/convert_policy.py`` converts
@@ -46,8 +54,14 @@ forward pass:
 
 (the frozen VecNormalize's ``normalize_obs``, same arithmetic), and for a residual policy
 (:mod:`ride_env_agents.residual`) the base action is appended to ``o`` first and added to the
-output. Evaluation is deterministic: the same observations give the same actions, bit for
-bit (CPU torch, one thread).
+output. TQC's action is its actor's deterministic one (tanh of the mean). A recurrent policy
+(RecurrentPPO) carries its LSTM hidden and cell states per member of the batch: the first
+call after :meth:`ModelPolicy.reset` (every member) or ``reset(mask)`` (the masked members)
+starts those members' episodes (SB3's ``episode_start``: their states are zeroed), the
+other members keep theirs, exactly as sb3-contrib's own ``predict(obs, state,
+episode_start, deterministic=True)`` loop. Evaluation is deterministic: the same
+observations (and, for a recurrent policy, the same history since the episode start) give
+the same actions, bit for bit (CPU torch, one thread).
 """
 
 from __future__ import annotations
@@ -108,7 +122,13 @@ META_FILE, WEIGHTS_FILE, NORM_FILE = "policy.json", "policy.safetensors", "vecno
 POLICY_FILES = (META_FILE, WEIGHTS_FILE, NORM_FILE)
 #: (algo, policy_class) allowed in ``policy.json``.
 POLICY_CLASSES = (("ppo", "MlpPolicy"), ("ppo", "ForcePolicy"), ("sac", "MlpPolicy"),
-                  ("td3", "MlpPolicy"))
+                  ("td3", "MlpPolicy"), ("tqc", "MlpPolicy"),
+                  ("recurrent_ppo", "MlpLstmPolicy"))
+#: The sb3-contrib algorithms of :data:`POLICY_CLASSES` (their classes need sb3-contrib).
+CONTRIB = ("tqc", "recurrent_ppo")
+#: Recurrent policy constructor parameters that sb3-contrib's
+#: ``_get_constructor_parameters`` leaves out; :func:`save_policy_files` records them.
+LSTM_KWARGS = ("lstm_hidden_size", "n_lstm_layers", "shared_lstm", "enable_critic_lstm")
 #: ``activation_fn`` names allowed (torch.nn classes).
 ACTIVATIONS = ("Tanh", "ReLU", "ELU", "LeakyReLU", "GELU", "SiLU", "Sigmoid", "Identity")
 #: ``features_extractor_class`` names allowed.
@@ -260,6 +280,13 @@ def _policy_class(algo: str, name: str, source: str) -> type:
         from ride_env_agents.force_policy import force_policy_class
 
         return force_policy_class()
+    if algo in CONTRIB:
+        try:
+            from sb3_contrib import TQC, RecurrentPPO
+        except ImportError:
+            raise ValueError(f"{source}: algo {algo!r} needs sb3-contrib (pip install "
+                             "'ride_env[train]')") from None
+        return {"tqc": TQC, "recurrent_ppo": RecurrentPPO}[algo].policy_aliases[name]
     from stable_baselines3 import PPO, SAC, TD3
 
     return {"ppo": PPO, "sac": SAC, "td3": TD3}[algo].policy_aliases[name]
@@ -350,8 +377,17 @@ def save_policy_files(out_dir: str | Path, policy: Any, vecnormalize: Any, *, al
     from ride_env._io import atomic_write_bytes, atomic_write_json, to_jsonable
 
     algo = str(algo).lower()
+    params = dict(policy._get_constructor_parameters())
+    lstm = getattr(policy, "lstm_actor", None)
+    if lstm is not None:  # sb3-contrib does not list its LSTM's parameters: read them
+        if policy.lstm_kwargs:
+            raise ValueError(f"cannot save lstm_kwargs {short_repr(policy.lstm_kwargs)}: the "
+                             "policy format records the LSTM's size and layers only")
+        params.update(lstm_hidden_size=int(lstm.hidden_size), n_lstm_layers=int(lstm.num_layers),
+                      shared_lstm=bool(policy.shared_lstm),
+                      enable_critic_lstm=bool(policy.enable_critic_lstm))
     meta = {"format": FORMAT, "algo": algo, "policy_class": _class_name(algo, policy),
-            "policy_kwargs": _encode_kwargs(policy._get_constructor_parameters()),
+            "policy_kwargs": _encode_kwargs(params),
             "observation_space": _space_to_json(policy.observation_space),
             "action_space": _space_to_json(policy.action_space),
             "env_kwargs": to_jsonable(dict(env_kwargs or {})),
@@ -380,6 +416,10 @@ MAX_POLICY_PARAMETERS = 10_000_000
 MAX_LAYER_WIDTH = 8192
 MAX_LAYERS = 16
 MAX_CRITICS = 10
+#: TQC's quantiles per critic and the stacked LSTM layers of a recurrent policy (its
+#: hidden size is a layer width: at most :data:`MAX_LAYER_WIDTH`)
+MAX_QUANTILES = 1000
+MAX_LSTM_LAYERS = 8
 #: the largest ``policy.json`` / ``vecnormalize.json`` read, and safetensors header
 MAX_JSON_BYTES = 16_000_000
 MAX_HEADER_BYTES = 1_000_000
@@ -438,20 +478,52 @@ def _mlp(n_in: int, widths: list[int], n_out: int | None, prefix: str, step: int
     return out
 
 
+def _whole(kw: Mapping[str, Any], key: str, default: int, lo: int, hi: int) -> int:
+    v = kw.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        raise ValueError(f"policy_kwargs {key} must be a whole number from {lo} to {hi}, got "
+                         f"{short_repr(v)}")
+    return v
+
+
+def _flag(kw: Mapping[str, Any], key: str, default: bool) -> bool:
+    v = kw.get(key, default)
+    if not isinstance(v, bool):
+        raise ValueError(f"policy_kwargs {key} must be true or false, got {short_repr(v)}")
+    return v
+
+
+def _lstm(n_in: int, hidden: int, layers: int, prefix: str) -> dict[str, list[int]]:
+    """Weight and bias shapes of ``torch.nn.LSTM(n_in, hidden, num_layers=layers)``."""
+    out: dict[str, list[int]] = {}
+    for k in range(layers):
+        out[f"{prefix}.weight_ih_l{k}"] = [4 * hidden, n_in if k == 0 else hidden]
+        out[f"{prefix}.weight_hh_l{k}"] = [4 * hidden, hidden]
+        out[f"{prefix}.bias_ih_l{k}"] = [4 * hidden]
+        out[f"{prefix}.bias_hh_l{k}"] = [4 * hidden]
+    return out
+
+
 def declared_shapes(algo: str, policy_kwargs: Any, obs_dim: int, act_dim: int
                     ) -> dict[str, list[int]]:
     """The shapes of the network tensors a policy's declared architecture implies (SB3's
-    MLP policies: ``net_arch`` as a list or as ``{pi, vf}`` / ``{pi, qf}``), computed
-    without torch, so that a policy directory can be checked before anything is built.
+    MLP policies: ``net_arch`` as a list or as ``{pi, vf}`` / ``{pi, qf}``; TQC's
+    ``n_quantiles`` per critic; RecurrentPPO's LSTMs: ``lstm_hidden_size``,
+    ``n_lstm_layers``, ``shared_lstm``, ``enable_critic_lstm``), computed without torch,
+    so that a policy directory can be checked before anything is built.
 
     Raises:
         ValueError: a ``net_arch`` that is not a list of widths (1 to
-            :data:`MAX_LAYER_WIDTH`, at most :data:`MAX_LAYERS`), or more than
-            :data:`MAX_POLICY_PARAMETERS` parameters.
+            :data:`MAX_LAYER_WIDTH`, at most :data:`MAX_LAYERS`), ``n_critics`` beyond
+            :data:`MAX_CRITICS`, ``n_quantiles`` beyond :data:`MAX_QUANTILES`, an LSTM
+            wider than :data:`MAX_LAYER_WIDTH` or deeper than :data:`MAX_LSTM_LAYERS` (or
+            with both ``shared_lstm`` and ``enable_critic_lstm``, or ``lstm_kwargs``), or
+            more than :data:`MAX_POLICY_PARAMETERS` parameters.
     """
     kw = policy_kwargs if isinstance(policy_kwargs, dict) else {}
     arch = kw.get("net_arch")
-    off_policy = algo in ("sac", "td3")
+    off_policy = algo in ("sac", "td3", "tqc")
+    recurrent = algo == "recurrent_ppo"
     second = "qf" if off_policy else "vf"
     if arch is None:
         arch = [256, 256] if off_policy else [64, 64]
@@ -466,42 +538,77 @@ def declared_shapes(algo: str, policy_kwargs: Any, obs_dim: int, act_dim: int
         other = _widths(arch.get(second, []), f"policy_kwargs net_arch.{second}")
     else:
         pi = other = _widths(arch, "policy_kwargs net_arch")
-    n_critics = kw.get("n_critics", 2)
-    if off_policy and (isinstance(n_critics, bool) or not isinstance(n_critics, int)
-                       or not 1 <= n_critics <= MAX_CRITICS):
-        raise ValueError(f"policy_kwargs n_critics must be a whole number from 1 to "
-                         f"{MAX_CRITICS}, got {short_repr(n_critics)}")
+    n_critics = _whole(kw, "n_critics", 2, 1, MAX_CRITICS) if off_policy else 0
+    n_q = _whole(kw, "n_quantiles", 25, 1, MAX_QUANTILES) if algo == "tqc" else 1
+    hidden = layers = 0
+    shared = critic_lstm = False
+    if recurrent:
+        hidden = _whole(kw, "lstm_hidden_size", 256, 1, MAX_LAYER_WIDTH)
+        layers = _whole(kw, "n_lstm_layers", 1, 1, MAX_LSTM_LAYERS)
+        shared = _flag(kw, "shared_lstm", False)
+        critic_lstm = _flag(kw, "enable_critic_lstm", True)
+        if shared and critic_lstm:
+            raise ValueError("policy_kwargs shared_lstm and enable_critic_lstm cannot both be "
+                             "true (one LSTM shared with the critic, or a critic LSTM)")
+        if kw.get("lstm_kwargs"):
+            raise ValueError(f"policy_kwargs lstm_kwargs {short_repr(kw['lstm_kwargs'])} is "
+                             "not allowed (the format records the LSTM's size and layers)")
     # the parameter count first, in closed form (the shapes below are then small to list)
     def count(n_in: int, widths: list[int], n_out: int) -> int:
         dims = [n_in, *widths, n_out]
         return sum((a + 1) * b for a, b in itertools.pairwise(dims))
 
-    if off_policy:
+    def lstm_count() -> int:
+        return sum(4 * hidden * ((obs_dim if k == 0 else hidden) + hidden + 2)
+                   for k in range(layers))
+
+    if algo == "tqc":
+        total = count(obs_dim, pi, act_dim * 2) + 2 * n_critics * count(obs_dim + act_dim,
+                                                                        other, n_q)
+    elif off_policy:
         total = (2 if algo == "td3" else 1) * count(obs_dim, pi, act_dim * 2) \
             + 2 * n_critics * count(obs_dim + act_dim, other, 1)
+    elif recurrent:
+        total = (lstm_count() * (2 if critic_lstm else 1) + count(hidden, pi, act_dim)
+                 + count(hidden, other, 1) + act_dim
+                 + (0 if shared or critic_lstm else (obs_dim + 1) * hidden))
     else:
         total = count(obs_dim, pi, act_dim) + count(obs_dim, other, 1)
     if total > MAX_POLICY_PARAMETERS:
-        raise ValueError(f"policy_kwargs net_arch {short_repr(arch)} declares about "
-                         f"{total:,} parameters; at most {MAX_POLICY_PARAMETERS:,} are "
-                         "allowed (ride_env_agents.policies.MAX_POLICY_PARAMETERS)")
+        what = (f"net_arch {short_repr(arch)}" + (f" with an LSTM of {layers} x {hidden}"
+                                                  if recurrent else "")
+                + (f" with {n_critics} critics of {n_q} quantiles" if algo == "tqc" else ""))
+        raise ValueError(f"policy_kwargs {what} declares about {total:,} parameters; at most "
+                         f"{MAX_POLICY_PARAMETERS:,} are allowed "
+                         "(ride_env_agents.policies.MAX_POLICY_PARAMETERS)")
     shapes: dict[str, list[int]] = {}
+    if algo in ("ppo", "recurrent_ppo"):
+        n_in = hidden if recurrent else obs_dim
+        shapes.update(_mlp(n_in, pi, None, "mlp_extractor.policy_net"))
+        shapes.update(_mlp(n_in, other, None, "mlp_extractor.value_net"))
+        shapes["action_net.weight"] = [act_dim, pi[-1] if pi else n_in]
+        shapes["value_net.weight"] = [1, other[-1] if other else n_in]
+        if recurrent:
+            shapes.update(_lstm(obs_dim, hidden, layers, "lstm_actor"))
+            if critic_lstm:
+                shapes.update(_lstm(obs_dim, hidden, layers, "lstm_critic"))
+            elif not shared:
+                shapes["critic.weight"] = [hidden, obs_dim]
+        return shapes
     last_pi = pi[-1] if pi else obs_dim
-    if algo == "ppo":
-        shapes.update(_mlp(obs_dim, pi, None, "mlp_extractor.policy_net"))
-        shapes.update(_mlp(obs_dim, other, None, "mlp_extractor.value_net"))
-        shapes["action_net.weight"] = [act_dim, last_pi]
-        shapes["value_net.weight"] = [1, other[-1] if other else obs_dim]
+    for k in range(n_critics):
+        for net in ("critic", "critic_target"):
+            shapes.update(_mlp(obs_dim + act_dim, other, n_q, f"{net}.qf{k}"))
+    if algo in ("sac", "tqc"):
+        shapes.update(_mlp(obs_dim, pi, None, "actor.latent_pi"))
+        clip = kw.get("clip_mean", 2.0)
+        gsde_clip = (kw.get("use_sde") is True and isinstance(clip, int | float)
+                     and clip > 0)
+        shapes["actor.mu.0.weight" if algo == "tqc" and gsde_clip
+               else "actor.mu.weight"] = [act_dim, last_pi]
     else:
-        for k in range(n_critics):
-            for net in ("critic", "critic_target"):
-                shapes.update(_mlp(obs_dim + act_dim, other, 1, f"{net}.qf{k}"))
-        if algo == "sac":
-            shapes.update(_mlp(obs_dim, pi, None, "actor.latent_pi"))
-            shapes["actor.mu.weight"] = [act_dim, last_pi]
-        else:
-            for net in ("actor", "actor_target"):
-                shapes.update(_mlp(obs_dim, pi, act_dim, f"{net}.mu"))
+        for net in ("actor", "actor_target"):
+            shapes.update(_mlp(obs_dim, pi, act_dim, f"{net}.mu"))
     return shapes
 
 
@@ -633,8 +740,11 @@ class PolicyFiles:
         # the declared architecture and the weights' header agree, within the limits,
         # before anything is built or the tensors are read
         self.act_dim = int(self.action_space.shape[0])
-        expected = declared_shapes(self.algo, meta["policy_kwargs"],
-                                   int(self.observation_space.shape[0]), self.act_dim)
+        try:
+            expected = declared_shapes(self.algo, meta["policy_kwargs"],
+                                       int(self.observation_space.shape[0]), self.act_dim)
+        except ValueError as e:
+            raise ValueError(f"{src}: {e}") from None
         wf = self.path / WEIGHTS_FILE
         self.tensor_shapes = read_safetensors_header(wf)
         for name, shape in expected.items():
@@ -668,7 +778,8 @@ class PolicyFiles:
             try:
                 policy = cls(self.observation_space, self.action_space,
                                            lambda _: 0.0, **kw)
-            except (TypeError, ValueError, KeyError, RuntimeError, AttributeError) as e:
+            except (TypeError, ValueError, KeyError, RuntimeError, AttributeError,
+                    AssertionError) as e:
                 raise ValueError(f"{src}: cannot build {self.meta['policy_class']} from "
                                  f"policy_kwargs {short_repr(self.meta['policy_kwargs'])}: "
                                  f"{short_repr(str(e), 200)}") from None
@@ -693,8 +804,15 @@ class ModelPolicy:
     normalised by frozen VecNormalize statistics, optionally as a residual on a base law
     (the one action path of the shipped policies and of the validation during training).
 
+    A recurrent model (sb3-contrib's RecurrentPPO, or its ``MlpLstmPolicy``: it has an
+    ``lstm_actor``) carries its LSTM states per member of the batch: ``predict`` is called
+    with the states it returned last and ``episode_start`` true for the members whose
+    episode starts (every member on the first call after :meth:`reset`, the masked ones
+    after ``reset(mask)``), as sb3-contrib's own evaluation loop does.
+
     Args:
-        model: the SB3 model or policy (anything with ``predict(obs, deterministic=True)``).
+        model: the SB3 model or policy (anything with ``predict(obs, deterministic=True)``;
+            a recurrent one: ``predict(obs, state, episode_start, deterministic=True)``).
         vecnormalize: the VecNormalize (or :class:`FrozenNormalize`) whose
             ``normalize_obs`` is applied, or None.
         residual: the bound base law of a residual policy, or None.
@@ -706,6 +824,10 @@ class ModelPolicy:
         self.model = model
         self.vecnormalize = vecnormalize
         self.residual = residual
+        #: whether the model is recurrent (then: its LSTM states and episode starts)
+        self.recurrent = hasattr(getattr(model, "policy", model), "lstm_actor")
+        self.state: tuple[NDArray[Any], ...] | None = None
+        self.starts: NDArray[np.bool_] | None = None
 
     def __call__(self, obs: ArrayLike, config_index: ArrayLike | None = None
                  ) -> NDArray[np.float32]:
@@ -717,15 +839,35 @@ class ModelPolicy:
             base = self.residual.base_action(o, config_index)
             o = self.residual.augment(o, base)
         x = self.vecnormalize.normalize_obs(o) if self.vecnormalize is not None else o
-        act, _ = self.model.predict(x, deterministic=True)
+        if self.recurrent:
+            n = o.shape[0]
+            if self.starts is None or self.starts.shape[0] != n:
+                self.starts, self.state = np.ones(n, dtype=bool), None
+            act, self.state = self.model.predict(x, state=self.state,
+                                                 episode_start=self.starts,
+                                                 deterministic=True)
+            self.starts = np.zeros(n, dtype=bool)
+        else:
+            act, _ = self.model.predict(x, deterministic=True)
         act = np.asarray(act, dtype=np.float32).reshape(o.shape[0], -1)
         if base is not None:
             return self.residual.combine(base, act)
         return np.clip(act, -1.0, 1.0)
 
     def reset(self, mask: ArrayLike | None = None) -> None:
-        """The network is stateless; a stateful residual base (the adaptive ISO LQR's
-        road-severity estimate) is reset."""
+        """Start new episodes: every member (``mask`` None) or the masked ones. A recurrent
+        network's LSTM states of those members start from zero on the next call (the other
+        members keep theirs); a feed-forward network is stateless. A stateful residual base
+        (the adaptive ISO LQR's road-severity estimate) is reset."""
+        if self.recurrent:
+            if mask is None or self.starts is None:
+                self.starts, self.state = None, None
+            else:
+                m = np.asarray(mask, dtype=bool).reshape(-1)
+                if m.size != self.starts.size:
+                    raise ValueError(f"reset mask must have {self.starts.size} entries, got "
+                                     f"{m.size}")
+                self.starts = self.starts | m
         if self.residual is not None:
             self.residual.reset(mask)
 

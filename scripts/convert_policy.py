@@ -10,7 +10,8 @@ and checks that the converted policy is the original one:
 
 * the deterministic actions of both on ``--n-obs`` observations (drawn around the
   normalisation mean, ±3 σ, base actions of a residual policy included) must agree to
-  ``--atol`` (they are bit-identical in practice);
+  ``--atol`` (they are bit-identical in practice); a recurrent policy (RecurrentPPO) gets
+  them as a sequence of :data:`SEQUENCE_STEPS` steps of a batch, its LSTM states carried;
 * the per-episode metrics of both on a short rollout (``--episodes`` validation episodes
   of ``--episode-s`` s on the folder's task) must agree to ``--atol``.
 
@@ -18,6 +19,9 @@ and checks that the converted policy is the original one:
 only your own training runs. ``--delete-pickles`` removes ``model.zip`` and
 ``vecnormalize.pkl`` once the check passed (do not use it on a run you want to
 ``--resume``).
+
+The algorithms: PPO, SAC, TD3 (Stable-Baselines3), TQC and RecurrentPPO (sb3-contrib), by
+the folder's ``train_config.yaml`` ``algo``.
 """
 
 from __future__ import annotations
@@ -32,6 +36,8 @@ import numpy as np
 import yaml
 
 PICKLES = ("model.zip", "vecnormalize.pkl")
+#: steps of the action check of a recurrent policy (``--n-obs`` split into this many)
+SEQUENCE_STEPS = 10
 
 
 class PickledPolicy:
@@ -40,9 +46,10 @@ class PickledPolicy:
 
     def __init__(self, path: str | Path) -> None:
         import torch
-        from stable_baselines3 import PPO, SAC, TD3
 
         import ride_env_agents.imitation  # noqa: F401  (pickled ForcePolicy models name it)
+        from ride_env_agents.train.checks import ALL_ALGOS
+        from ride_env_agents.train.sb3 import _algo_class
 
         torch.set_num_threads(1)
         self.path = Path(path)
@@ -54,8 +61,10 @@ class PickledPolicy:
         self.algo = str(self.config.get("algo", "ppo")).lower()
         self.env_kwargs: dict[str, Any] = dict(self.config.get("env_kwargs") or {})
         self.residual = self.config.get("residual")
-        algos = {"ppo": PPO, "sac": SAC, "td3": TD3}
-        self.model = algos[self.algo].load(self.path / "model.zip", device="cpu")
+        if self.algo not in ALL_ALGOS:
+            raise ValueError(f"{self.path / 'train_config.yaml'}: algo {self.algo!r} is not "
+                             f"allowed; allowed: {', '.join(ALL_ALGOS)}")
+        self.model = _algo_class(self.algo).load(self.path / "model.zip", device="cpu")
 
 
 def sample_observations(vecnormalize: Any, n: int, seed: int = 0) -> np.ndarray:
@@ -71,13 +80,20 @@ def check(old: PickledPolicy, new_dir: Path, task: str, n_obs: int = 500,
     """Compare the pickled and the converted policy (module docstring); the numbers."""
     from ride_env.envs import make_task, validation_scenarios
     from ride_env_agents.evaluation import rollout
-    from ride_env_agents.policies import files_spec, load_policy, policy_spec
+    from ride_env_agents.policies import ModelPolicy, files_spec, load_policy, policy_spec
 
     new = load_policy(new_dir)
     x = sample_observations(old.vecnormalize, n_obs)
     old.vecnormalize.training = False
-    a_old, _ = old.model.predict(old.vecnormalize.normalize_obs(x), deterministic=True)
-    a_new, _ = new.model.predict(new.vecnormalize.normalize_obs(x), deterministic=True)
+    # the one action path (normalise, predict, clip); a recurrent policy over a sequence
+    pol_old = ModelPolicy(old.model, old.vecnormalize)
+    pol_new = ModelPolicy(new.model, new.vecnormalize)
+    steps = SEQUENCE_STEPS if pol_old.recurrent and n_obs >= SEQUENCE_STEPS else 1
+    seq = x[: n_obs - n_obs % steps].reshape(steps, -1, x.shape[1])
+    pol_old.reset()
+    pol_new.reset()
+    a_old = np.concatenate([pol_old(o) for o in seq])
+    a_new = np.concatenate([pol_new(o) for o in seq])
     t = make_task(task, episode_s=episode_s)
     scen = validation_scenarios(episodes, t)
     m_old = rollout(t, files_spec(old, old.path), scen).metrics

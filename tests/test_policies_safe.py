@@ -182,3 +182,208 @@ def test_save_load_round_trip_gives_identical_actions(tmp_path):
     np.testing.assert_array_equal(_act(again, x), _act(force, x))
     for f in POLICY_FILES[1:]:
         assert (tmp_path / "f" / f).read_bytes() == (force.path / f).read_bytes(), f
+
+
+# --------------------------------------------------------------------------- sb3-contrib
+
+_TINY_ENV = {"episode_s": 1.0, "warmup_s": 0.5}  # 100 control steps
+
+
+@pytest.fixture(scope="module")
+def contrib_runs(tmp_path_factory):
+    """A tiny TQC (full state) and a tiny RecurrentPPO (sensors, 2 LSTM layers) trained by
+    ``ride_env_agents.train.train`` for a few hundred steps: {algo: run folder}."""
+    pytest.importorskip("sb3_contrib")
+    from ride_env_agents.train import TrainConfig, train
+
+    tmp = tmp_path_factory.mktemp("contrib")
+    common = dict(env="SeatDamper", n_envs=2, seed=0, eval={"freq_steps": 10**6, "episodes": 2},
+                  checkpoint_freq_steps=10**6)
+    tqc = TrainConfig(algo="tqc", timesteps=400, env_kwargs={**_TINY_ENV, "full_state": True},
+                      policy_kwargs={"net_arch": [16, 16], "n_quantiles": 5, "n_critics": 2},
+                      hyperparams={"learning_starts": 100, "buffer_size": 2000,
+                                   "batch_size": 32}, **common)
+    rppo = TrainConfig(algo="recurrent_ppo", timesteps=256, policy="MlpLstmPolicy",
+                       env_kwargs={**_TINY_ENV, "full_state": False, "observation_version": 1},
+                       policy_kwargs={"net_arch": [16], "lstm_hidden_size": 8,
+                                      "n_lstm_layers": 2},
+                       hyperparams={"n_steps": 64, "batch_size": 64, "n_epochs": 2}, **common)
+    return {c.algo: train(c, tmp / c.algo, progress=False) for c in (tqc, rppo)}
+
+
+def _batch(run, n):
+    """A RideBatch of the run's task with ``n`` validation episodes reset; (core, rngs, obs)."""
+    from ride_env.envs import validation_scenarios
+    from ride_env.envs.core import RideBatch
+    from ride_env_agents.train import load_train_config
+
+    task = load_train_config(run / "train_config.yaml").make_task()
+    scen = validation_scenarios(n, task)
+    core = RideBatch(task, n)
+    rngs = [np.random.default_rng(s) for s, _ in scen]
+    return core, rngs, core.reset(list(range(n)), rngs, [o for _, o in scen])
+
+
+def test_tqc_policy_files_act_like_sb3s_own_predict(contrib_runs):
+    from sb3_contrib import TQC
+
+    from ride_env_agents.policies import LearnedPolicy
+    from ride_env_agents.train import load_run
+
+    run = contrib_runs["tqc"]
+    files = load_policy(run)
+    assert (files.algo, files.meta["policy_class"]) == ("tqc", "MlpPolicy")
+    assert files.meta["policy_kwargs"]["n_quantiles"] == 5
+    assert not list(run.glob("policy*.pkl"))
+    model, vn, _ = load_run(run)  # SB3's own zip and pickle (the reference)
+    assert isinstance(model, TQC)
+    x = _obs(files, 300)
+    ref, _ = model.predict(vn.normalize_obs(x), deterministic=True)
+    np.testing.assert_array_equal(_act(files, x), ref)
+    assert np.ptp(ref) > 1e-3  # not a constant policy
+    # through a whole episode of a batch, as the evaluation runs it
+    core, rngs, obs = _batch(run, 3)
+    pol = LearnedPolicy(files, core)
+    pol.reset()
+    for _ in range(core.task.episode_steps):
+        a = pol(obs, core.load_index)
+        ref, _ = model.predict(vn.normalize_obs(obs), deterministic=True)
+        np.testing.assert_array_equal(a, np.clip(ref, -1, 1))
+        obs, *_ = core.step(a, rngs)
+
+
+def test_recurrent_policy_files_carry_the_lstm_state_per_member(contrib_runs):
+    from sb3_contrib import RecurrentPPO
+
+    from ride_env_agents.policies import LearnedPolicy
+    from ride_env_agents.train import load_run
+
+    run = contrib_runs["recurrent_ppo"]
+    files = load_policy(run)
+    assert (files.algo, files.meta["policy_class"]) == ("recurrent_ppo", "MlpLstmPolicy")
+    kw = files.meta["policy_kwargs"]
+    assert (kw["lstm_hidden_size"], kw["n_lstm_layers"], kw["enable_critic_lstm"]) == (8, 2, True)
+    assert files.tensor_shapes["lstm_actor.weight_hh_l1"] == [32, 8]
+    model, vn, _ = load_run(run)
+    assert isinstance(model, RecurrentPPO)
+    n = 3
+    core, rngs, obs = _batch(run, n)
+    pol = LearnedPolicy(files, core)
+    pol.reset()
+    # members restart their episodes at different steps (reset by mask)
+    restarts = {30: [False, True, False], 55: [True, False, True], 56: [False, True, False]}
+    state, start = None, np.ones(n, dtype=bool)
+    changed = 0
+    for k in range(core.task.episode_steps):
+        if k in restarts:
+            pol.reset(restarts[k])
+            start = start | np.array(restarts[k])
+        a = pol(obs, core.load_index)
+        # sb3-contrib's own loop: state and episode_start carried by hand, from the zip
+        ref, state = model.predict(vn.normalize_obs(obs), state=state, episode_start=start,
+                                   deterministic=True)
+        start = np.zeros(n, dtype=bool)
+        np.testing.assert_array_equal(a, np.clip(ref, -1, 1), err_msg=f"step {k}")
+        # without the restart the member's action would differ: the memory matters
+        if k in restarts:
+            fresh, _ = model.predict(vn.normalize_obs(obs), state=state, deterministic=True)
+            changed += int(not np.allclose(fresh, ref))
+        obs, *_ = core.step(a, rngs)
+    assert changed >= 1
+    # a full reset starts every member over: the first actions come back
+    core2, _, obs2 = _batch(run, n)
+    pol.reset()
+    first = pol(obs2, core2.load_index)
+    pol2 = LearnedPolicy(load_policy(run), core2)
+    pol2.reset()
+    np.testing.assert_array_equal(first, pol2(obs2, core2.load_index))
+    with pytest.raises(ValueError, match="reset mask must have 3 entries, got 2"):
+        pol.reset([True, False])
+
+
+@pytest.mark.parametrize("change, match", [
+    ({"lstm_hidden_size": 100_000}, r"lstm_hidden_size must be a whole number from 1 to 8192, "
+                                    r"got 100000"),
+    ({"lstm_hidden_size": "8"}, r"lstm_hidden_size must be a whole number"),
+    ({"n_lstm_layers": 1000}, r"n_lstm_layers must be a whole number from 1 to 8, got 1000"),
+    ({"lstm_hidden_size": 4096, "n_lstm_layers": 8},
+     r"with an LSTM of 8 x 4096 declares about 2,01\d,\d{3},\d{3} parameters; at most "
+     r"10,000,000"),
+    ({"shared_lstm": True}, r"shared_lstm and enable_critic_lstm cannot both be true"),
+    ({"enable_critic_lstm": "yes"}, r"enable_critic_lstm must be true or false"),
+    ({"lstm_kwargs": {"proj_size": 4}}, r"lstm_kwargs .* is not allowed"),
+    ({"lstm_hidden_size": 16}, r"policy\.safetensors: the tensors do not fit the architecture "
+                               r"of policy\.json: \S+ has shape \[16, 8\], the architecture "
+                               r"needs \[16, 16\]"),
+    ({"n_lstm_layers": 3}, r"policy\.safetensors: the tensors do not fit.*_l2 is missing"),
+])
+def test_a_malformed_or_oversized_lstm_declaration_is_refused(contrib_runs, tmp_path, change,
+                                                             match):
+    d = tmp_path / "p"
+    d.mkdir()
+    for f in POLICY_FILES:
+        shutil.copy(contrib_runs["recurrent_ppo"] / f, d / f)
+    meta = json.loads((d / "policy.json").read_text())
+    meta["policy_kwargs"].update(change)
+    (d / "policy.json").write_text(json.dumps(meta))
+    with pytest.raises(ValueError, match=match) as e:
+        load_policy(d)
+    assert str(d) in str(e.value)  # names the file
+
+
+def test_an_oversized_tqc_declaration_is_refused(contrib_runs, tmp_path):
+    d = tmp_path / "p"
+    shutil.copytree(contrib_runs["tqc"], d, ignore=shutil.ignore_patterns("checkpoints"))
+    meta = json.loads((d / "policy.json").read_text())
+    meta["policy_kwargs"]["n_quantiles"] = 10**6
+    (d / "policy.json").write_text(json.dumps(meta))
+    with pytest.raises(ValueError, match=rf"{d / 'policy.json'}: policy_kwargs n_quantiles must "
+                                         r"be a whole number from 1 to 1000"):
+        load_policy(d)
+    meta["policy_kwargs"]["n_quantiles"] = 900
+    meta["policy_kwargs"]["net_arch"] = [2048, 2048]
+    (d / "policy.json").write_text(json.dumps(meta))
+    with pytest.raises(ValueError, match=r"with 2 critics of 900 quantiles declares about"):
+        load_policy(d)
+
+
+def test_convert_script_converts_trusted_contrib_runs(contrib_runs, tmp_path, capsys):
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).parents[1]
+    spec = importlib.util.spec_from_file_location("convert_policy",
+                                                  root / "scripts" / "convert_policy.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    dirs = []
+    for algo, run in contrib_runs.items():
+        d = tmp_path / algo
+        d.mkdir()
+        for f in ("model.zip", "vecnormalize.pkl", "train_config.yaml"):
+            shutil.copy(run / f, d / f)
+        dirs.append(d)
+    assert mod.main([str(d) for d in dirs] + ["--episodes", "2", "--episode-s", "1.0"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("-> OK") == 2 and "actions identical True" in out
+    for algo, d in zip(contrib_runs, dirs, strict=True):
+        assert load_policy(d).algo == algo
+        # the converted files are those ride-env train wrote itself (the same weights)
+        assert (d / "policy.safetensors").read_bytes() == (
+            contrib_runs[algo] / "policy.safetensors").read_bytes()
+
+
+@pytest.mark.parametrize("algo", ["tqc", "recurrent_ppo"])
+def test_the_declared_parameter_count_is_the_networks_own(contrib_runs, algo, monkeypatch):
+    """The closed-form count of declared_shapes is exact: the limit set to the built
+    network's own parameter count passes, one less is refused."""
+    import ride_env_agents.policies as P
+
+    files = load_policy(contrib_runs[algo])
+    n = sum(t.numel() for t in files.model.state_dict().values())
+    args = (algo, files.meta["policy_kwargs"], files.obs_dim, files.act_dim)
+    monkeypatch.setattr(P, "MAX_POLICY_PARAMETERS", n)
+    P.declared_shapes(*args)
+    monkeypatch.setattr(P, "MAX_POLICY_PARAMETERS", n - 1)
+    with pytest.raises(ValueError, match=f"declares about {n:,} parameters"):
+        P.declared_shapes(*args)

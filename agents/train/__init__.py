@@ -125,8 +125,10 @@ sb3-contrib
 ``tqc`` (TQC, off-policy like SAC: its replay buffer is checkpointed) and
 ``recurrent_ppo`` (RecurrentPPO with ``policy: MlpLstmPolicy``; validated by
 :class:`RecurrentModelPolicy`, which carries the LSTM state through the episode; no
-residual) keep only the SB3 zip (``model.zip``, ``best/model.zip``): the pickle-free
-policy format (:mod:`ride_env_agents.policies`) has no reader for them yet.
+residual) are written in the pickle-free policy format too (:mod:`ride_env_agents.policies`:
+``policy.json``, ``policy.safetensors``, ``vecnormalize.json`` beside the SB3 zip), read by
+:func:`ride_env_agents.policies.load_policy` and evaluated like the other policies (the
+recurrent one with its LSTM states carried per member of the batch).
 """
 
 from __future__ import annotations

@@ -94,8 +94,8 @@ def _git_commit() -> str | None:
 
 def _has_policy_files(algo: str) -> bool:
     """Whether ``algo``'s models have the pickle-free shipped format
-    (:data:`ride_env_agents.policies.POLICY_CLASSES`: PPO, SAC, TD3; the sb3-contrib
-    algorithms keep only the SB3 zip)."""
+    (:data:`ride_env_agents.policies.POLICY_CLASSES`: PPO, SAC, TD3 and sb3-contrib's TQC and
+    RecurrentPPO)."""
     from ride_env_agents.policies import POLICY_CLASSES
 
     return any(a == algo for a, _ in POLICY_CLASSES)
@@ -512,7 +512,7 @@ def _train(config: TrainConfig, out_dir: str | Path, *, timesteps: int | None = 
     from ride_env_agents.policies import POLICY_FILES, save_policy_files
 
     if not _has_policy_files(cfg.algo):
-        pass  # sb3-contrib: the SB3 zip only (model.zip, best/model.zip)
+        pass  # an algorithm without the format: the SB3 zip only (model.zip, best/model.zip)
     elif all((out / "best" / f).is_file() for f in POLICY_FILES):
         for f in POLICY_FILES:
             atomic_write_bytes(out / f, (out / "best" / f).read_bytes())

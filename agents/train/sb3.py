@@ -18,6 +18,7 @@ from ride_env.envs.core import RideBatch
 from ride_env.envs.scenarios import validation_scenarios
 from ride_env.envs.tasks import RideTask
 from ride_env.metrics import REWARD
+from ride_env_agents.policies import ModelPolicy
 from ride_env_agents.train.checks import ACTIVATIONS, CONTRIB_ALGOS, METRICS
 from ride_env_agents.train.config import TrainConfig, load_train_config
 
@@ -62,39 +63,17 @@ def is_recurrent(model: Any) -> bool:
     return hasattr(policy, "lstm_actor")
 
 
-class RecurrentModelPolicy:
-    """A recurrent SB3 model (RecurrentPPO) as a batched controller: like
+class RecurrentModelPolicy(ModelPolicy):
+    """A recurrent SB3 model (RecurrentPPO) as a batched controller: a
     :class:`ride_env_agents.policies.ModelPolicy` (deterministic actions on observations
-    normalised by frozen VecNormalize statistics), with the LSTM state carried from step to
-    step and ``episode_start`` true on the first step after :meth:`reset` (the evaluation
-    rolls every episode of the batch in lockstep from one reset)."""
-
-    name = "learned"
+    normalised by frozen VecNormalize statistics), which carries the LSTM states per member
+    with ``episode_start`` true on a member's first step after ``reset`` — the same action
+    path as a loaded policy directory of the model."""
 
     def __init__(self, model: Any, vecnormalize: Any = None) -> None:
-        self.model = model
-        self.vecnormalize = vecnormalize
-        self.state: tuple[np.ndarray, ...] | None = None
-        self.starts: np.ndarray | None = None
-
-    def __call__(self, obs: Any, config_index: Any = None) -> np.ndarray:
-        o = np.asarray(obs, dtype=np.float32)
-        if o.ndim == 1:
-            o = o[None]
-        if self.starts is None or self.starts.shape[0] != o.shape[0]:
-            self.starts, self.state = np.ones(o.shape[0], dtype=bool), None
-        x = self.vecnormalize.normalize_obs(o) if self.vecnormalize is not None else o
-        act, self.state = self.model.predict(x, state=self.state, episode_start=self.starts,
-                                             deterministic=True)
-        self.starts = np.zeros(o.shape[0], dtype=bool)
-        return np.clip(np.asarray(act, dtype=np.float32).reshape(o.shape[0], -1), -1.0, 1.0)
-
-    def reset(self, mask: Any = None) -> None:
-        """Start new episodes: every member (``mask`` None) or the masked ones."""
-        if mask is None or self.starts is None:
-            self.starts, self.state = None, None
-        else:
-            self.starts = self.starts | np.asarray(mask, dtype=bool)
+        super().__init__(model, vecnormalize)
+        if not self.recurrent:
+            raise ValueError(f"{type(model).__name__} is not a recurrent model")
 
 
 def _sb3_kwargs(cfg: TrainConfig, n_act: int) -> tuple[dict[str, Any], dict[str, Any], str]:
