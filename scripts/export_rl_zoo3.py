@@ -1,6 +1,8 @@
-"""Write the rl-zoo3 hyperparameter files ``configs/rl_zoo3/{ppo,sac,td3}.yml``.
+"""Write the rl-zoo3 hyperparameter files ``configs/rl_zoo3/{ppo,sac,td3,tqc,ppo_lstm}.yml``.
 
-They are generated from ``configs/train/*.yaml`` by :func:`ride_env_agents.train.rl_zoo3_yaml`;
+They are generated from ``configs/train/*.yaml`` by :func:`ride_env_agents.train.rl_zoo3_yaml`
+(one per algorithm, named by rl-zoo3's algorithm name: ``ppo_lstm`` is RecurrentPPO;
+sb3-contrib's TQC and RecurrentPPO for the tasks whose config has their section);
 run ``python scripts/export_rl_zoo3.py`` after changing a training config. ``--check``
 writes nothing and exits 1 if a file is out of date (the tests check the same).
 """
@@ -15,7 +17,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # agents/ is a top-level package of the repository
 
 from ride_env._io import atomic_write_text  # noqa: E402
-from ride_env_agents.train import ALGOS, rl_zoo3_yaml  # noqa: E402
+from ride_env_agents.train import ALL_ALGOS, rl_zoo3_yaml  # noqa: E402
+from ride_env_agents.train.zoo import zoo_file  # noqa: E402
 
 OUT = ROOT / "configs" / "rl_zoo3"
 
@@ -26,8 +29,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="exit 1 if a file differs from what would be written")
     args = parser.parse_args(argv)
     stale = []
-    for algo in ALGOS:
-        path = OUT / f"{algo}.yml"
+    for algo in ALL_ALGOS:
+        path = OUT / zoo_file(algo)
         text = rl_zoo3_yaml(algo)
         current = path.read_text(encoding="utf-8") if path.is_file() else None
         if current == text:

@@ -19,6 +19,7 @@ from ride_env.envs import TASKS, VALIDATION_SEED_BASE
 from ride_env_agents import train as T
 from ride_env_agents.train import (
     ALGOS,
+    ALL_ALGOS,
     TrainConfig,
     evaluate_on_validation,
     load_run,
@@ -341,30 +342,50 @@ def test_other_commands_do_not_import_torch_or_the_training_code():
 # --------------------------------------------------------------------------- rl-zoo3
 
 
-@pytest.mark.parametrize("algo", ALGOS)
+@pytest.mark.parametrize("algo", ALL_ALGOS)
 def test_rl_zoo3_files_are_in_sync_and_valid_for_sb3(algo):
-    text = (ROOT / "configs" / "rl_zoo3" / f"{algo}.yml").read_text()
+    from ride_env_agents.train.zoo import zoo_file
+
+    # rl-zoo3's own names (rl_zoo3/utils.py ALGOS; hyperparams/<algo>.yml)
+    name = {"ppo": "ppo", "sac": "sac", "td3": "td3", "tqc": "tqc", "recurrent_ppo": "ppo_lstm"}
+    assert zoo_file(algo) == f"{name[algo]}.yml"
+    text = (ROOT / "configs" / "rl_zoo3" / zoo_file(algo)).read_text()
     assert text == rl_zoo3_yaml(algo), "run: python scripts/export_rl_zoo3.py"
+    assert f"--algo {name[algo]} " in text and f"rl_zoo3/{name[algo]}.yml" in text
     import torch.nn as nn
     from stable_baselines3.common.vec_env import VecNormalize
 
     zoo = yaml.safe_load(text)
-    assert list(zoo) == [f"ride_env/{t}-v0" for t in TASKS] == list(rl_zoo3_hyperparams(algo))
-    ctor = set(inspect.signature(T._algo_class(algo).__init__).parameters)
+    # the contrib algorithms: the tasks whose configs have their section (the leaderboard's)
+    tasks = list(TASKS) if algo in ALGOS else ["SeatDamper", "AllDampers"]
+    assert list(zoo) == [f"ride_env/{t}-v0" for t in tasks] == list(rl_zoo3_hyperparams(algo))
+    cls = T._algo_class(algo)
+    ctor = set(inspect.signature(cls.__init__).parameters)
     for env_id, entry in zoo.items():
         cfg = load_train_config(T.default_config_path(env_id), algo=algo)
         e = dict(entry)
+        policy = "MlpLstmPolicy" if algo == "recurrent_ppo" else "MlpPolicy"
         assert (e.pop("n_envs"), e.pop("n_timesteps"), e.pop("policy")) == (
-            cfg.n_envs, cfg.timesteps, "MlpPolicy")
-        assert e.pop("env_kwargs") == cfg.env_kwargs and cfg.env_kwargs["full_state"]
+            cfg.n_envs, cfg.timesteps, policy)
+        assert e.pop("env_kwargs") == cfg.env_kwargs
+        assert cfg.env_kwargs["full_state"] is (algo != "recurrent_ppo")
         norm = eval(e.pop("normalize"))  # rl-zoo3 evaluates these strings
         assert set(norm) <= set(inspect.signature(VecNormalize.__init__).parameters)
         assert norm["gamma"] == e["gamma"]
         pk = eval(e.pop("policy_kwargs"), {"nn": nn})
-        assert pk["net_arch"] == [128, 128] and issubclass(pk["activation_fn"], nn.Module)
+        assert pk["net_arch"] == ([64, 64] if algo == "recurrent_ppo" else [128, 128])
+        assert issubclass(pk["activation_fn"], nn.Module)
+        # every policy kwarg is the policy class's own (rl-zoo3 passes them through)
+        pol_args = set(inspect.signature(cls.policy_aliases[policy].__init__).parameters)
+        assert set(pk) <= pol_args, set(pk) - pol_args
         if algo == "td3":
             assert (e.pop("noise_type"), e.pop("noise_std")) == ("normal", 0.1)
+        if algo == "tqc":
+            assert pk["n_quantiles"] == 25 and e["top_quantiles_to_drop_per_net"] == 2
+        if algo == "recurrent_ppo":
+            assert pk["lstm_hidden_size"] == 64 and pk["enable_critic_lstm"] is True
         assert set(e) <= ctor, set(e) - ctor  # the rest goes to the SB3 constructor
+    assert not (ROOT / "configs" / "rl_zoo3" / "recurrent_ppo.yml").exists()
 
 
 def test_export_script_check_mode():

@@ -10,7 +10,7 @@ The package, one job per module (every name is importable from ``ride_env_agents
   arguments, VecNormalize, validation of a model, :func:`load_run`);
 * :mod:`ride_env_agents.train.run`: the run lifecycle (:func:`train`: validation, best model,
   checkpoints, resume, ``meta.json``);
-* :mod:`ride_env_agents.train.zoo`: the rl-zoo3 export (PPO, SAC, TD3);
+* :mod:`ride_env_agents.train.zoo`: the rl-zoo3 export (PPO, SAC, TD3, TQC, RecurrentPPO);
 * :mod:`ride_env_agents.train.leaderboard` (and ``leaderboard_plots``): the RL leaderboard,
   rows of ``ride-env train`` runs under one wall-clock budget and their report (its names
   are imported from that module, not from this package).

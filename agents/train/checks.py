@@ -18,7 +18,8 @@ from ride_env.config import ConfigError
 from ride_env.metrics import A_V, A_WX, A_WZ, TRAILER_A_WZ
 
 #: The Stable-Baselines3 algorithms (PPO, SAC, TD3): every shipped ``configs/train`` file has
-#: a section for each, and each has an rl-zoo3 file (``configs/rl_zoo3/<algo>.yml``).
+#: a section for each, and each has an rl-zoo3 file (``configs/rl_zoo3/<algo>.yml``; the
+#: sb3-contrib ones too, for the tasks with their section: ``tqc.yml``, ``ppo_lstm.yml``).
 ALGOS = ("ppo", "sac", "td3")
 #: The sb3-contrib algorithms (TQC, RecurrentPPO; the ``train`` extra installs sb3-contrib):
 #: trained by ``ride-env train`` where a config has their section (the leaderboard's tasks).
