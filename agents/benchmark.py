@@ -43,6 +43,26 @@ full-state cell to the sensors cell on the same vehicles and roads, per family,
 error** (its change versus passive on the fleet minus that on the nominal vehicle, in
 points of the target metric).
 
+**RL leaderboard rows** (issue 23, kind ``rl``; ``ride-env benchmark --rl-runs DIR``,
+:func:`rl_runs`): ``DIR`` is a leaderboard's output folder
+(:mod:`ride_env_agents.train.leaderboard`, ``scripts/rl_leaderboard.py``), whose row
+folders ``<task>_<observation>_<algo>_seed<k>`` are ``ride-env train`` runs. Every finished
+row (its ``meta.json`` written) is checked in full like ``--policies`` (the pickle-free
+files of its kept policy, the best validation model; nothing unpickled) before the
+benchmark starts; unfinished rows are left out with a warning. Per task, observation and
+algorithm one row of kind ``rl``: each seed's policy is rolled out on the same held-out
+episodes (cached like any row), and the row's per-episode metrics are the **mean over the
+seeds** of each episode's metrics, so its interval and its paired changes are those of the
+algorithm's seed-averaged controller. It records ``algo``, ``observation``, ``seeds``,
+``uses_oracle`` (false: a leaderboard row learns from the reward alone, its training
+config has ``residual: null`` and no oracle data) and ``per_seed`` (each seed's target
+mean, largest exceedance, within the stroke rule or not, changes versus passive and the
+best classical row, score) with ``seed_spread`` (mean, std, min, max over the seeds of
+those). A ``sensors`` row reads the sensors (it also runs in the full-state cell, on clean
+sensors, like every controller that does not read the full state); a ``full_state`` row
+is left out of the sensors cells with a note. The rows take no part in the learned
+verdict (the shipped policies') or the best classical row.
+
 Rollouts are cached in ``<out>/cache`` (one JSON per task, controller and settings; written
 atomically), so an interrupted benchmark resumes where it stopped; ``fresh=True`` ignores
 the cache.
@@ -51,9 +71,11 @@ the cache.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import hashlib
 import json
 import os
+import re
 import time
 import warnings
 from collections.abc import Callable, Mapping, Sequence
@@ -63,7 +85,13 @@ from typing import Any
 import numpy as np
 
 from ride_env import iso2631
-from ride_env._io import atomic_write_json, atomic_write_text, safe_filename, to_jsonable
+from ride_env._io import (
+    atomic_write_json,
+    atomic_write_text,
+    one_line,
+    safe_filename,
+    to_jsonable,
+)
 from ride_env.envs.scenarios import EVAL_SEED_BASE
 from ride_env.envs.tasks import BENCHMARK_VEHICLE, TASKS, RideTask, make_task
 from ride_env.metrics import EXCEEDANCE, ISO_METRICS, STROKE_PEAK_RATIO, VDV_Z, metric
@@ -85,6 +113,7 @@ from ride_env_agents.evaluation import (
 from ride_env_agents.policies import (
     IMITATION_LABEL,
     SENSOR_LABEL,
+    PolicyFiles,
     imitation_policies,
     policy_spec,
     sensor_policies,
@@ -93,7 +122,7 @@ from ride_env_agents.policies import (
 from ride_env_agents.tuning import controller_specs, load_tuned, make_spec
 
 __all__ = ["BUMP", "TABLE_METRICS", "benchmark", "benchmark_cells", "cell_specs",
-           "cells_report", "markdown_report", "run_task", "student_specs"]
+           "cells_report", "markdown_report", "rl_runs", "run_task", "student_specs"]
 
 #: The bump of the time traces: 1 s after the episode start at 20 m/s, 1 m long, 30 mm.
 BUMP = {"delay_s": 1.0, "speed_m_s": 20.0, "length_m": 1.0, "height_m": 0.03,
@@ -146,7 +175,7 @@ def _bump_trace(task: RideTask, spec: ControllerSpec) -> dict[str, Any]:
 
 def _spec_key(task: RideTask, spec: ControllerSpec, episodes: int) -> str:
     extra = ""
-    path = spec.params.get("path") if spec.kind == "learned" else None
+    path = spec.params.get("path") if spec.kind in ("learned", "rl") else None
     if path:  # a retrained or re-normalised policy must not hit an old rollout
         h = hashlib.sha256()
         from ride_env_agents.policies import POLICY_FILES
@@ -235,6 +264,124 @@ def _specs(task: str, tuned: Mapping[str, Any], policies: Mapping[str, Path],
     return specs
 
 
+#: A leaderboard row's folder name (:attr:`ride_env_agents.train.leaderboard.Row.name`).
+_RL_ROW = re.compile(r"^(?P<task>[A-Za-z0-9]+)_(?P<observation>full_state|sensors)_"
+                     r"(?P<algo>[a-z0-9_]+)_seed(?P<seed>[0-9]+)$")
+
+
+def rl_runs(root: str | Path, tasks: Sequence[str] | None = None, option: str = "--rl-runs"
+            ) -> dict[str, list[dict[str, Any]]]:
+    """The finished rows of a leaderboard output folder, grouped for the benchmark's rows of
+    kind ``rl`` (module docstring): task -> ``[{observation, algo, seeds, paths}]``, every
+    row's policy checked in full first (:class:`~ride_env_agents.policies.PolicyFiles` and
+    its network built; a foreign folder is untrusted and nothing in it is unpickled).
+
+    Raises:
+        ValueError: one line naming ``option`` and the row folder: not a directory, no
+            finished row of ``tasks``, a row whose policy files are missing or malformed,
+            or whose ``policy.json`` disagrees with its name (algorithm, observation).
+    """
+    root = Path(root)
+    if not root.is_dir():
+        raise ValueError(f"{option} {str(root)!r} is not a directory")
+    wanted = list(TASKS) if tasks is None else list(tasks)
+    groups: dict[tuple[str, str, str], list[tuple[int, Path]]] = {}
+    for d in sorted(root.iterdir()):
+        m = _RL_ROW.match(d.name)
+        if not (d.is_dir() and m and m["task"] in wanted):
+            continue
+        if not (d / "meta.json").is_file():
+            warnings.warn(f"{option}: row {d.name} is not finished (no meta.json); left out",
+                          stacklevel=2)
+            continue
+        try:
+            files = PolicyFiles(d)
+            _ = files.model
+            full = bool(files.env_kwargs.get("full_state", False))
+            if files.algo != m["algo"] or full != (m["observation"] == "full_state"):
+                raise ValueError(f"its policy.json says algo {files.algo!r}, full_state {full}, "
+                                 "which its name does not")
+        except (ValueError, TypeError, KeyError, OSError) as e:
+            raise ValueError(f"{option} {str(root)!r}: the row {d.name} is refused: "
+                             f"{one_line(e, 400)}") from None
+        groups.setdefault((m["task"], m["observation"], m["algo"]), []).append(
+            (int(m["seed"]), d))
+    if not groups:
+        raise ValueError(f"{option} {str(root)!r} holds no finished leaderboard row "
+                         f"(<task>_<observation>_<algo>_seed<k>/ with meta.json) of "
+                         f"{', '.join(wanted)}")
+    out: dict[str, list[dict[str, Any]]] = {}
+    for (task, obs, algo), members in groups.items():
+        members.sort()
+        out.setdefault(task, []).append({"observation": obs, "algo": algo,
+                                         "seeds": [k for k, _ in members],
+                                         "paths": [str(d) for _, d in members]})
+    return out
+
+
+def _rl_label(group: Mapping[str, Any]) -> str:
+    return f"rl {group['algo']} ({group['observation'].replace('_', ' ')})"
+
+
+def _rl_seed_spec(group: Mapping[str, Any], seed: int, path: str) -> ControllerSpec:
+    spec = policy_spec(path, label=f"{_rl_label(group)} seed {seed}")
+    return dataclasses.replace(spec, kind="rl", family=_rl_label(group),
+                               params={**spec.params, "seed": seed,
+                                       "observation": group["observation"]})
+
+
+def _rl_row(group: Mapping[str, Any], per: Sequence[Mapping[str, Any]],
+            seeds: Sequence[int]) -> dict[str, Any]:
+    """One ``rl`` row from its seeds' rollouts (the same episodes): per-episode metrics
+    and spectra averaged over the seeds, the bump trace of the first seed."""
+    first = per[0]
+    pe = {k: np.mean([r["per_episode"][k] for r in per], axis=0).tolist()
+          for k in first["per_episode"]}
+    spectra = {"fc_hz": first["spectra"]["fc_hz"],
+               **{n: np.mean([r["spectra"][n] for r in per], axis=0).tolist()
+                  for n in _RECORD}}
+    return {"label": _rl_label(group), "kind": "rl", "algo": group["algo"],
+            "observation": group["observation"], "seeds": list(seeds), "uses_oracle": False,
+            "params": {"algo": group["algo"], "observation": group["observation"],
+                       "seeds": list(seeds), "paths": [r["params"]["path"] for r in per]},
+            "family": _rl_label(group), "vehicle_task": None,
+            "full_state": first["full_state"],
+            "observation_version": first["observation_version"], "per_episode": pe,
+            "spectra": spectra, "bump": first["bump"], "elements": first["elements"],
+            "wall_clock_s": float(sum(r["wall_clock_s"] for r in per)),
+            "per_seed": [{"seed": k, "path": r["params"]["path"],
+                          "per_episode": r["per_episode"]} for k, r in zip(seeds, per,
+                                                                         strict=True)]}
+
+
+def _seed_stats(values: Sequence[float]) -> dict[str, Any]:
+    x = np.asarray(values, dtype=float)
+    return {"mean": float(x.mean()), "std": float(x.std(ddof=1)) if x.size > 1 else None,
+            "min": float(x.min()), "max": float(x.max()), "n": int(x.size)}
+
+
+def _finish_rl_row(row: dict[str, Any], target: str, passive: Mapping[str, Any],
+                   best: Mapping[str, Any] | None, oracle: Mapping[str, Any] | None) -> None:
+    """Each seed's own numbers (``per_seed``, its per-episode metrics dropped) and their
+    spread over the seeds (``seed_spread``)."""
+    for ps in row["per_seed"]:
+        pe = {k: np.asarray(v) for k, v in ps.pop("per_episode").items()}
+        v = pe[target]
+        ps["target"] = float(v.mean())
+        ps["exceedance"] = float(max(np.mean(pe[f"{e}_exceedance"]) for e in row["elements"]))
+        ps["within_stroke_limits"] = within_stroke_limits(pe, row["elements"])
+        ps["vs_passive"] = paired_change(v, passive["per_episode"][target])["mean"]
+        ps["vs_best_classical"] = (paired_change(v, best["per_episode"][target])["mean"]
+                                   if best else None)
+        sc = (normalised_score(v, passive["per_episode"][target], oracle["per_episode"][target])
+              if oracle is not None else None)
+        ps["score"] = sc["mean"] if sc else None
+    row["seed_spread"] = {k: _seed_stats([ps[k] for ps in row["per_seed"]])
+                          for k in ("target", "exceedance", "vs_passive", "vs_best_classical",
+                                    "score")
+                          if all(ps[k] is not None for ps in row["per_seed"])}
+
+
 def student_specs(task: str, information: str,
                   students: Mapping[str, Path] | None = None) -> list[ControllerSpec]:
     """The sensor student of ``task`` (``students``, default the shipped
@@ -279,7 +426,8 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
              progress: Callable[[str], None] | None = None,
              information: str = "full_state", vehicles: str = "nominal",
              extra_specs: Sequence[ControllerSpec] = (),
-             sensor_students: Mapping[str, Path] | None = None) -> dict[str, Any]:
+             sensor_students: Mapping[str, Path] | None = None,
+             rl: Mapping[str, Sequence[Mapping[str, Any]]] | None = None) -> dict[str, Any]:
     """Evaluate every controller of one task in one cell (module docstring); a JSON-ready
     dict.
 
@@ -290,7 +438,8 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
     the task's own; e.g. new families under test). ``sensor_students`` (default: the
     shipped ``agents/policies/sensors``) run in the sensors cells only (they were trained
     under the datasheet noise); there the verdict is about them (every full-state policy
-    is left out).
+    is left out). ``rl``: the groups of :func:`rl_runs` (task -> groups), one row of kind
+    ``rl`` each (module docstring).
     """
     task = cell_task(make_task(task_name, **dict(task_changes or {})), information, vehicles)
     tuned = load_tuned() if tuned is None else tuned
@@ -316,6 +465,21 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
                           stacklevel=2)
             continue
         rows.append(row)
+    rl_rows = []
+    for group in (rl or {}).get(task_name, ()):
+        seed_specs = [_rl_seed_spec(group, k, p) for k, p in zip(group["seeds"], group["paths"],
+                                                                 strict=True)]
+        kept, _ = cell_specs(seed_specs, information, vehicles)
+        if not kept:
+            notes.append(f"{_rl_label(group)}: left out (it reads the full model state, "
+                         "which the sensors cell does not give)")
+            continue
+        if progress:
+            progress(f"{task_name}: {_rl_label(group)}")
+        per = [_evaluate(task, spec, scen, cache, fresh) for spec in kept]
+        rl_rows.append(_rl_row(group, per, [spec.params["seed"] for spec in kept]))
+    at = next((i for i, r in enumerate(rows) if r["kind"] == "oracle"), len(rows))
+    rows[at:at] = rl_rows
     elements = [d.element for d in task.dampers]
     for row in rows:
         pe = {k: np.asarray(v) for k, v in row["per_episode"].items()}
@@ -341,6 +505,8 @@ def run_task(task_name: str, *, episodes: int = 30, tuned: Mapping[str, Any] | N
         row["vs_best_passive"] = (paired_change(v, best_passive["per_episode"][target])
                                   if best_passive else None)
     oracle_row = next((r for r in rows if r["kind"] == "oracle"), None)
+    for row in rl_rows:
+        _finish_rl_row(row, target, passive, best, oracle_row)
     p_mean = passive["summary"][target]["mean"]
     for row in rows:
         row["headroom_share"] = None
@@ -453,6 +619,21 @@ def markdown_report(results: Sequence[Mapping[str, Any]], meta: Mapping[str, Any
             lines.append("| " + " | ".join(cells) + " |")
         v = res["verdict"]
         lines.append("")
+        for row in res["rows"]:
+            if row["kind"] == "rl":
+                sp = row["seed_spread"]
+                seeds = ", ".join(map(str, row["seeds"]))
+                lines.append(
+                    f"{row['label']} (from the reward alone, the mean over seeds {seeds}): "
+                    f"per seed {lab} {sp['target']['mean']:.3f} [{sp['target']['min']:.3f}, "
+                    f"{sp['target']['max']:.3f}], beyond the stroke "
+                    f"{100 * sp['exceedance']['max']:.2f} % at most"
+                    + (f", vs best classical {100 * sp['vs_best_classical']['mean']:+.1f} % "
+                       f"[{100 * sp['vs_best_classical']['min']:+.1f}, "
+                       f"{100 * sp['vs_best_classical']['max']:+.1f}]"
+                       if "vs_best_classical" in sp else "") + ".")
+        if any(row["kind"] == "rl" for row in res["rows"]):
+            lines.append("")
         cv = res.get("classical_verdict")
         if cv and cell != ("full_state", "nominal"):
             lines.append(f"Best classical within the stroke rule: {cv['best_classical']} "
@@ -558,7 +739,8 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
               imitation: Mapping[str, Path] | None = None, jobs: int | None = None,
               information: str = "full_state", vehicles: str = "nominal",
               extra_specs: Mapping[str, Sequence[ControllerSpec]] | None = None,
-              address: str | None = None) -> dict[str, Any]:
+              address: str | None = None,
+              rl: Mapping[str, Sequence[Mapping[str, Any]]] | None = None) -> dict[str, Any]:
     """Run the benchmark in one cell (``information`` × ``vehicles``, module docstring)
     and write ``benchmark.json``, ``benchmark.md`` and the plots.
 
@@ -567,7 +749,8 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
     tasks on the Dask cluster whose scheduler is at ``address`` instead (the engine of
     ``ride-env oracle-data``; its workers need ride_env installed and must see
     ``out_dir``, where the rollout cache lives); ``jobs`` is then ignored. ``extra_specs``:
-    task -> further controllers (in this process only: specs hold functions).
+    task -> further controllers (in this process only: specs hold functions). ``rl``: the
+    leaderboard rows of :func:`rl_runs` (rows of kind ``rl``, module docstring).
     """
     cell_specs([], information, vehicles)  # checks the cell
     from tqdm import tqdm
@@ -593,7 +776,7 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
     kw = {"episodes": int(episodes), "tuned": tuned, "policies": policies,
           "cache": out / "cache", "fresh": fresh, "task_changes": task_changes,
           "held_out_set": held_out_set, "imitation": imitation,
-          "information": information, "vehicles": vehicles}
+          "information": information, "vehicles": vehicles, "rl": dict(rl or {})}
     if extra_specs:
         if address is not None:
             raise ValueError("extra_specs run in this process only: not with an address")
@@ -647,7 +830,8 @@ def benchmark(tasks: Sequence[str] = tuple(TASKS), *, episodes: int = 30,
             "engine": engine,
             "tuned_parameters": str(tuned_path or "configs/baselines/tuned.yaml"),
             "policies": {k: str(v) for k, v in policies.items()},
-            "imitation_policies": {k: str(v) for k, v in imitation.items()}}
+            "imitation_policies": {k: str(v) for k, v in imitation.items()},
+            **({"rl_runs": dict(rl)} if rl else {})}
     doc = {"meta": meta, "tasks": results}
     atomic_write_json(out / "benchmark.json", doc)
     atomic_write_text(out / "benchmark.md", markdown_report(results, meta))

@@ -35,7 +35,8 @@ def plot_bars(res: Mapping[str, Any], path: str | Path) -> Path:
     axes = axes.ravel()
     metrics = [*_BAR_METRICS, None]  # None: the power panel
     y = np.arange(len(rows))
-    colours = ["tab:red" if r["kind"] == "learned" else "tab:purple" if r["kind"] == "oracle"
+    colours = ["tab:red" if r["kind"] == "learned" else "tab:orange" if r["kind"] == "rl"
+               else "tab:purple" if r["kind"] == "oracle"
                else "tab:green" if r["label"] ==
                res.get("best_classical") else "tab:gray" if r["kind"] in ("passive",
                                                                          "reference")
@@ -56,7 +57,8 @@ def plot_bars(res: Mapping[str, Any], path: str | Path) -> Path:
         ax.grid(True, axis="x", alpha=0.3)
     axes[-1].axis("off")
     fig.suptitle(f"{res['task']}: {res['episodes']} held-out episodes, mean ± 95 % CI "
-                 "(red: learned, green: best classical, purple: clairvoyant ceiling)")
+                 "(red: learned, orange: RL leaderboard, green: best classical, purple: "
+                 "clairvoyant ceiling)")
     return save_figure(fig, path)
 
 

@@ -11,7 +11,9 @@ A row (algo × observation × task × seed) is one ``ride-env train`` subprocess
 interrupted ones from their latest checkpoint and restarts rows that died before their
 first checkpoint; rows being trained by another process are skipped. ``report`` writes
 ``leaderboard.json``, ``leaderboard.md`` and ``curves_<task>_<observation>.png`` into
-``<out>``. The config format: :mod:`ride_env_agents.train.leaderboard`.
+``<out>``. The config format: :mod:`ride_env_agents.train.leaderboard`. The held-out
+rows (kind ``rl``, mean over seeds and their spread): ``ride-env benchmark --tasks ...
+--rl-runs <out>``.
 """
 
 from __future__ import annotations

@@ -301,3 +301,76 @@ def test_script_lists_rows_and_reports_errors(tmp_path, capsys):
     bad.write_text(yaml.safe_dump(_board(tmp_path, budget_s="soon")))
     assert mod.main(["report", "--config", str(bad)]) == 2
     assert "budget_s: 'soon' is not allowed" in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------- benchmark rows
+
+
+def test_benchmark_rl_rows_are_the_mean_over_a_boards_seeds(tmp_path, monkeypatch, cli, capsys):
+    """A 2-row board (PPO, seeds 0 and 1): ``ride-env benchmark --rl-runs`` gives one row
+    of kind rl whose per-episode metrics are the mean of the two seeds' own rollouts."""
+    import ride_env_agents.benchmark as B
+    from ride_env.envs import make_task
+    from ride_env_agents import tuning
+    from ride_env_agents.evaluation import cell_task, paired_change, rollout
+    from ride_env_agents.policies import policy_spec
+
+    cfg = leaderboard_config_from_dict(_board(
+        tmp_path, seeds=[0, 1], budget_s=2, algos={"ppo": {"train": {"hyperparams": HP["ppo"]}}}))
+    assert [r.name for r in cfg.rows] == ["SeatDamper_full_state_ppo_seed0",
+                                          "SeatDamper_full_state_ppo_seed1"]
+    for r in cfg.rows:  # what run_leaderboard's subprocesses do, in this process
+        train(r.config, cfg.out / r.name, progress=False, budget_s=cfg.budget_s)
+    (cfg.out / "SeatDamper_full_state_ppo_seed7").mkdir()  # started, not finished
+    # the classical rows cut to two families (the rl rows do not depend on them)
+    monkeypatch.setattr(B, "controller_specs", lambda task, tuned: tuning.controller_specs(
+        task, tuned, families=("passive_best", "clipped_lqr")))
+    out = tmp_path / "bench"
+    argv = ["benchmark", "--tasks", "SeatDamper", "--episodes", "3", "--episode-s", "0.5",
+            "--out", str(out), "--imitation-policies", "none", "--no-plots", "--no-progress",
+            "--jobs", "1"]
+    with pytest.warns(UserWarning, match="row SeatDamper_full_state_ppo_seed7 is not finished"):
+        assert cli([*argv, "--rl-runs", str(cfg.out)]) == 0
+    doc = _json(out / "benchmark.json")
+    seat = doc["tasks"][0]
+    rl = [r for r in seat["rows"] if r["kind"] == "rl"]
+    assert len(rl) == 1
+    row = rl[0]
+    assert (row["label"], row["algo"], row["observation"], row["seeds"], row["uses_oracle"]) == (
+        "rl ppo (full state)", "ppo", "full_state", [0, 1], False)
+    # each seed's policy rolled out here, independently of the benchmark
+    tgt = seat["target_metric"]
+    task = cell_task(make_task("SeatDamper", episode_s=0.5), "full_state", "nominal")
+    scen = list(zip(seat["seeds"], seat["scenarios"], strict=True))
+    per_seed = [rollout(task, policy_spec(cfg.out / r.name), scen).metrics for r in cfg.rows]
+    assert not np.allclose(per_seed[0][tgt], per_seed[1][tgt])  # two different policies
+    for k in (tgt, "exceedance", "a_v_m_s2"):
+        np.testing.assert_allclose(row["per_episode"][k],
+                                   (per_seed[0][k] + per_seed[1][k]) / 2, rtol=1e-12)
+    best = next(r for r in seat["rows"] if r["label"] == seat["best_classical"])
+    passive = next(r for r in seat["rows"] if r["label"] == "passive")
+    assert row["vs_best_classical"] == pytest.approx(
+        paired_change(row["per_episode"][tgt], best["per_episode"][tgt]))
+    means = [float(np.mean(m[tgt])) for m in per_seed]
+    assert [ps["target"] for ps in row["per_seed"]] == pytest.approx(means, rel=1e-12)
+    assert row["per_seed"][1]["vs_passive"] == pytest.approx(
+        paired_change(per_seed[1][tgt], passive["per_episode"][tgt])["mean"])
+    sp = row["seed_spread"]["target"]
+    assert (sp["min"], sp["max"], sp["n"]) == (pytest.approx(min(means)),
+                                               pytest.approx(max(means)), 2)
+    assert sp["std"] == pytest.approx(np.std(means, ddof=1))
+    assert seat["verdict"]["change"] != row["vs_best_classical"]  # not the learned verdict
+    md = (out / "benchmark.md").read_text()
+    assert "| rl ppo (full state) |" in md and "the mean over seeds 0, 1" in md
+    assert doc["meta"]["rl_runs"]["SeatDamper"][0]["seeds"] == [0, 1]
+    # refused before any work: a folder without rows, a row whose files disagree with its name
+    capsys.readouterr()
+    assert cli([*argv, "--rl-runs", str(tmp_path / "bench")]) == 2
+    assert "holds no finished leaderboard row" in capsys.readouterr().err
+    meta = _json(cfg.out / "SeatDamper_full_state_ppo_seed1" / "policy.json")
+    meta["env_kwargs"]["full_state"] = False
+    (cfg.out / "SeatDamper_full_state_ppo_seed1" / "policy.json").write_text(json.dumps(meta))
+    assert cli([*argv, "--rl-runs", str(cfg.out)]) == 2
+    err = capsys.readouterr().err
+    assert "the row SeatDamper_full_state_ppo_seed1 is refused: its policy.json says algo " \
+           "'ppo', full_state False, which its name does not" in err

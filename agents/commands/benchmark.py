@@ -32,6 +32,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="folder of oracle-imitation policy directories named by task "
                         "(default: the shipped agents/policies_imitation; 'none': no such "
                         "rows)")
+    p.add_argument("--rl-runs", default=None, metavar="DIR",
+                   help="an RL leaderboard's output folder (scripts/rl_leaderboard.py: rows "
+                        "<task>_<observation>_<algo>_seed<k>/): one row of kind 'rl' per "
+                        "task, observation and algorithm, the mean over its finished seeds' "
+                        "kept policies with the seeds' spread (every row checked before the "
+                        "benchmark starts; nothing unpickled)")
     p.add_argument("--episode-s", type=float, default=None,
                    help="episode length (s) instead of the task's (for quick looks)")
     p.add_argument("--held-out-set", type=int, default=1, metavar="K",
@@ -117,6 +123,11 @@ def run(args: argparse.Namespace) -> int:
                                  "is not a directory (or 'none')")
             imitation = check_policy_folders(args.imitation_policies, "--imitation-policies",
                                              args.tasks)
+    rl = None
+    if args.rl_runs is not None:
+        from ride_env_agents.benchmark import rl_runs
+
+        rl = rl_runs(args.rl_runs, args.tasks)  # every row checked in full now
     changes = {"episode_s": args.episode_s} if args.episode_s else None
     cmd = "ride-env " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] else ""
     out = Path(args.out)
@@ -126,7 +137,7 @@ def run(args: argparse.Namespace) -> int:
               plots=not args.no_plots, fresh=args.fresh, task_changes=changes,
               held_out_set=args.held_out_set, command=cmd or "ride-env benchmark",
               progress=not args.no_progress, imitation=imitation, jobs=args.jobs,
-              address=args.address)
+              address=args.address, rl=rl)
     try:
         if len(infos) * len(vehs) > 1:
             from ride_env_agents.benchmark import benchmark_cells, cells_report

@@ -29,6 +29,12 @@ their first checkpoint, and skips rows another process is training (their lock,
 :func:`ride_env_agents.train.run.run_lock`). :func:`report_leaderboard` reads the rows'
 ``evaluations.json`` and writes ``leaderboard.json``, ``leaderboard.md`` and the
 learning-curve PNGs into ``<out>``.
+
+The final **held-out** rows are the benchmark's: ``ride-env benchmark --rl-runs <out>``
+(:func:`ride_env_agents.benchmark.rl_runs`) evaluates every finished row's kept policy
+(its pickle-free files: every algorithm has them, TQC and RecurrentPPO included) on the
+held-out roads and adds one row of kind ``rl`` per task × observation × algorithm: the
+mean over the seeds with their spread, ``uses_oracle: false``.
 """
 
 from __future__ import annotations
