@@ -104,6 +104,16 @@ def test_tqc_and_recurrent_ppo_train_validate_and_reload(tmp_path):
         again = evaluate_on_validation(model, vn, rcfg.make_task(), rcfg.eval.episodes)
         best = meta["validation"]["best"]
         assert again["target"] == pytest.approx(best["target"], rel=1e-9)
+        # ... and from the pickle-free files, as the benchmark evaluates them
+        from ride_env.envs import validation_scenarios
+        from ride_env_agents.evaluation import rollout
+        from ride_env_agents.policies import POLICY_FILES, policy_spec
+
+        assert all((out / f).is_file() for f in POLICY_FILES)
+        task = rcfg.make_task()
+        r = rollout(task, policy_spec(out), validation_scenarios(rcfg.eval.episodes, task))
+        assert float(np.mean(r.metrics[task.target_metric])) == pytest.approx(best["target"],
+                                                                             rel=1e-9)
 
 
 def test_recurrent_validation_carries_the_lstm_state_like_sb3s_own_loop(tmp_path):
