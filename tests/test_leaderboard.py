@@ -295,6 +295,10 @@ def test_shipped_leaderboard_configs():
     smoke = load_leaderboard_config(ROOT / "configs" / "leaderboard" / "smoke.yaml")
     assert [r.name for r in smoke.rows] == [
         f"SeatDamper_full_state_{a}_seed{s}" for a in ("ppo", "sac") for s in (0, 1)]
+    contrib = load_leaderboard_config(ROOT / "configs" / "leaderboard" / "smoke_contrib.yaml")
+    assert [r.name for r in contrib.rows] == [
+        f"SeatDamper_{o}_{a}_seed{s}" for o, a in (("full_state", "tqc"),
+                                                   ("sensors", "recurrent_ppo")) for s in (0, 1)]
 
 
 def test_script_lists_rows_and_reports_errors(tmp_path, capsys):
