@@ -10,7 +10,7 @@ The package, one job per module (every name is importable from ``ride_env_agents
   arguments, VecNormalize, validation of a model, :func:`load_run`);
 * :mod:`ride_env_agents.train.run`: the run lifecycle (:func:`train`: validation, best model,
   checkpoints, resume, ``meta.json``);
-* :mod:`ride_env_agents.train.zoo`: the rl-zoo3 export (PPO, SAC, TD3);
+* :mod:`ride_env_agents.train.zoo`: the rl-zoo3 export (PPO, SAC, TD3, TQC, RecurrentPPO);
 * :mod:`ride_env_agents.train.leaderboard` (and ``leaderboard_plots``): the RL leaderboard,
   rows of ``ride-env train`` runs under one wall-clock budget and their report (its names
   are imported from that module, not from this package).
@@ -125,8 +125,10 @@ sb3-contrib
 ``tqc`` (TQC, off-policy like SAC: its replay buffer is checkpointed) and
 ``recurrent_ppo`` (RecurrentPPO with ``policy: MlpLstmPolicy``; validated by
 :class:`RecurrentModelPolicy`, which carries the LSTM state through the episode; no
-residual) keep only the SB3 zip (``model.zip``, ``best/model.zip``): the pickle-free
-policy format (:mod:`ride_env_agents.policies`) has no reader for them yet.
+residual) are written in the pickle-free policy format too (:mod:`ride_env_agents.policies`:
+``policy.json``, ``policy.safetensors``, ``vecnormalize.json`` beside the SB3 zip), read by
+:func:`ride_env_agents.policies.load_policy` and evaluated like the other policies (the
+recurrent one with its LSTM states carried per member of the batch).
 """
 
 from __future__ import annotations
