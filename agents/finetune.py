@@ -81,7 +81,8 @@ class FinetuneConfig:
         gamma: discount per control step; gae_lambda: GAE's λ.
         clip_range: PPO's ratio clip.
         exploration_std: σ of the Gaussian exploration in the policy's action units (for a
-            residual policy: residual units, ``a = a_base + scale·residual``).
+            residual policy: residual units, ``a = a_base + scale·residual``): one value,
+            or one per damper (a damper whose stroke binds can be explored less).
         bc_coef: c_bc of the KL anchor (0: plain PPO from the policy's weights).
         critic_warmup_rollouts: rollouts that train only the critic.
         eval_every_rollouts: rollouts between two selections.
@@ -109,7 +110,7 @@ class FinetuneConfig:
     gamma: float = 0.95
     gae_lambda: float = 0.9
     clip_range: float = 0.1
-    exploration_std: float = 0.03
+    exploration_std: float | tuple[float, ...] = 0.03
     bc_coef: float = 0.1
     critic_warmup_rollouts: int = 4
     eval_every_rollouts: int = 4
@@ -133,13 +134,19 @@ class FinetuneConfig:
                 raise ValueError(f"finetune.{k}={short_repr(v)} is not allowed; must be an "
                                  f"integer >= {lo}")
         floats = {"learning_rate": (0.0, 1.0), "gamma": (0.0, 1.0), "gae_lambda": (0.0, 1.0),
-                  "clip_range": (0.0, 1.0), "exploration_std": (0.0, 1.0),
+                  "clip_range": (0.0, 1.0),
                   "exceedance_limit": (0.0, 1.0)}
         for k, (lo, hi) in floats.items():
             v = getattr(self, k)
             if isinstance(v, bool) or not isinstance(v, int | float) or not lo < v <= hi:
                 raise ValueError(f"finetune.{k}={short_repr(v)} is not allowed; must be in "
                                  f"({lo}, {hi}]")
+        stds = np.atleast_1d(np.asarray(self.exploration_std, dtype=object))
+        if stds.ndim != 1 or not all(
+                not isinstance(v, bool) and isinstance(v, int | float) and 0.0 < v <= 1.0
+                for v in stds):
+            raise ValueError(f"finetune.exploration_std={short_repr(self.exploration_std)} is "
+                             f"not allowed; must be a number in (0, 1] or one per damper")
         for k in ("constraint_limit", "lambda_init", "lambda_lr", "cost_scale"):
             v = getattr(self, k)
             if isinstance(v, bool) or not isinstance(v, int | float) or not (
@@ -286,7 +293,7 @@ def build_model(files: Any, venv: Any, config: FinetuneConfig) -> Any:
     kwargs = {k: v for k, v in _decode_kwargs(cls, files.meta["policy_kwargs"],
                                               str(files.path)).items()
               if k in _POLICY_KWARGS}
-    kwargs["log_std_init"] = float(np.log(cfg.exploration_std))
+    kwargs["log_std_init"] = float(np.log(np.mean(cfg.exploration_std)))
     model = anchored_ppo_class()(
         cls, venv, policy_kwargs=kwargs, learning_rate=cfg.learning_rate,
         n_steps=cfg.n_steps, batch_size=cfg.batch_size, n_epochs=cfg.n_epochs,
@@ -304,15 +311,21 @@ def build_model(files: Any, venv: Any, config: FinetuneConfig) -> Any:
     return model
 
 
-def fix_exploration(model: Any, std: float) -> None:
+def fix_exploration(model: Any, std: float | tuple[float, ...]) -> None:
     """Set the policy's ``log_std`` (and π_0's: the anchor compares two Gaussians of one
-    width) to log(``std``) and stop training it."""
+    width) to log(``std``) (one value, or one per action) and stop training it."""
     import torch as th
 
+    log_std = model.policy.log_std
+    try:
+        s = np.broadcast_to(np.log(np.asarray(std, dtype=np.float64)), tuple(log_std.shape))
+    except ValueError:
+        raise ValueError(f"exploration_std={short_repr(std)}: one value or "
+                         f"{log_std.shape[0]} (one per action)") from None
     with th.no_grad():
-        model.policy.log_std.fill_(float(np.log(std)))
+        log_std.copy_(th.as_tensor(s, dtype=log_std.dtype))
         if model.reference is not None:
-            model.reference.log_std.fill_(float(np.log(std)))
+            model.reference.log_std.copy_(th.as_tensor(s, dtype=log_std.dtype))
     model.policy.log_std.requires_grad_(False)
 
 

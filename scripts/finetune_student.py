@@ -24,6 +24,16 @@ from ride_env.envs.tasks import TASKS
 from ride_env_agents.finetune import FinetuneConfig, finetune
 
 
+def _floats(text: str) -> float | tuple[float, ...]:
+    """``0.05`` or ``0.01,0.05,0.05,0.05`` (one per damper)."""
+    try:
+        v = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: a number or comma-separated numbers") \
+            from None
+    return v[0] if len(v) == 1 else v
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--task", required=True, choices=list(TASKS))
@@ -33,8 +43,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--vehicles", default="fleet", choices=("fleet", "nominal"))
     ap.add_argument("--resume", action="store_true")
     for f in dataclasses.fields(FinetuneConfig):
-        ap.add_argument("--" + f.name.replace("_", "-"), type=type(f.default),
-                        default=f.default, help=f"default {f.default}")
+        kind = _floats if f.name == "exploration_std" else type(f.default)
+        ap.add_argument("--" + f.name.replace("_", "-"), type=kind, default=f.default,
+                        help=f"default {f.default}"
+                        + (" (or one per damper: 0.01,0.05,...)" if kind is _floats else ""))
     args = ap.parse_args(argv)
     cfg = FinetuneConfig(**{f.name: getattr(args, f.name)
                             for f in dataclasses.fields(FinetuneConfig)})
