@@ -156,3 +156,19 @@ def test_bad_settings_are_refused(field: str, value: object, match: str) -> None
     with pytest.raises(ValueError, match=match):
         FinetuneConfig(**{field: value}).check()
 
+
+
+def test_script_refuses_bad_settings_with_the_field_named(capsys: pytest.CaptureFixture[str],
+                                                          tmp_path: Path) -> None:
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "finetune_student", ROOT / "scripts" / "finetune_student.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod._floats("0.05") == 0.05
+    assert mod._floats("0.01,0.05") == (0.01, 0.05)
+    rc = mod.main(["--task", "SeatDamper", "--policy", str(POLICY), "--out", str(tmp_path),
+                   "--exploration-std", "0.01,2.0"])
+    assert rc == 2
+    assert "finetune.exploration_std=(0.01, 2.0)" in capsys.readouterr().err
