@@ -7,20 +7,29 @@ policy's own weights, with a Gaussian exploration of fixed width σ around its a
 behaviour-cloning anchor that keeps it near the policy it started from wherever the reward
 says nothing,
 
-    L = L_PPO + c_bc · Σ_j (y_θ,j(o) − y_0,j(o))² / (2σ²)
+    L = L_PPO + c_bc · KL(π_θ(·|o) ‖ π_0(·|o)) = L_PPO + c_bc · Σ_j (μ_θ,j(o) − μ_0,j(o))² / (2σ_j²)
 
-with y the actor network's output and π_0 the frozen starting policy, averaged over the
-minibatch's observations (the states the fine-tuned policy visits: the anchor holds where
-it goes, not where the teacher went). For an ``MlpPolicy`` y is the Gaussian's mean and
-the anchor is KL(π_θ(·|o) ‖ π_0(·|o)) for two Gaussians of width σ. For the students'
-force policy (:func:`ride_env_agents.force_policy.force_policy_class`) y is the desired
-damper force, the quantity the student was fitted on: its action c = f/Δ̇ is clipped to
-the damper's range and divided by a stroke rate that crosses zero, so a KL on the action
-has zero gradient wherever the command saturates and spikes where Δ̇ is small (measured:
-an action-space anchor alone did not bring a perturbed student back under Adam; the
-force-space one does, ``tests/test_finetune.py``). The teacher is not consulted again: the
+(π_0 the frozen starting policy, both Gaussians of the same fixed width σ; averaged over
+the minibatch's observations, the states the fine-tuned policy visits: the anchor holds
+where it goes, not where the teacher went). The teacher is not consulted again: the
 improvement comes from the reward.
 
+- **Force space.** The students' and clones' force policy
+  (:func:`ride_env_agents.force_policy.force_policy_class`) turns its network's desired
+  force f into the command c = f/Δ̇ clipped to the damper's range, with Δ̇ a measured
+  stroke rate that crosses zero. A Gaussian on that command is ill-conditioned: its mean
+  does not move where the command saturates and moves without bound where Δ̇ is small,
+  so PPO's probability ratios explode (measured on the AllDampers student with the
+  exploration on the command, learning rate 3e-4: an approximate KL of 2–6 per update and
+  half of the samples clipped; the critic's explained variance stayed near 0) and an
+  anchor on the command does not bring a perturbed student back under Adam.
+  Such a policy is therefore trained in **force space**
+  (:func:`force_space_policy_class`): the Gaussian is over the network's force α·f_net
+  (units of ``force_scale``), and an env wrapper (:func:`force_action_wrapper`) makes the
+  command from the sampled force with the policy's own arithmetic
+  (:meth:`action_of_force`), so the noise-free force is the policy's own action exactly.
+  σ is then in units of ``force_scale``. For an SB3 ``MlpPolicy`` the Gaussian is the
+  policy's own.
 - **Critic warm-up.** A cloned policy has no value function. For the first
   ``critic_warmup_rollouts`` rollouts only the critic is trained (the loss is the value
   loss alone), so that the first policy updates use advantages of a fitted critic.
@@ -62,9 +71,11 @@ from typing import Any
 import numpy as np
 
 from ride_env._io import atomic_write_bytes, atomic_write_json, short_repr
+from ride_env_agents.force_policy import force_policy_class
 
-__all__ = ["FinetuneConfig", "anchored_ppo_class", "build_model", "finetune",
-           "fix_exploration"]
+__all__ = ["FinetuneConfig", "anchored_ppo_class", "build_model", "deployable", "finetune",
+           "fix_exploration", "force_action_wrapper", "force_space_policy_class",
+           "training_env"]
 
 
 @dataclass(frozen=True)
@@ -171,6 +182,7 @@ class FinetuneConfig:
 
 
 _ANCHORED: type | None = None
+_FORCE_SPACE: type | None = None
 #: the policy constructor's parameters passed on (PPO sets the others itself)
 _POLICY_KWARGS = ("net_arch", "activation_fn", "ortho_init", "normalize_images",
                   "features_extractor_class", "features_extractor_kwargs")
@@ -213,12 +225,12 @@ def _make_anchored() -> type:
 
         def anchor(self, obs: Any) -> Any:
             """The anchor on observations ``obs`` (n, obs_dim), with its gradient:
-            Σ_j (y_θ,j − y_0,j)² / (2σ²), y the actor network's output (``action_net``),
-            averaged over ``obs``."""
+            KL(π_θ ‖ π_0) = Σ_j (μ_θ,j − μ_0,j)² / (2σ_j²) of the two Gaussians (one width
+            σ), averaged over ``obs``."""
             var = th.exp(2.0 * self.policy.log_std.detach())
-            y = _actor_output(self.policy, obs)
+            y = self.policy.get_distribution(obs).distribution.mean
             with th.no_grad():
-                y0 = _actor_output(self.reference, obs)
+                y0 = self.reference.get_distribution(obs).distribution.mean
             return ((y - y0) ** 2 / (2.0 * var)).sum(dim=1).mean()
 
         def _excluded_save_params(self) -> list[str]:
@@ -278,6 +290,9 @@ def _make_anchored() -> type:
             if bc_losses:
                 self.logger.record("train/bc_kl", np.mean(bc_losses))
             self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+            # written now (SB3 writes an update's scalars only at the next rollout's dump,
+            # so the last update of a run would be lost)
+            self.logger.dump(self.num_timesteps)
 
     return AnchoredPPO
 
@@ -293,6 +308,8 @@ def build_model(files: Any, venv: Any, config: FinetuneConfig) -> Any:
     kwargs = {k: v for k, v in _decode_kwargs(cls, files.meta["policy_kwargs"],
                                               str(files.path)).items()
               if k in _POLICY_KWARGS}
+    if cls is force_policy_class():
+        cls = force_space_policy_class()
     kwargs["log_std_init"] = float(np.log(np.mean(cfg.exploration_std)))
     model = anchored_ppo_class()(
         cls, venv, policy_kwargs=kwargs, learning_rate=cfg.learning_rate,
@@ -306,9 +323,110 @@ def build_model(files: Any, venv: Any, config: FinetuneConfig) -> Any:
                 if not (k.startswith("mlp_extractor.value_net") or k.startswith("value_net")
                         or k == "log_std")})
     model.policy.load_state_dict(own)
-    model.set_reference(files.model)
+    model.set_reference(model.policy)
     fix_exploration(model, cfg.exploration_std)
     return model
+
+
+def force_space_policy_class() -> type:
+    """The students' force policy (:func:`ride_env_agents.force_policy.force_policy_class`)
+    for training from the reward: its Gaussian is over the network's desired force
+    (α·``action_net``, units of ``force_scale``), and the env's wrapper
+    (:func:`force_action_wrapper`) turns the sampled force into the command with the
+    policy's own arithmetic. Same weights and buffers as the force policy (a state dict
+    loads into either); defined on first use."""
+    global _FORCE_SPACE
+    if _FORCE_SPACE is None:
+        base = force_policy_class()
+
+        class ForceSpacePolicy(base):  # type: ignore[misc, valid-type]
+            def _get_action_dist_from_latent(self, latent_pi: Any) -> Any:
+                return self.action_dist.proba_distribution(
+                    self.alpha * self.action_net(latent_pi), self.log_std)
+
+        ForceSpacePolicy.__module__ = __name__  # model zips name it (module __getattr__)
+        ForceSpacePolicy.__qualname__ = "ForceSpacePolicy"
+        _FORCE_SPACE = ForceSpacePolicy
+    return _FORCE_SPACE
+
+
+def __getattr__(name: str) -> Any:  # the checkpoints' model.zip name the class
+    if name == "ForceSpacePolicy":
+        return force_space_policy_class()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def force_action_wrapper(venv: Any, policy: Any) -> Any:
+    """``venv`` (normalised observations, actions of ``policy``'s kind) whose actions are the
+    network's desired forces instead: each step's force f becomes
+    ``policy.action_of_force(x, f)`` on the last normalised observation x (the force
+    policy's deterministic path with the network's force replaced by f, so f = the
+    network's own force gives the policy's action exactly). Its action space is
+    unbounded (Box ±1e6)."""
+    import torch as th
+    from gymnasium import spaces
+    from stable_baselines3.common.vec_env import VecEnvWrapper
+
+    n_act = int(venv.action_space.shape[0])
+    space = spaces.Box(-1e6, 1e6, (n_act,), np.float32)
+
+    class _ForceAction(VecEnvWrapper):
+        def __init__(self) -> None:
+            super().__init__(venv, action_space=space)
+            self._x: Any = None
+
+        def reset(self) -> Any:
+            self._x = self.venv.reset()
+            return self._x
+
+        def step_async(self, actions: np.ndarray) -> None:
+            if self._x is None:
+                raise RuntimeError("reset the environment before stepping it")
+            with th.no_grad():
+                a = policy.action_of_force(th.as_tensor(np.asarray(self._x, np.float32)),
+                                           th.as_tensor(np.asarray(actions, np.float32)))
+            self.venv.step_async(a.numpy().astype(np.float32))
+
+        def step_wait(self) -> tuple[Any, ...]:
+            obs, rew, done, infos = self.venv.step_wait()
+            self._x = obs
+            return obs, rew, done, infos
+
+    return _ForceAction()
+
+
+def training_env(files: Any, task: Any, n_envs: int, seed: int,
+                 constraint: Any = None) -> Any:
+    """The training env of a policy's files (before the reward normaliser): the task's
+    batched SB3 env with the policy's ``env_kwargs``, its residual base
+    (:func:`ride_env_agents.residual.ResidualVecEnv`), the stroke cost of ``constraint``
+    (:func:`ride_env_agents.constrained.StrokeCostVecEnv`, if given), the policy's frozen
+    observation normalisation and, for a force policy, :func:`force_action_wrapper`."""
+    from ride_env.envs.sb3 import make_sb3_env
+    from ride_env_agents.residual import ResidualVecEnv
+
+    venv = make_sb3_env(task, n_envs, seed=seed, **dict(files.env_kwargs))
+    if files.residual:
+        venv = ResidualVecEnv(venv, files.residual)
+    if constraint is not None:
+        from ride_env_agents.constrained import StrokeCostVecEnv
+
+        venv = StrokeCostVecEnv(venv, constraint)
+    venv = _frozen_obs_wrapper(venv, files.vecnormalize)
+    if files.policy_class is force_policy_class():
+        venv = force_action_wrapper(venv, files.model)
+    return venv
+
+
+def deployable(policy: Any, files: Any) -> Any:
+    """The trained ``policy`` as the policy class of ``files`` (a force-space policy back as
+    the force policy: same state dict), in evaluation mode."""
+    if type(policy) is files.policy_class:
+        return policy
+    out = copy.deepcopy(files.model)
+    out.load_state_dict(policy.state_dict())
+    out.set_training_mode(False)
+    return out
 
 
 def fix_exploration(model: Any, std: float | tuple[float, ...]) -> None:
@@ -318,7 +436,8 @@ def fix_exploration(model: Any, std: float | tuple[float, ...]) -> None:
 
     log_std = model.policy.log_std
     try:
-        s = np.broadcast_to(np.log(np.asarray(std, dtype=np.float64)), tuple(log_std.shape))
+        s = np.array(np.broadcast_to(np.log(np.asarray(std, dtype=np.float64)),
+                                     tuple(log_std.shape)))
     except ValueError:
         raise ValueError(f"exploration_std={short_repr(std)}: one value or "
                          f"{log_std.shape[0]} (one per action)") from None
@@ -327,14 +446,6 @@ def fix_exploration(model: Any, std: float | tuple[float, ...]) -> None:
         if model.reference is not None:
             model.reference.log_std.copy_(th.as_tensor(s, dtype=log_std.dtype))
     model.policy.log_std.requires_grad_(False)
-
-
-def _actor_output(policy: Any, obs: Any) -> Any:
-    """The actor network's output ``action_net(latent_pi)`` of an SB3 actor-critic policy:
-    the Gaussian's mean for an ``MlpPolicy``, the desired force (units of ``force_scale``,
-    before ``alpha``) for a :func:`ride_env_agents.force_policy.force_policy_class`."""
-    features = policy.extract_features(obs, policy.pi_features_extractor)
-    return policy.action_net(policy.mlp_extractor.forward_actor(features))
 
 
 def _frozen_obs_wrapper(venv: Any, frozen: Any) -> Any:
@@ -386,7 +497,8 @@ def finetune(policy_dir: str | Path, out_dir: str | Path, config: FinetuneConfig
             ``MlpPolicy`` of PPO) whose ``env_kwargs`` and residual make its env.
         out_dir: the output folder: ``policy.json`` etc. (the kept policy),
             ``finetune.json`` (the selection history, the config, the start's and the
-            kept policy's rows), ``checkpoint/``.
+            kept policy's rows), ``logs/progress.csv`` (SB3's training scalars per
+            rollout; a resumed run's in ``logs/resumed_at_<steps>/``), ``checkpoint/``.
         config: :class:`FinetuneConfig`.
         task_name: the task (``SeatDamper``, ``AllDampers``, ...).
         information, vehicles: the training and selection cells' information
@@ -401,11 +513,9 @@ def finetune(policy_dir: str | Path, out_dir: str | Path, config: FinetuneConfig
     import torch as th
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from ride_env.envs.sb3 import make_sb3_env
     from ride_env.envs.tasks import make_task
     from ride_env_agents.evaluation import cell_scenarios, cell_task, evaluate_rows, paired_change
     from ride_env_agents.policies import load_policy, save_policy_files
-    from ride_env_agents.residual import ResidualVecEnv
 
     cfg = config.check()
     say = log or (lambda s: None)
@@ -429,19 +539,15 @@ def finetune(policy_dir: str | Path, out_dir: str | Path, config: FinetuneConfig
     if task_overrides:
         train_task = make_task(train_task, **task_overrides)
         sel_task = make_task(sel_task, **task_overrides)
-    venv = make_sb3_env(train_task, cfg.n_envs, seed=cfg.seed, **env_kwargs)
-    if files.residual:
-        venv = ResidualVecEnv(venv, files.residual)
     constraint = None
     if cfg.constraint_limit > 0:
-        from ride_env_agents.constrained import ConstraintConfig, StrokeConstraint, StrokeCostVecEnv
+        from ride_env_agents.constrained import ConstraintConfig, StrokeConstraint
 
         constraint = StrokeConstraint(ConstraintConfig(
             exceedance_limit=cfg.constraint_limit, lambda_init=cfg.lambda_init,
             lambda_lr=cfg.lambda_lr, lambda_max=max(10.0, cfg.lambda_init),
             cost_scale=cfg.cost_scale))
-        venv = StrokeCostVecEnv(venv, constraint)
-    venv = _frozen_obs_wrapper(venv, files.vecnormalize)
+    venv = training_env(files, train_task, cfg.n_envs, cfg.seed, constraint)
     gamma = cfg.gamma
     Anchored = anchored_ppo_class()
     if resume:
@@ -451,7 +557,10 @@ def finetune(policy_dir: str | Path, out_dir: str | Path, config: FinetuneConfig
         model = Anchored.load(ckpt / "model.zip", env=vn, device="cpu")
         model.bc_coef = cfg.bc_coef
         model.critic_warmup_rollouts = cfg.critic_warmup_rollouts
-        model.set_reference(files.model)
+        ref = copy.deepcopy(model.policy)  # π_0: the start's actor in the trained class
+        ref.load_state_dict({**model.policy.state_dict(), **{
+            k: v for k, v in files.model.state_dict().items() if k != "log_std"}})
+        model.set_reference(ref)
         history = state["history"]
         best = state["best"]
         if constraint is not None and state.get("constraint"):
@@ -461,24 +570,30 @@ def finetune(policy_dir: str | Path, out_dir: str | Path, config: FinetuneConfig
         model = build_model(files, vn, cfg)
         history, best = [], None
     fix_exploration(model, cfg.exploration_std)
+    from stable_baselines3.common.logger import configure
+
+    # SB3's training scalars (value loss, explained variance, anchor, clip fraction, λ)
+    # (a resumed run logs into a folder of its own: the csv writer truncates its file)
+    logs = out / "logs" / (f"resumed_at_{model.num_timesteps}" if resume else "")
+    model.set_logger(configure(str(logs), ["csv"]))
 
     scen = cell_scenarios(cfg.eval_episodes, sel_task, roads="validation")
     m = sel_task.target_metric
     start_rows, start_vals = evaluate_rows(sel_task, [("start", _spec_of(
-        model.reference, files, "start"))], scen)
+        files.model, files, "start"))], scen)
     start_row = start_rows["start"]
 
     def select(steps: int) -> dict[str, Any]:
-        rows, vals = evaluate_rows(sel_task, [("now", _spec_of(model.policy, files, "now"))],
-                                   scen)
+        rows, vals = evaluate_rows(sel_task, [("now", _spec_of(
+            deployable(model.policy, files), files, "now"))], scen)
         r = rows["now"]
         ch = paired_change(vals["now"], start_vals["start"])
         return {"steps": int(steps), "mean": r["mean"], "max_exceedance": r["max_exceedance"],
                 "vs_start": ch, "per_episode": r["per_episode"]}
 
     def save_best(entry: Mapping[str, Any]) -> None:
-        save_policy_files(out, model.policy, files.vecnormalize, algo="ppo",
-                          env_kwargs=env_kwargs, residual=files.residual)
+        save_policy_files(out, deployable(model.policy, files), files.vecnormalize,
+                          algo="ppo", env_kwargs=env_kwargs, residual=files.residual)
 
     if best is None:  # the start is the first candidate
         best = {"steps": 0, "mean": start_row["mean"],

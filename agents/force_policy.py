@@ -137,11 +137,12 @@ def _make_force_policy() -> type:
             c_b = self.c_min + 0.5 * (a_b + 1.0) * (self.c_max - self.c_min)
             return a_b, c_b * rate / self.force_scale
 
-        def _get_action_dist_from_latent(self, latent_pi: Any) -> Any:
-            obs = self._obs
+        def action_of_force(self, obs: Any, f_net: Any) -> Any:
+            """The policy's output (the action, or in residual mode the residual) for
+            normalised observations ``obs`` and the network's force ``f_net`` (units of
+            force_scale, alpha applied)."""
             rate = self.rate(obs)
             a_b, f_b = self.base_force(obs, rate)
-            f_net = self.alpha * self.action_net(latent_pi)
             if float(self.residual_scale) > 0.0 and float(self.base_exact) > 0.0:
                 c_b = self.c_min + 0.5 * (a_b + 1.0) * (self.c_max - self.c_min)
                 a = self.command(f_net, rate, c_b)
@@ -150,6 +151,10 @@ def _make_force_policy() -> type:
             mean = self.guard(a, obs, rate)
             if float(self.residual_scale) > 0.0:
                 mean = (mean - a_b) / self.residual_scale
+            return mean
+
+        def _get_action_dist_from_latent(self, latent_pi: Any) -> Any:
+            mean = self.action_of_force(self._obs, self.alpha * self.action_net(latent_pi))
             return self.action_dist.proba_distribution(mean, self.log_std)
 
     return ForcePolicy

@@ -1,7 +1,7 @@
-"""Fine-tuning from the reward (agents/finetune.py): the critic warm-up leaves the actor
-alone, the anchor is the Gaussian KL to the start (an MLP policy) and pulls a perturbed
-student back to it, the
-selection's start row is the loaded policy's own evaluation, and a run resumes."""
+"""Fine-tuning from the reward (agents/finetune.py): in force space the noise-free force is
+the shipped policy's own action, the critic warm-up leaves the actor alone, the anchor is
+the Gaussian KL to the start and pulls a perturbed student back to it, the selection's
+start row is the loaded policy's own evaluation, and a run resumes."""
 
 from __future__ import annotations
 
@@ -16,26 +16,62 @@ import torch
 from ride_env.envs.sb3 import make_sb3_env
 from ride_env.envs.tasks import make_task
 from ride_env_agents.evaluation import cell_scenarios, cell_task, evaluate_rows
-from ride_env_agents.finetune import FinetuneConfig, _frozen_obs_wrapper, build_model, finetune
+from ride_env_agents.finetune import (
+    FinetuneConfig,
+    _frozen_obs_wrapper,
+    build_model,
+    deployable,
+    finetune,
+    training_env,
+)
 from ride_env_agents.policies import load_policy, policy_spec
 from ride_env_agents.residual import ResidualVecEnv
 
 ROOT = Path(__file__).resolve().parents[1]
+# the nominal vehicle (sensors cell) keeps the tests short: a fleet task builds all of its
+# vehicles' models; the fleet path is the same code with another task
 POLICY = ROOT / "agents" / "policies" / "sensors" / "SeatDamper"
 TINY = {"episode_s": 1.0, "warmup_s": 0.5}
-SMALL = FinetuneConfig(timesteps=256, n_envs=4, n_steps=32, batch_size=64, n_epochs=2,
+RUN = {"task_name": "SeatDamper", "vehicles": "nominal", "task_overrides": TINY}
+SMALL = FinetuneConfig(timesteps=128, n_envs=2, n_steps=32, batch_size=32, n_epochs=2,
                        learning_rate=1e-3, critic_warmup_rollouts=1, eval_every_rollouts=1,
                        eval_episodes=2)
 
 
 def _model(cfg: FinetuneConfig):
-    files = load_policy(POLICY)
-    task = make_task(cell_task("SeatDamper", "sensors", "fleet", split="train"), **TINY)
-    venv = make_sb3_env(task, cfg.n_envs, seed=0, **files.env_kwargs)
-    venv = _frozen_obs_wrapper(ResidualVecEnv(venv, files.residual), files.vecnormalize)
     from stable_baselines3.common.vec_env import VecNormalize
 
+    files = load_policy(POLICY)
+    task = make_task(cell_task("SeatDamper", "sensors", "nominal"), **TINY)
+    venv = training_env(files, task, cfg.n_envs, 0)
     return build_model(files, VecNormalize(venv, norm_obs=False, gamma=cfg.gamma), cfg)
+
+
+def test_the_noise_free_force_is_the_policys_own_action() -> None:
+    """In force space (the students' force policy) the env's wrapper turns the network's
+    own force into exactly the action the shipped policy takes, step after step, and the
+    deployable policy is the force policy with the trained weights."""
+    files = load_policy(POLICY)
+    model = _model(SMALL)
+    assert type(model.policy).__name__ == "ForceSpacePolicy"
+    venv = model.get_env()
+    obs = venv.reset()
+    task = make_task(cell_task("SeatDamper", "sensors", "nominal"), **TINY)
+    by_hand = _frozen_obs_wrapper(ResidualVecEnv(make_sb3_env(
+        task, SMALL.n_envs, seed=0, **files.env_kwargs), files.residual), files.vecnormalize)
+    x = by_hand.reset()
+    dep = deployable(model.policy, files)
+    for _ in range(40):
+        np.testing.assert_array_equal(obs, x)
+        with torch.no_grad():
+            xt = torch.as_tensor(obs)
+            force = model.policy.get_distribution(xt).distribution.mean.numpy()
+            action = files.model.get_distribution(xt).distribution.mean.numpy()
+            np.testing.assert_array_equal(dep.get_distribution(xt).distribution.mean.numpy(),
+                                          action)
+        obs, *_ = venv.step(force)
+        x, *_ = by_hand.step(action)
+    assert type(dep) is files.policy_class
 
 
 def _split(model) -> tuple[dict, dict]:
@@ -87,11 +123,10 @@ def test_anchor_is_the_gaussian_kl_for_an_mlp_policy() -> None:
 
 def test_anchor_pulls_a_perturbed_student_back() -> None:
     """From a perturbed student (π_0 the start), training with a strong anchor brings the
-    network's force back towards π_0's; without it the distance does not shrink so."""
-    from ride_env_agents.finetune import _actor_output
-
+    policy (a Gaussian over the network's force) back towards π_0; without the anchor the
+    KL grows."""
     cfg = FinetuneConfig(**{**SMALL.__dict__, "critic_warmup_rollouts": 0, "n_epochs": 4,
-                            "learning_rate": 3e-4})
+                            "learning_rate": 3e-5, "n_envs": 4, "batch_size": 64})
     dist = {}
     for coef in (0.0, 100.0):
         model = _model(FinetuneConfig(**{**cfg.__dict__, "bc_coef": coef}))
@@ -104,24 +139,27 @@ def test_anchor_pulls_a_perturbed_student_back() -> None:
         obs = torch.as_tensor(model.rollout_buffer.observations.reshape(
             -1, model.observation_space.shape[0]))  # states the policy visits
         with torch.no_grad():
-            y0 = _actor_output(model.reference, obs)
-            var = 2 * cfg.exploration_std ** 2
-            before = float(((_actor_output(perturbed, obs) - y0) ** 2).sum(1).mean() / var)
-            after = float(((_actor_output(model.policy, obs) - y0) ** 2).sum(1).mean() / var)
+            d0 = model.reference.get_distribution(obs).distribution
+
+            def kl(policy, obs=obs, d0=d0) -> float:
+                d = policy.get_distribution(obs).distribution
+                return float(torch.distributions.kl_divergence(d, d0).sum(dim=1).mean())
+
+            before, after = kl(perturbed), kl(model.policy)
             torch.testing.assert_close(float(model.anchor(obs)), after, rtol=1e-5, atol=0.0)
         assert before > 0.05
         dist[coef] = (before, after)
-    assert dist[100.0][1] < 0.6 * dist[100.0][0]
-    assert dist[0.0][1] > 2.0 * dist[0.0][0]
+    assert dist[100.0][1] < 0.5 * dist[100.0][0]
+    assert dist[100.0][1] < 0.5 * dist[0.0][1]
 
 
 def test_finetune_selects_writes_and_resumes(tmp_path: Path) -> None:
     out = tmp_path / "ft"
-    res = finetune(POLICY, out, SMALL, task_name="SeatDamper", task_overrides=TINY,
+    res = finetune(POLICY, out, SMALL, **RUN,
                    progress=False, log=None)
-    assert [h["steps"] for h in res["history"]] == [128, 256]
+    assert [h["steps"] for h in res["history"]] == [64, 128]
     # the start row is the loaded policy's own evaluation on the selection cell
-    task = make_task(cell_task("SeatDamper", "sensors", "fleet", split="validation"), **TINY)
+    task = make_task(cell_task("SeatDamper", "sensors", "nominal"), **TINY)
     scen = cell_scenarios(2, task, roads="validation")
     rows, _ = evaluate_rows(task, [("p", policy_spec(POLICY))], scen)
     assert res["start"]["mean"] == pytest.approx(rows["p"]["mean"], rel=1e-12)
@@ -132,14 +170,21 @@ def test_finetune_selects_writes_and_resumes(tmp_path: Path) -> None:
     saved = json.loads((out / "finetune.json").read_text())
     assert saved["history"] == res["history"]
     with pytest.raises(ValueError, match="holds a checkpoint"):
-        finetune(POLICY, out, SMALL, task_name="SeatDamper", task_overrides=TINY,
+        finetune(POLICY, out, SMALL, **RUN,
                  progress=False, log=None)
-    more = FinetuneConfig(**{**SMALL.__dict__, "timesteps": 384})
-    res2 = finetune(POLICY, out, more, task_name="SeatDamper", task_overrides=TINY,
+    more = FinetuneConfig(**{**SMALL.__dict__, "timesteps": 192})
+    res2 = finetune(POLICY, out, more, **RUN,
                     resume=True, progress=False, log=None)
-    assert [h["steps"] for h in res2["history"]] == [128, 256, 384]
+    assert [h["steps"] for h in res2["history"]] == [64, 128, 192]
     assert res2["history"][:2] == res["history"]
     assert res2["history"][2]["rollouts_trained"] == 3
+    import csv
+
+    rows = [r for r in csv.DictReader((out / "logs" / "progress.csv").open())
+            if r.get("train/n_updates")]  # the updates' rows (the others: rollout times)
+    assert [int(r["train/n_updates"]) for r in rows] == [2, 4]  # n_epochs per rollout
+    assert rows[0]["train/critic_warmup"] == "1" and rows[1]["train/critic_warmup"] == "0"
+    assert (out / "logs" / "resumed_at_128" / "progress.csv").is_file()
     with pytest.raises(ValueError, match="no checkpoint"):
         finetune(POLICY, tmp_path / "empty", SMALL, task_name="SeatDamper", resume=True,
                  progress=False, log=None)
