@@ -103,6 +103,8 @@ class FinetuneConfig:
         eval_split: the fleet split of the selection cell (``validation``); the training
             vehicles are the ``train`` split.
         seed: seed of the training envs (members get ``seed + i``) and of torch.
+        stroke_penalty_weight: the env's stroke penalty weight during fine-tuning (None:
+            the policy's ``env_kwargs``; 0 leaves the stroke to the constraint).
         constraint_limit: > 0: the stroke rule as a Lagrangian constraint of the training
             reward (:mod:`ride_env_agents.constrained`: r − λ·s·c, with c the step's
             fraction of samples beyond the usable stroke, λ by dual ascent after every
@@ -129,6 +131,7 @@ class FinetuneConfig:
     exceedance_limit: float = 0.004
     eval_split: str = "validation"
     seed: int = 0
+    stroke_penalty_weight: float | None = None
     constraint_limit: float = 0.0
     lambda_init: float = 0.0
     lambda_lr: float = 0.05
@@ -158,8 +161,11 @@ class FinetuneConfig:
                 for v in stds):
             raise ValueError(f"finetune.exploration_std={short_repr(self.exploration_std)} is "
                              f"not allowed; must be a number in (0, 1] or one per damper")
-        for k in ("constraint_limit", "lambda_init", "lambda_lr", "cost_scale"):
+        for k in ("constraint_limit", "lambda_init", "lambda_lr", "cost_scale",
+                  "stroke_penalty_weight"):
             v = getattr(self, k)
+            if k == "stroke_penalty_weight" and v is None:
+                continue
             if isinstance(v, bool) or not isinstance(v, int | float) or not (
                     np.isfinite(v) and v >= 0):
                 raise ValueError(f"finetune.{k}={short_repr(v)} is not allowed; must be a "
@@ -396,16 +402,17 @@ def force_action_wrapper(venv: Any, policy: Any) -> Any:
 
 
 def training_env(files: Any, task: Any, n_envs: int, seed: int,
-                 constraint: Any = None) -> Any:
+                 constraint: Any = None, env_changes: Mapping[str, Any] | None = None) -> Any:
     """The training env of a policy's files (before the reward normaliser): the task's
     batched SB3 env with the policy's ``env_kwargs``, its residual base
     (:func:`ride_env_agents.residual.ResidualVecEnv`), the stroke cost of ``constraint``
     (:func:`ride_env_agents.constrained.StrokeCostVecEnv`, if given), the policy's frozen
-    observation normalisation and, for a force policy, :func:`force_action_wrapper`."""
+    observation normalisation and, for a force policy, :func:`force_action_wrapper`;
+    ``env_changes`` override ``env_kwargs`` entries (training-only fields: the reward)."""
     from ride_env.envs.sb3 import make_sb3_env
     from ride_env_agents.residual import ResidualVecEnv
 
-    venv = make_sb3_env(task, n_envs, seed=seed, **dict(files.env_kwargs))
+    venv = make_sb3_env(task, n_envs, seed=seed, **{**files.env_kwargs, **(env_changes or {})})
     if files.residual:
         venv = ResidualVecEnv(venv, files.residual)
     if constraint is not None:
@@ -547,7 +554,9 @@ def finetune(policy_dir: str | Path, out_dir: str | Path, config: FinetuneConfig
             exceedance_limit=cfg.constraint_limit, lambda_init=cfg.lambda_init,
             lambda_lr=cfg.lambda_lr, lambda_max=max(10.0, cfg.lambda_init),
             cost_scale=cfg.cost_scale))
-    venv = training_env(files, train_task, cfg.n_envs, cfg.seed, constraint)
+    env_changes = ({} if cfg.stroke_penalty_weight is None
+                   else {"stroke_penalty_weight": float(cfg.stroke_penalty_weight)})
+    venv = training_env(files, train_task, cfg.n_envs, cfg.seed, constraint, env_changes)
     gamma = cfg.gamma
     Anchored = anchored_ppo_class()
     if resume:

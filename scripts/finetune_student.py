@@ -43,7 +43,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--vehicles", default="fleet", choices=("fleet", "nominal"))
     ap.add_argument("--resume", action="store_true")
     for f in dataclasses.fields(FinetuneConfig):
-        kind = _floats if f.name == "exploration_std" else type(f.default)
+        kind = (_floats if f.name == "exploration_std" else float
+                if f.name == "stroke_penalty_weight" else type(f.default))
         ap.add_argument("--" + f.name.replace("_", "-"), type=kind, default=f.default,
                         help=f"default {f.default}"
                         + (" (or one per damper: 0.01,0.05,...)" if kind is _floats else ""))

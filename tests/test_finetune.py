@@ -217,3 +217,14 @@ def test_script_refuses_bad_settings_with_the_field_named(capsys: pytest.Capture
                    "--exploration-std", "0.01,2.0"])
     assert rc == 2
     assert "finetune.exploration_std=(0.01, 2.0)" in capsys.readouterr().err
+
+
+def test_training_env_takes_the_reward_changes() -> None:
+    files = load_policy(POLICY)
+    task = make_task(cell_task("SeatDamper", "sensors", "nominal"), **TINY)
+    assert files.env_kwargs["stroke_penalty_weight"] == 500.0
+    for changes, weight in ((None, 500.0), ({"stroke_penalty_weight": 0.0}, 0.0)):
+        venv = training_env(files, task, 1, 0, env_changes=changes)
+        assert venv.unwrapped.core.task.stroke_penalty_weight == weight
+    with pytest.raises(ValueError, match=r"finetune\.stroke_penalty_weight"):
+        FinetuneConfig(stroke_penalty_weight=-1.0).check()
