@@ -114,19 +114,21 @@ class FinetuneConfig:
             units per unit of exceedance fraction).
     """
 
-    timesteps: int = 500_000
-    n_envs: int = 16
-    n_steps: int = 512
+    # the defaults: the settings of runs A6 and B3 (docs/BENCHMARKS.md, "fine-tuning
+    # students and clones from the reward")
+    timesteps: int = 1_000_000
+    n_envs: int = 32
+    n_steps: int = 256
     batch_size: int = 2048
-    n_epochs: int = 5
-    learning_rate: float = 3e-5
-    gamma: float = 0.95
-    gae_lambda: float = 0.9
-    clip_range: float = 0.1
-    exploration_std: float | tuple[float, ...] = 0.03
-    bc_coef: float = 0.1
+    n_epochs: int = 10
+    learning_rate: float = 1e-4
+    gamma: float = 0.98
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    exploration_std: float | tuple[float, ...] = 0.05
+    bc_coef: float = 0.05
     critic_warmup_rollouts: int = 4
-    eval_every_rollouts: int = 4
+    eval_every_rollouts: int = 8
     eval_episodes: int = 30
     exceedance_limit: float = 0.004
     eval_split: str = "validation"
