@@ -245,7 +245,8 @@ def _make_anchored() -> type:
             return [*super()._excluded_save_params(), "reference"]
 
         def train(self) -> None:
-            # SB3 2.x's PPO.train, plus the anchor and the warm-up (marked "anchor")
+            # SB3 2.x's PPO.train, plus the anchor and the warm-up (marked "anchor"); no
+            # target_kl early stop and no value clipping (FinetuneConfig sets neither)
             self.policy.set_training_mode(True)
             self._update_learning_rate(self.policy.optimizer)
             clip_range = self.clip_range(self._current_progress_remaining)  # type: ignore[operator]
