@@ -46,9 +46,10 @@ improvement comes from the reward.
   residual base, :class:`ride_env_agents.residual.ResidualVecEnv`) with the policy's frozen
   observation normalisation; rewards are scaled by a running VecNormalize (``norm_obs``
   off), as in training.
-- **Checkpoints.** Every selection writes ``checkpoint/`` (the SB3 model zip and the
-  reward normaliser's pickle: files of the user's own run, read back only by
-  :func:`finetune` with ``resume=True``; written atomically, ``state.json`` last) and the
+- **Checkpoints.** Every selection writes ``checkpoint/`` (the policy's weights as
+  safetensors, Adam's state as tensors read back with ``torch.load(weights_only=True)``,
+  the counters and the reward normaliser's statistics in ``state.json``: nothing a
+  resume reads can run code; written atomically, ``state.json`` last) and the
   best policy in the pickle-free format (:mod:`ride_env_agents.policies`), so an
   interrupted run resumes where its last checkpoint stood and loses at most one selection
   interval.
@@ -61,7 +62,6 @@ from __future__ import annotations
 import copy
 import dataclasses
 import json
-import pickle
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -241,9 +241,6 @@ def _make_anchored() -> type:
                 y0 = self.reference.get_distribution(obs).distribution.mean
             return ((y - y0) ** 2 / (2.0 * var)).sum(dim=1).mean()
 
-        def _excluded_save_params(self) -> list[str]:
-            return [*super()._excluded_save_params(), "reference"]
-
         def train(self) -> None:
             # SB3 2.x's PPO.train, plus the anchor and the warm-up (marked "anchor"); no
             # target_kl early stop and no value clipping (FinetuneConfig sets neither)
@@ -353,16 +350,9 @@ def force_space_policy_class() -> type:
                 return self.action_dist.proba_distribution(
                     self.alpha * self.action_net(latent_pi), self.log_std)
 
-        ForceSpacePolicy.__module__ = __name__  # model zips name it (module __getattr__)
         ForceSpacePolicy.__qualname__ = "ForceSpacePolicy"
         _FORCE_SPACE = ForceSpacePolicy
     return _FORCE_SPACE
-
-
-def __getattr__(name: str) -> Any:  # the checkpoints' model.zip name the class
-    if name == "ForceSpacePolicy":
-        return force_space_policy_class()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def force_action_wrapper(venv: Any, policy: Any) -> Any:
@@ -456,6 +446,42 @@ def fix_exploration(model: Any, std: float | tuple[float, ...]) -> None:
         if model.reference is not None:
             model.reference.log_std.copy_(th.as_tensor(s, dtype=log_std.dtype))
     model.policy.log_std.requires_grad_(False)
+
+
+def _save_checkpoint(model: Any, ckpt: Path) -> dict[str, Any]:
+    """Write the trained policy (``policy.safetensors``) and Adam's state
+    (``optimizer.pt``, tensors and numbers only) into ``ckpt``; returns the counters and the
+    reward normaliser's statistics for ``state.json``. Nothing here is a pickle of code."""
+    import io
+
+    import torch as th
+    from safetensors.torch import save
+
+    atomic_write_bytes(ckpt / "policy.safetensors", save(
+        {k: v.detach().contiguous().clone() for k, v in model.policy.state_dict().items()}))
+    buf = io.BytesIO()
+    th.save(model.policy.optimizer.state_dict(), buf)
+    atomic_write_bytes(ckpt / "optimizer.pt", buf.getvalue())
+    r = model.get_vec_normalize_env().ret_rms
+    return {"steps": int(model.num_timesteps), "n_updates": int(model._n_updates),
+            "rollouts_trained": int(model.rollouts_trained),
+            "ret_rms": {"mean": float(r.mean), "var": float(r.var), "count": float(r.count)}}
+
+
+def _load_checkpoint(model: Any, ckpt: Path, state: Mapping[str, Any]) -> None:
+    """Restore :func:`_save_checkpoint`'s files into a model built by :func:`build_model`
+    (``torch.load(weights_only=True)``: tensors and plain values only)."""
+    import torch as th
+    from safetensors.torch import load_file
+
+    model.policy.load_state_dict(load_file(ckpt / "policy.safetensors", device="cpu"))
+    model.policy.optimizer.load_state_dict(
+        th.load(ckpt / "optimizer.pt", map_location="cpu", weights_only=True))
+    model.num_timesteps = int(state["steps"])
+    model._n_updates = int(state["n_updates"])
+    model.rollouts_trained = int(state["rollouts_trained"])
+    r = model.get_vec_normalize_env().ret_rms
+    r.mean, r.var, r.count = (np.float64(state["ret_rms"][k]) for k in ("mean", "var", "count"))
 
 
 def _frozen_obs_wrapper(venv: Any, frozen: Any) -> Any:
@@ -561,26 +587,16 @@ def finetune(policy_dir: str | Path, out_dir: str | Path, config: FinetuneConfig
                    else {"stroke_penalty_weight": float(cfg.stroke_penalty_weight)})
     venv = training_env(files, train_task, cfg.n_envs, cfg.seed, constraint, env_changes)
     gamma = cfg.gamma
-    Anchored = anchored_ppo_class()
+    vn = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma)
+    model = build_model(files, vn, cfg)  # π_0 = the start, also when resuming
+    history: list[dict[str, Any]] = []
+    best: dict[str, Any] | None = None
     if resume:
         state = json.loads((ckpt / "state.json").read_text())
-        vn = pickle.loads((ckpt / "vecnormalize.pkl").read_bytes())  # the run's own file
-        vn.set_venv(venv)
-        model = Anchored.load(ckpt / "model.zip", env=vn, device="cpu")
-        model.bc_coef = cfg.bc_coef
-        model.critic_warmup_rollouts = cfg.critic_warmup_rollouts
-        ref = copy.deepcopy(model.policy)  # π_0: the start's actor in the trained class
-        ref.load_state_dict({**model.policy.state_dict(), **{
-            k: v for k, v in files.model.state_dict().items() if k != "log_std"}})
-        model.set_reference(ref)
-        history = state["history"]
-        best = state["best"]
+        _load_checkpoint(model, ckpt, state)
+        history, best = state["history"], state["best"]
         if constraint is not None and state.get("constraint"):
             constraint.load_state(state["constraint"])
-    else:
-        vn = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma)
-        model = build_model(files, vn, cfg)
-        history, best = [], None
     fix_exploration(model, cfg.exploration_std)
     from stable_baselines3.common.logger import configure
 
@@ -661,12 +677,8 @@ def finetune(policy_dir: str | Path, out_dir: str | Path, config: FinetuneConfig
             + (" *" if better else ""))
         ckpt.mkdir(exist_ok=True)
         (ckpt / "state.json").unlink(missing_ok=True)  # incomplete until written again
-        tmp = ckpt / "model.tmp.zip"
-        model.save(tmp)
-        tmp.replace(ckpt / "model.zip")
-        atomic_write_bytes(ckpt / "vecnormalize.pkl", pickle.dumps(vn))
         atomic_write_json(ckpt / "state.json", {
-            "history": history, "best": best, "steps": int(model.num_timesteps),
+            **_save_checkpoint(model, ckpt), "history": history, "best": best,
             "constraint": constraint.state() if constraint is not None else None})
         write_result()
         if bar is not None:
